@@ -1,0 +1,12 @@
+# Benchmarks (Google Benchmark). Never run by ctest; see benchmarks/README.md.
+file(GLOB LAMINA_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+if(LAMINA_BENCH_SOURCES)
+  find_package(benchmark REQUIRED)
+  foreach(src ${LAMINA_BENCH_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE Lamina::lamina benchmark::benchmark)
+    lamina_target_defaults(${name})
+    set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/benchmarks)
+  endforeach()
+endif()

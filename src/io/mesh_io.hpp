@@ -1,0 +1,21 @@
+// Reading and writing meshes by file extension: .msh, .mesh, .meshb, .vtu
+// (write only). HDF5 (.h5) lives in plex/ (it goes through DMPlex).
+#pragma once
+
+#include <string>
+
+#include "mesh/mesh.hpp"
+
+namespace lamina::io {
+
+struct WriteOptions {
+  bool msh_binary = false;
+};
+
+bool can_read(const std::string& path);
+bool can_write(const std::string& path);
+// Reads and builds adjacency. Throws Error on bad input or unknown extension.
+Mesh read_mesh(const std::string& path);
+void write_mesh(const Mesh& m, const std::string& path, const WriteOptions& options = {});
+
+}  // namespace lamina::io

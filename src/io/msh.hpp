@@ -1,0 +1,31 @@
+// Gmsh MSH files: 4.1 ASCII and binary (read and write), 2.2 ASCII/binary (read).
+//
+// Elements read: tetrahedra (4), triangles (2), prisms (6), pyramids (7),
+// quadrangles (3, boundary faces of hybrid cells) and lines (1, feature
+// curves). Points (15) are skipped. Any other type is an error naming it.
+// Prisms, pyramids and quads are split into tets / triangles and recorded as
+// HybridElement (see mesh/hybrid.hpp) so they are written back as such.
+// Tags: the physical group of an element when it has one, else its entity
+// tag. $PhysicalNames fill Mesh::{region,surface,curve}_names. Node tags may
+// be sparse and in any order; they are renumbered 0..n-1 in file order.
+#pragma once
+
+#include <string>
+
+#include "mesh/mesh.hpp"
+
+namespace lamina::io {
+
+// Throws lamina::Error "path:line: problem" (or "path: byte N: problem" in
+// binary sections) on malformed, truncated or inconsistent input.
+Mesh read_msh(const std::string& path);
+// Parses file contents already in memory; `source` names it in errors.
+Mesh parse_msh(const std::string& contents, const std::string& source);
+
+struct MshWriteOptions {
+  bool binary = false;
+};
+// Writes MSH 4.1 atomically (a temporary renamed into place).
+void write_msh(const Mesh& m, const std::string& path, const MshWriteOptions& options = {});
+
+}  // namespace lamina::io

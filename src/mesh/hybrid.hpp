@@ -1,0 +1,34 @@
+// Hybrid elements (prism, pyramid, quad face) as groups of simplices.
+//
+// Splitting follows Dompierre et al. (the paper's [5]): each quad face is cut
+// by the diagonal from its smallest vertex id, so neighbouring elements always
+// agree on shared quad faces and the split is conforming.
+#pragma once
+
+#include <vector>
+
+#include "mesh/mesh.hpp"
+
+namespace lamina {
+
+// Splits the element (Gmsh vertex order, see HybridElement), appends its tets
+// (or triangles for a quad) to m with the given tag, and records it in
+// m.hybrids. Returns the record index. Adjacency is not updated.
+Index add_hybrid(Mesh& m, HybridType type, const Index* verts, Index tag, Index layer = -1);
+
+// Records an element whose parts already exist (e.g. a prism K1,K2,K3 built
+// by layer insertion). Throws Error if the parts do not exactly cover the
+// element's vertices.
+Index record_hybrid(Mesh& m, HybridType type, const Index* verts, const Index* parts, Index tag, Index layer = -1);
+
+// True when record h still matches live parts with the recorded vertices.
+bool hybrid_intact(const Mesh& m, Index h);
+// Drops records whose parts changed; returns how many were dropped.
+Index drop_broken_hybrids(Mesh& m);
+
+// Per tet slot: the hybrid record covering it, or kInvalid.
+std::vector<Index> tet2hybrid(const Mesh& m);
+// Per triangle: the quad record covering it, or kInvalid.
+std::vector<Index> tri2hybrid(const Mesh& m);
+
+}  // namespace lamina

@@ -1,0 +1,179 @@
+// The tetrahedral mesh core: flat 0-based arrays named a2b (stride noted).
+//
+// Conventions, stated once:
+//  - A tet t has vertices tet2verts[4t..4t+3] and is positively oriented:
+//    orient3d(v0, v1, v2, v3) = det[v1-v0, v2-v0, v3-v0] > 0.
+//  - Local face i of a tet is the face opposite local vertex i; its vertices,
+//    ordered so that the face normal points out of the tet, are
+//    kFaceVerts[i] = {1,2,3}, {0,3,2}, {0,1,3}, {0,2,1}.
+//  - tet2tets[4t+i] is a FaceLink: the neighbour tet across face i and its
+//    local face there (encoded 4*t'+i'), or the boundary triangle lying on the
+//    face (encoded -(tri+2)), or kNoLink (-1) while unset.
+//  - A boundary triangle tri2verts[3k..3k+2] is oriented outward of the
+//    domain (its normal agrees with the outward normal of the tet face it
+//    lies on) and has one surface tag tri2tag[k] (physical group / CAD face).
+//  - A dead tet (removed, in the free list) has tet2verts[4t] == kInvalid.
+//  - vert2tet[v] is one live tet incident to v (kInvalid if none).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace lamina {
+
+using Index = std::int32_t;
+constexpr Index kInvalid = -1;
+
+using Vec3 = std::array<double, 3>;
+
+constexpr int kFaceVerts[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
+// The 6 edges of a tet as pairs of local vertices.
+constexpr int kEdgeVerts[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+
+// Half-face link of tet2tets.
+using FaceLink = Index;
+constexpr FaceLink kNoLink = -1;
+inline FaceLink link_tet_face(Index tet, int face) { return 4 * tet + face; }
+inline FaceLink link_tri(Index tri) { return -(tri + 2); }
+inline bool link_is_tet(FaceLink l) { return l >= 0; }
+inline bool link_is_tri(FaceLink l) { return l <= -2; }
+inline Index link_tet(FaceLink l) { return l >> 2; }
+inline int link_face(FaceLink l) { return l & 3; }
+inline Index link_tri_index(FaceLink l) { return -l - 2; }
+
+// Classification slot of a vertex (filled by later stages; Unknown after
+// reading).
+enum class VertexClass : std::uint8_t { Unknown = 0, Interior, Surface, Ridge, Corner };
+
+// A prism, pyramid or quad face recorded as a group of simplices. The core
+// records, recovers (checks the group is still present) and writes these as
+// one element. Vertex order follows Gmsh:
+//  - Prism: bottom triangle 0,1,2 and top 3,4,5 with i+3 above i.
+//  - Pyramid: quad base 0,1,2,3 and apex 4.
+//  - Quad: 0,1,2,3 around the face (outward like triangles).
+enum class HybridType : std::uint8_t { Prism = 0, Pyramid = 1, Quad = 2 };
+
+struct HybridElement {
+  HybridType type = HybridType::Prism;
+  std::array<Index, 6> verts{kInvalid, kInvalid, kInvalid, kInvalid, kInvalid, kInvalid};
+  // Tets (prism: 3, pyramid: 2) or boundary triangles (quad: 2) forming it.
+  std::array<Index, 3> parts{kInvalid, kInvalid, kInvalid};
+  Index tag = 0;    // region tag (volume) or surface tag (quad)
+  Index layer = -1; // boundary-layer index, -1 when not from a layer
+};
+int hybrid_num_verts(HybridType type);
+int hybrid_num_parts(HybridType type);
+
+class Mesh {
+ public:
+  // --- vertices (stride 3 for coordinates) ---
+  std::vector<double> vert2coords;
+  std::vector<Index> vert2ref;         // vertex reference (medit), 0 by default
+  std::vector<VertexClass> vert2class; // classification slot
+  std::vector<Index> vert2tet;         // one incident live tet, built with adjacency
+
+  // --- tetrahedra (stride 4) ---
+  std::vector<Index> tet2verts;
+  std::vector<FaceLink> tet2tets;
+  std::vector<Index> tet2tag; // region tag ("Cell Sets")
+
+  // --- boundary triangles (stride 3) ---
+  std::vector<Index> tri2verts;
+  std::vector<Index> tri2tag; // surface tag ("Face Sets")
+  std::vector<FaceLink> tri2face; // the tet face the triangle lies on (4*t+i), built with adjacency
+
+  // --- feature edges (stride 2): Gmsh lines / medit Edges, with a curve tag ---
+  std::vector<Index> edge2verts;
+  std::vector<Index> edge2tag;
+
+  // --- hybrid element records ---
+  std::vector<HybridElement> hybrids;
+
+  // --- names of tags (Gmsh physical names), by dimension ---
+  std::map<Index, std::string> region_names;  // dim 3
+  std::map<Index, std::string> surface_names; // dim 2
+  std::map<Index, std::string> curve_names;   // dim 1
+
+  // --- sizes ---
+  Index num_verts() const { return static_cast<Index>(vert2coords.size() / 3); }
+  // Slots, including dead tets in the free list.
+  Index num_tet_slots() const { return static_cast<Index>(tet2verts.size() / 4); }
+  Index num_live_tets() const { return num_tet_slots() - static_cast<Index>(free_tets_.size()); }
+  Index num_tris() const { return static_cast<Index>(tri2verts.size() / 3); }
+  Index num_edges() const { return static_cast<Index>(edge2verts.size() / 2); }
+  bool tet_alive(Index t) const { return tet2verts[4 * t] != kInvalid; }
+
+  // --- accessors ---
+  Vec3 point(Index v) const { return {vert2coords[3 * v], vert2coords[3 * v + 1], vert2coords[3 * v + 2]}; }
+  void set_point(Index v, const Vec3& p);
+  const Index* tet(Index t) const { return &tet2verts[4 * t]; }
+  const Index* tri(Index k) const { return &tri2verts[3 * k]; }
+  // Local index (0..3) of vertex v in tet t, or -1.
+  int local_vertex(Index t, Index v) const;
+  // The three vertices of local face i of tet t, outward ordered.
+  std::array<Index, 3> face_verts(Index t, int face) const;
+
+  // --- building ---
+  Index add_vertex(const Vec3& p, Index ref = 0);
+  // Appends a triangle (adjacency is not updated; call build_adjacency or link it).
+  Index add_tri(Index a, Index b, Index c, Index tag);
+  Index add_edge(Index a, Index b, Index tag);
+  // Creates a tet, reusing a free slot when there is one. Links are kNoLink;
+  // the caller connects them with set_adjacency / link_boundary.
+  Index add_tet(Index a, Index b, Index c, Index d, Index tag = 0);
+  // Kills a tet: puts it in the free list; its neighbours' links to it are
+  // left for the caller to rewrite (operators replace whole cavities).
+  void remove_tet(Index t);
+  const std::vector<Index>& free_tets() const { return free_tets_; }
+
+  // Connects half-faces (t0,i0) and (t1,i1) both ways.
+  void set_adjacency(Index t0, int i0, Index t1, int i1);
+  // Puts boundary triangle tri on face i of tet t (both directions).
+  void link_boundary(Index t, int i, Index tri);
+  // The link seen from the other side of face i of t: (t', i') such that
+  // mirror(mirror(t,i)) == (t,i); kNoLink or a triangle link otherwise.
+  FaceLink mirror(Index t, int i) const { return tet2tets[4 * t + i]; }
+
+  // Builds tet2tets, tri2face and vert2tet from tet2verts and tri2verts.
+  // Throws lamina::Error if a face is shared by more than two tets or a
+  // boundary triangle matches no free tet face. Faces that are on neither a
+  // second tet nor a triangle are left kNoLink (reported by the checker).
+  void build_adjacency();
+  // Recomputes vert2tet from live tets.
+  void build_vert2tet();
+
+  // Removes dead tet slots and unreferenced vertices; renumbers everything
+  // (adjacency, vert2tet, hybrid records). Returns old2new for tets; fills
+  // old2new_verts if non-null (kInvalid for removed vertices).
+  std::vector<Index> compact(std::vector<Index>* old2new_verts = nullptr);
+
+  // --- topology walks (generation-marked, no clearing) ---
+  // Live tets incident to v, by adjacency walk from vert2tet[v].
+  void ball(Index v, std::vector<Index>& out) const;
+  std::vector<Index> ball(Index v) const;
+  // Live tets containing edge (a,b), by rotation about the edge.
+  void shell(Index a, Index b, std::vector<Index>& out) const;
+  std::vector<Index> shell(Index a, Index b) const;
+
+  // A fresh generation for marking tets in walks (mark_ has num_tet_slots entries).
+  std::uint32_t next_generation() const;
+  bool marked(Index t, std::uint32_t gen) const { return t < static_cast<Index>(mark_.size()) && mark_[t] == gen; }
+  void mark(Index t, std::uint32_t gen) const;
+
+  // Equality of vertices, elements, tags and names (not adjacency); used by
+  // round-trip tests. Coordinates compare exactly.
+  bool same_content(const Mesh& other, std::string* why = nullptr) const;
+
+ private:
+  std::vector<Index> free_tets_;
+  mutable std::vector<std::uint32_t> mark_;
+  mutable std::uint32_t generation_ = 0;
+};
+
+// Signed volume (floating point, 1/6 det) of tet t; use predicates for signs.
+double tet_volume(const Mesh& m, Index t);
+
+}  // namespace lamina

@@ -1,0 +1,51 @@
+// Element quality measures, histograms and summaries per region tag.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <vector>
+
+#include "mesh/mesh.hpp"
+
+namespace lamina {
+
+struct TetQuality {
+  double volume = 0;           // signed, 1/6 det
+  double mean_ratio = 0;       // 1 for the regular tet, 0 when flat, < 0 when inverted
+  double min_dihedral_deg = 0; // smallest of the 6 dihedral angles, degrees
+  double max_dihedral_deg = 0; // largest
+  double aspect_ratio = 0;     // longest edge / (2 sqrt(6) inradius): 1 for regular, inf when flat
+};
+
+TetQuality tet_quality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+TetQuality tet_quality(const Mesh& m, Index t);
+
+struct Histogram {
+  double lo = 0, hi = 1;                // range of the bins; values outside go to the end bins
+  std::vector<std::int64_t> counts;     // equal-width bins over [lo, hi]
+  void add(double value);
+};
+
+struct MeasureSummary {
+  std::int64_t count = 0;
+  double min = 0, max = 0, mean = 0;
+  Histogram histogram;
+};
+
+struct QualitySummary {
+  std::int64_t tets = 0;
+  MeasureSummary mean_ratio;       // histogram over [0, 1], 10 bins
+  MeasureSummary min_dihedral_deg; // histogram over [0, 90], 9 bins
+  MeasureSummary max_dihedral_deg; // histogram over [90, 180], 9 bins
+  MeasureSummary aspect_ratio;     // histogram of log10 over [0, 6], 12 bins
+};
+
+struct QualityReport {
+  QualitySummary all;
+  std::map<Index, QualitySummary> by_region; // keyed by tet2tag
+};
+
+// Over all live tets.
+QualityReport quality_report(const Mesh& m);
+
+}  // namespace lamina

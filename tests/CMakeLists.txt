@@ -1,0 +1,6 @@
+# One folder per library folder; one test file per module.
+foreach(dir base mesh io plex apps install)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
