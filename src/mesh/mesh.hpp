@@ -137,10 +137,11 @@ class Mesh {
   // mirror(mirror(t,i)) == (t,i); kNoLink or a triangle link otherwise.
   FaceLink mirror(Index t, int i) const { return tet2tets[4 * t + i]; }
 
-  // Builds tet2tets, tri2face and vert2tet from tet2verts and tri2verts.
-  // Throws lamina::Error if a face is shared by more than two tets or a
-  // boundary triangle matches no free tet face. Faces that are on neither a
-  // second tet nor a triangle are left kNoLink (reported by the checker).
+  // Builds tet2tets, tri2face and vert2tet from tet2verts and tri2verts
+  // (live tets only; vertex ids must be in range, else Error). Never fails on
+  // bad topology: a face of one tet and no triangle, a face of 3+ tets, or a
+  // triangle on no free tet face is left unlinked (kNoLink) for the checker
+  // to report. Linear time (buckets by smallest vertex).
   void build_adjacency();
   // Recomputes vert2tet from live tets.
   void build_vert2tet();

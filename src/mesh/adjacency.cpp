@@ -1,0 +1,117 @@
+// Mesh::build_adjacency: face matching in linear time.
+//
+// Every live tet face and every boundary triangle becomes an entry keyed by
+// its sorted vertex triple (a < b < c). Entries are bucketed by a (counting
+// sort), each small bucket is sorted by (b, c), and equal keys are paired.
+#include <algorithm>
+
+#include "base/error.hpp"
+#include "mesh/mesh.hpp"
+
+namespace lamina {
+namespace {
+
+struct FaceEntry {
+  Index b, c;
+  FaceLink code;  // 4*t+i for a tet face, link_tri(k) for a triangle
+};
+
+void sort3(Index& a, Index& b, Index& c) {
+  if (a > b) std::swap(a, b);
+  if (b > c) std::swap(b, c);
+  if (a > b) std::swap(a, b);
+}
+
+void check_ids(const Mesh& m) {
+  const Index nv = m.num_verts();
+  for (Index t = 0; t < m.num_tet_slots(); ++t) {
+    if (!m.tet_alive(t)) continue;
+    for (int i = 0; i < 4; ++i) {
+      Index v = m.tet2verts[4 * t + i];
+      if (v < 0 || v >= nv) throw_error("tet ", t, " references vertex ", v, " out of range [0, ", nv, ")");
+    }
+  }
+  for (Index k = 0; k < m.num_tris(); ++k)
+    for (int i = 0; i < 3; ++i) {
+      Index v = m.tri2verts[3 * k + i];
+      if (v < 0 || v >= nv) throw_error("triangle ", k, " references vertex ", v, " out of range [0, ", nv, ")");
+    }
+}
+
+// Links one group of entries that share a key.
+void link_group(Mesh& m, const FaceEntry* first, const FaceEntry* last) {
+  const FaceEntry* tets[2] = {nullptr, nullptr};
+  const FaceEntry* tri = nullptr;
+  int ntets = 0, ntris = 0;
+  for (const FaceEntry* e = first; e != last; ++e) {
+    if (link_is_tet(e->code)) {
+      if (ntets < 2) tets[ntets] = e;
+      ++ntets;
+    } else {
+      if (!tri) tri = e;
+      ++ntris;
+    }
+  }
+  if (ntets == 2) {
+    m.set_adjacency(link_tet(tets[0]->code), link_face(tets[0]->code), link_tet(tets[1]->code),
+                    link_face(tets[1]->code));
+  } else if (ntets == 1 && ntris >= 1) {
+    m.link_boundary(link_tet(tets[0]->code), link_face(tets[0]->code), link_tri_index(tri->code));
+  }
+  // Other counts stay unlinked: the checker reports them.
+}
+
+}  // namespace
+
+void Mesh::build_adjacency() {
+  check_ids(*this);
+  const Index nv = num_verts();
+  const Index nt = num_tet_slots();
+  tet2tets.assign(4 * static_cast<std::size_t>(nt), kNoLink);
+  tri2face.assign(num_tris(), kNoLink);
+
+  std::vector<Index> start(static_cast<std::size_t>(nv) + 1, 0);
+  auto min3 = [](Index a, Index b, Index c) { return std::min(a, std::min(b, c)); };
+  for (Index t = 0; t < nt; ++t) {
+    if (!tet_alive(t)) continue;
+    for (int i = 0; i < 4; ++i) {
+      auto f = face_verts(t, i);
+      ++start[min3(f[0], f[1], f[2]) + 1];
+    }
+  }
+  for (Index k = 0; k < num_tris(); ++k) ++start[min3(tri2verts[3 * k], tri2verts[3 * k + 1], tri2verts[3 * k + 2]) + 1];
+  for (Index v = 0; v < nv; ++v) start[v + 1] += start[v];
+
+  std::vector<FaceEntry> entries(start[nv]);
+  std::vector<Index> fill(start.begin(), start.end() - 1);
+  auto put = [&](Index a, Index b, Index c, FaceLink code) {
+    sort3(a, b, c);
+    entries[fill[a]++] = FaceEntry{b, c, code};
+  };
+  for (Index t = 0; t < nt; ++t) {
+    if (!tet_alive(t)) continue;
+    for (int i = 0; i < 4; ++i) {
+      auto f = face_verts(t, i);
+      put(f[0], f[1], f[2], link_tet_face(t, i));
+    }
+  }
+  for (Index k = 0; k < num_tris(); ++k) put(tri2verts[3 * k], tri2verts[3 * k + 1], tri2verts[3 * k + 2], link_tri(k));
+
+  auto less = [](const FaceEntry& x, const FaceEntry& y) {
+    return x.b != y.b ? x.b < y.b : (x.c != y.c ? x.c < y.c : x.code > y.code);
+  };
+  for (Index v = 0; v < nv; ++v) {
+    FaceEntry* first = entries.data() + start[v];
+    FaceEntry* last = entries.data() + start[v + 1];
+    std::sort(first, last, less);
+    for (FaceEntry* g = first; g != last;) {
+      FaceEntry* e = g + 1;
+      while (e != last && e->b == g->b && e->c == g->c) ++e;
+      link_group(*this, g, e);
+      g = e;
+    }
+  }
+  build_vert2tet();
+}
+
+}  // namespace lamina

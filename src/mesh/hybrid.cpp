@@ -1,0 +1,146 @@
+// Splitting and recovering hybrid elements (see hybrid.hpp).
+#include "mesh/hybrid.hpp"
+
+#include <algorithm>
+
+#include "base/error.hpp"
+
+namespace lamina {
+namespace {
+
+// Orientation-preserving prism symmetries taking local vertex k to position 0.
+constexpr int kPrismPerm[6][6] = {{0, 1, 2, 3, 4, 5}, {1, 2, 0, 4, 5, 3}, {2, 0, 1, 5, 3, 4},
+                                  {3, 5, 4, 0, 2, 1}, {4, 3, 5, 1, 0, 2}, {5, 4, 3, 2, 1, 0}};
+
+int argmin(const Index* v, int n) { return static_cast<int>(std::min_element(v, v + n) - v); }
+
+// The 3 tets of a prism; every quad face is cut from its smallest vertex.
+void split_prism(const Index* in, Index out[3][4]) {
+  Index v[6];
+  const int* p = kPrismPerm[argmin(in, 6)];
+  for (int i = 0; i < 6; ++i) v[i] = in[p[i]];
+  // v[0] is the smallest: quads (0,1,4,3) and (2,0,3,5) are cut from it.
+  bool diag15 = std::min(v[1], v[5]) < std::min(v[2], v[4]);
+  const Index a[3][4] = {{v[0], v[1], v[2], v[5]}, {v[0], v[1], v[5], v[4]}, {v[0], v[4], v[5], v[3]}};
+  const Index b[3][4] = {{v[0], v[1], v[2], v[4]}, {v[0], v[4], v[2], v[5]}, {v[0], v[4], v[5], v[3]}};
+  for (int t = 0; t < 3; ++t) std::copy_n(diag15 ? a[t] : b[t], 4, out[t]);
+}
+
+void split_pyramid(const Index* v, Index out[2][4]) {
+  int k = argmin(v, 4);
+  if (k == 0 || k == 2) {
+    const Index s[2][4] = {{v[0], v[1], v[2], v[4]}, {v[0], v[2], v[3], v[4]}};
+    std::copy_n(&s[0][0], 8, &out[0][0]);
+  } else {
+    const Index s[2][4] = {{v[1], v[2], v[3], v[4]}, {v[1], v[3], v[0], v[4]}};
+    std::copy_n(&s[0][0], 8, &out[0][0]);
+  }
+}
+
+void split_quad(const Index* v, Index out[2][3]) {
+  int k = argmin(v, 4);
+  if (k == 0 || k == 2) {
+    const Index s[2][3] = {{v[0], v[1], v[2]}, {v[0], v[2], v[3]}};
+    std::copy_n(&s[0][0], 6, &out[0][0]);
+  } else {
+    const Index s[2][3] = {{v[1], v[2], v[3]}, {v[1], v[3], v[0]}};
+    std::copy_n(&s[0][0], 6, &out[0][0]);
+  }
+}
+
+bool subset(const Index* part, int n, const HybridElement& h) {
+  const int nv = hybrid_num_verts(h.type);
+  for (int i = 0; i < n; ++i)
+    if (std::find(h.verts.begin(), h.verts.begin() + nv, part[i]) == h.verts.begin() + nv) return false;
+  return true;
+}
+
+bool parts_cover(const Mesh& m, const HybridElement& h) {
+  const int np = hybrid_num_parts(h.type), nv = hybrid_num_verts(h.type);
+  std::vector<Index> seen;
+  for (int p = 0; p < np; ++p) {
+    Index id = h.parts[p];
+    if (h.type == HybridType::Quad) {
+      if (id < 0 || id >= m.num_tris() || !subset(m.tri(id), 3, h)) return false;
+      seen.insert(seen.end(), m.tri(id), m.tri(id) + 3);
+    } else {
+      if (id < 0 || id >= m.num_tet_slots() || !m.tet_alive(id) || !subset(m.tet(id), 4, h)) return false;
+      seen.insert(seen.end(), m.tet(id), m.tet(id) + 4);
+    }
+  }
+  std::sort(seen.begin(), seen.end());
+  seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
+  return static_cast<int>(seen.size()) == nv;
+}
+
+}  // namespace
+
+Index add_hybrid(Mesh& m, HybridType type, const Index* verts, Index tag, Index layer) {
+  HybridElement h;
+  h.type = type;
+  h.tag = tag;
+  h.layer = layer;
+  std::copy_n(verts, hybrid_num_verts(type), h.verts.begin());
+  if (type == HybridType::Prism) {
+    Index t[3][4];
+    split_prism(verts, t);
+    for (int k = 0; k < 3; ++k) h.parts[k] = m.add_tet(t[k][0], t[k][1], t[k][2], t[k][3], tag);
+  } else if (type == HybridType::Pyramid) {
+    Index t[2][4];
+    split_pyramid(verts, t);
+    for (int k = 0; k < 2; ++k) h.parts[k] = m.add_tet(t[k][0], t[k][1], t[k][2], t[k][3], tag);
+  } else {
+    Index t[2][3];
+    split_quad(verts, t);
+    for (int k = 0; k < 2; ++k) h.parts[k] = m.add_tri(t[k][0], t[k][1], t[k][2], tag);
+  }
+  m.hybrids.push_back(h);
+  return static_cast<Index>(m.hybrids.size()) - 1;
+}
+
+Index record_hybrid(Mesh& m, HybridType type, const Index* verts, const Index* parts, Index tag, Index layer) {
+  HybridElement h;
+  h.type = type;
+  h.tag = tag;
+  h.layer = layer;
+  std::copy_n(verts, hybrid_num_verts(type), h.verts.begin());
+  std::copy_n(parts, hybrid_num_parts(type), h.parts.begin());
+  if (!parts_cover(m, h)) throw_error("record_hybrid: the given parts do not form the element");
+  m.hybrids.push_back(h);
+  return static_cast<Index>(m.hybrids.size()) - 1;
+}
+
+bool hybrid_intact(const Mesh& m, Index h) { return parts_cover(m, m.hybrids[h]); }
+
+Index drop_broken_hybrids(Mesh& m) {
+  std::vector<HybridElement> kept;
+  for (Index h = 0; h < static_cast<Index>(m.hybrids.size()); ++h)
+    if (hybrid_intact(m, h)) kept.push_back(m.hybrids[h]);
+  Index dropped = static_cast<Index>(m.hybrids.size() - kept.size());
+  m.hybrids = std::move(kept);
+  return dropped;
+}
+
+std::vector<Index> tet2hybrid(const Mesh& m) {
+  std::vector<Index> out(m.num_tet_slots(), kInvalid);
+  for (Index h = 0; h < static_cast<Index>(m.hybrids.size()); ++h) {
+    const auto& e = m.hybrids[h];
+    if (e.type == HybridType::Quad) continue;
+    for (int p = 0; p < hybrid_num_parts(e.type); ++p)
+      if (e.parts[p] >= 0 && e.parts[p] < m.num_tet_slots()) out[e.parts[p]] = h;
+  }
+  return out;
+}
+
+std::vector<Index> tri2hybrid(const Mesh& m) {
+  std::vector<Index> out(m.num_tris(), kInvalid);
+  for (Index h = 0; h < static_cast<Index>(m.hybrids.size()); ++h) {
+    const auto& e = m.hybrids[h];
+    if (e.type != HybridType::Quad) continue;
+    for (int p = 0; p < 2; ++p)
+      if (e.parts[p] >= 0 && e.parts[p] < m.num_tris()) out[e.parts[p]] = h;
+  }
+  return out;
+}
+
+}  // namespace lamina

@@ -1,0 +1,192 @@
+#include "mesh/mesh.hpp"
+
+#include <algorithm>
+#include <sstream>
+
+#include "base/error.hpp"
+
+namespace lamina {
+
+int hybrid_num_verts(HybridType type) {
+  switch (type) {
+    case HybridType::Prism: return 6;
+    case HybridType::Pyramid: return 5;
+    case HybridType::Quad: return 4;
+  }
+  return 0;
+}
+
+int hybrid_num_parts(HybridType type) { return type == HybridType::Prism ? 3 : 2; }
+
+void Mesh::set_point(Index v, const Vec3& p) {
+  for (int d = 0; d < 3; ++d) vert2coords[3 * v + d] = p[d];
+}
+
+int Mesh::local_vertex(Index t, Index v) const {
+  const Index* tv = tet(t);
+  for (int i = 0; i < 4; ++i)
+    if (tv[i] == v) return i;
+  return -1;
+}
+
+std::array<Index, 3> Mesh::face_verts(Index t, int face) const {
+  const Index* tv = tet(t);
+  return {tv[kFaceVerts[face][0]], tv[kFaceVerts[face][1]], tv[kFaceVerts[face][2]]};
+}
+
+Index Mesh::add_vertex(const Vec3& p, Index ref) {
+  vert2coords.insert(vert2coords.end(), p.begin(), p.end());
+  vert2ref.push_back(ref);
+  vert2class.push_back(VertexClass::Unknown);
+  vert2tet.push_back(kInvalid);
+  return num_verts() - 1;
+}
+
+Index Mesh::add_tri(Index a, Index b, Index c, Index tag) {
+  tri2verts.insert(tri2verts.end(), {a, b, c});
+  tri2tag.push_back(tag);
+  tri2face.push_back(kNoLink);
+  return num_tris() - 1;
+}
+
+Index Mesh::add_edge(Index a, Index b, Index tag) {
+  edge2verts.insert(edge2verts.end(), {a, b});
+  edge2tag.push_back(tag);
+  return num_edges() - 1;
+}
+
+Index Mesh::add_tet(Index a, Index b, Index c, Index d, Index tag) {
+  Index t;
+  if (!free_tets_.empty()) {
+    t = free_tets_.back();
+    free_tets_.pop_back();
+    Index* tv = &tet2verts[4 * t];
+    tv[0] = a, tv[1] = b, tv[2] = c, tv[3] = d;
+    std::fill_n(&tet2tets[4 * t], 4, kNoLink);
+    tet2tag[t] = tag;
+  } else {
+    t = num_tet_slots();
+    tet2verts.insert(tet2verts.end(), {a, b, c, d});
+    tet2tets.insert(tet2tets.end(), 4, kNoLink);
+    tet2tag.push_back(tag);
+  }
+  if (vert2tet.size() < vert2coords.size() / 3) vert2tet.resize(vert2coords.size() / 3, kInvalid);
+  for (Index v : {a, b, c, d}) vert2tet[v] = t;
+  return t;
+}
+
+void Mesh::remove_tet(Index t) {
+  Index* tv = &tet2verts[4 * t];
+  for (int i = 0; i < 4; ++i)
+    if (tv[i] >= 0 && tv[i] < static_cast<Index>(vert2tet.size()) && vert2tet[tv[i]] == t) vert2tet[tv[i]] = kInvalid;
+  tv[0] = kInvalid;
+  std::fill_n(&tet2tets[4 * t], 4, kNoLink);
+  free_tets_.push_back(t);
+}
+
+void Mesh::set_adjacency(Index t0, int i0, Index t1, int i1) {
+  tet2tets[4 * t0 + i0] = link_tet_face(t1, i1);
+  tet2tets[4 * t1 + i1] = link_tet_face(t0, i0);
+}
+
+void Mesh::link_boundary(Index t, int i, Index tri) {
+  tet2tets[4 * t + i] = link_tri(tri);
+  tri2face[tri] = link_tet_face(t, i);
+}
+
+void Mesh::build_vert2tet() {
+  vert2tet.assign(num_verts(), kInvalid);
+  for (Index t = 0; t < num_tet_slots(); ++t) {
+    if (!tet_alive(t)) continue;
+    for (int i = 0; i < 4; ++i) vert2tet[tet2verts[4 * t + i]] = t;
+  }
+}
+
+std::uint32_t Mesh::next_generation() const {
+  if (mark_.size() < tet2verts.size() / 4) mark_.resize(tet2verts.size() / 4, 0);
+  if (++generation_ == 0) {
+    std::fill(mark_.begin(), mark_.end(), 0);
+    generation_ = 1;
+  }
+  return generation_;
+}
+
+void Mesh::mark(Index t, std::uint32_t gen) const {
+  if (t >= static_cast<Index>(mark_.size())) mark_.resize(tet2verts.size() / 4, 0);
+  mark_[t] = gen;
+}
+
+void Mesh::ball(Index v, std::vector<Index>& out) const {
+  out.clear();
+  Index t0 = vert2tet[v];
+  if (t0 == kInvalid) return;
+  std::uint32_t gen = next_generation();
+  mark(t0, gen);
+  out.push_back(t0);
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    Index t = out[k];
+    int lv = local_vertex(t, v);
+    for (int i = 0; i < 4; ++i) {
+      if (i == lv) continue;  // the faces containing v are those not opposite it
+      FaceLink l = tet2tets[4 * t + i];
+      if (!link_is_tet(l)) continue;
+      Index n = link_tet(l);
+      if (marked(n, gen)) continue;
+      mark(n, gen);
+      out.push_back(n);
+    }
+  }
+}
+
+std::vector<Index> Mesh::ball(Index v) const {
+  std::vector<Index> out;
+  ball(v, out);
+  return out;
+}
+
+void Mesh::shell(Index a, Index b, std::vector<Index>& out) const {
+  out.clear();
+  std::vector<Index> around;
+  ball(a, around);
+  Index start = kInvalid;
+  for (Index t : around)
+    if (local_vertex(t, b) >= 0) {
+      start = t;
+      break;
+    }
+  if (start == kInvalid) return;
+  std::uint32_t gen = next_generation();
+  mark(start, gen);
+  out.push_back(start);
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    Index t = out[k];
+    int la = local_vertex(t, a), lb = local_vertex(t, b);
+    for (int i = 0; i < 4; ++i) {
+      if (i == la || i == lb) continue;  // the two faces containing edge ab
+      FaceLink l = tet2tets[4 * t + i];
+      if (!link_is_tet(l)) continue;
+      Index n = link_tet(l);
+      if (marked(n, gen)) continue;
+      mark(n, gen);
+      out.push_back(n);
+    }
+  }
+}
+
+std::vector<Index> Mesh::shell(Index a, Index b) const {
+  std::vector<Index> out;
+  shell(a, b, out);
+  return out;
+}
+
+double tet_volume(const Mesh& m, Index t) {
+  const Index* v = m.tet(t);
+  Vec3 a = m.point(v[0]), b = m.point(v[1]), c = m.point(v[2]), d = m.point(v[3]);
+  double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+  double w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+  double z[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
+  return (u[0] * (w[1] * z[2] - w[2] * z[1]) - u[1] * (w[0] * z[2] - w[2] * z[0]) +
+          u[2] * (w[0] * z[1] - w[1] * z[0])) / 6.0;
+}
+
+}  // namespace lamina

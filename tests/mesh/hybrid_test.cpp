@@ -1,0 +1,142 @@
+// Hybrid elements: conforming splits, records, recovery.
+#include "mesh/hybrid.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <numeric>
+#include <set>
+
+#include "base/error.hpp"
+
+using namespace lamina;
+
+namespace {
+
+Mesh prism_vertices() {
+  Mesh m;
+  for (double z : {0.0, 1.0}) {
+    m.add_vertex({0, 0, z});
+    m.add_vertex({1, 0, z});
+    m.add_vertex({0, 1, z});
+  }
+  return m;
+}
+
+// The diagonal each tet set uses on quad (a,b,c,d): true for a-c.
+int quad_diagonal(const Mesh& m, Index a, Index b, Index c, Index d) {
+  bool ac = false, bd = false;
+  for (Index t = 0; t < m.num_tet_slots(); ++t) {
+    if (!m.tet_alive(t)) continue;
+    int n_ac = (m.local_vertex(t, a) >= 0) + (m.local_vertex(t, c) >= 0);
+    int n_bd = (m.local_vertex(t, b) >= 0) + (m.local_vertex(t, d) >= 0);
+    ac |= n_ac == 2;
+    bd |= n_bd == 2;
+  }
+  return ac && !bd ? 0 : (bd && !ac ? 1 : -1);
+}
+
+}  // namespace
+
+TEST(Hybrid, PrismSplitIsPositiveForEveryRotation) {
+  std::vector<Index> order(6);
+  std::iota(order.begin(), order.end(), 0);
+  // All vertex numberings: relabel the same geometric prism.
+  int cases = 0;
+  do {
+    Mesh base = prism_vertices();
+    Mesh m;
+    for (int i = 0; i < 6; ++i) m.add_vertex({0, 0, 0});
+    Index verts[6];
+    for (int i = 0; i < 6; ++i) {
+      verts[i] = order[i];
+      m.set_point(order[i], base.point(i));
+    }
+    Index h = add_hybrid(m, HybridType::Prism, verts, 3);
+    ASSERT_EQ(m.num_live_tets(), 3);
+    double vol = 0;
+    for (Index t = 0; t < 3; ++t) {
+      EXPECT_GT(tet_volume(m, t), 0);
+      vol += tet_volume(m, t);
+    }
+    EXPECT_NEAR(vol, 0.5, 1e-15);
+    EXPECT_TRUE(hybrid_intact(m, h));
+    // Each quad is cut from its smallest vertex.
+    const int quads[3][4] = {{0, 1, 4, 3}, {1, 2, 5, 4}, {2, 0, 3, 5}};
+    for (auto& q : quads) {
+      Index v[4] = {verts[q[0]], verts[q[1]], verts[q[2]], verts[q[3]]};
+      int k = static_cast<int>(std::min_element(v, v + 4) - v);
+      EXPECT_EQ(quad_diagonal(m, v[0], v[1], v[2], v[3]), k % 2);
+    }
+    ++cases;
+  } while (std::next_permutation(order.begin(), order.end()));
+  EXPECT_EQ(cases, 720);
+}
+
+TEST(Hybrid, PyramidAndQuadSplits) {
+  Mesh m;
+  m.add_vertex({-1, -1, 0});
+  m.add_vertex({1, -1, 0});
+  m.add_vertex({1, 1, 0});
+  m.add_vertex({-1, 1, 0});
+  m.add_vertex({0, 0, 1});
+  const Index base[5][5] = {{0, 1, 2, 3, 4}, {1, 2, 3, 0, 4}, {2, 3, 0, 1, 4}, {3, 0, 1, 2, 4}, {3, 2, 1, 0, 4}};
+  for (int c = 0; c < 4; ++c) {
+    Mesh p = m;
+    add_hybrid(p, HybridType::Pyramid, base[c], 1);
+    p.build_adjacency();
+    ASSERT_EQ(p.num_live_tets(), 2);
+    EXPECT_GT(tet_volume(p, 0), 0);
+    EXPECT_GT(tet_volume(p, 1), 0);
+    EXPECT_NEAR(tet_volume(p, 0) + tet_volume(p, 1), 4.0 / 3.0, 1e-14);
+    // The base diagonal starts at vertex 0, the smallest id.
+    EXPECT_EQ(p.shell(0, 2).size() + p.shell(1, 3).size(), 2u);
+    EXPECT_EQ(p.shell(0, 2).size(), 2u);
+  }
+  Mesh q = m;
+  Index h = add_hybrid(q, HybridType::Quad, base[1], 5);  // 1,2,3,0: smallest at position 3
+  ASSERT_EQ(q.num_tris(), 2);
+  std::set<Index> t0(q.tri(0), q.tri(0) + 3), t1(q.tri(1), q.tri(1) + 3);
+  EXPECT_TRUE(t0.count(0) && t1.count(0));
+  EXPECT_EQ(tri2hybrid(q)[1], h);
+  EXPECT_EQ(q.tri2tag[0], 5);
+}
+
+TEST(Hybrid, RecordChecksPartsAndDetectsBreakage) {
+  Mesh m = prism_vertices();
+  Index verts[6] = {0, 1, 2, 3, 4, 5};
+  add_hybrid(m, HybridType::Prism, verts, 1);
+  Index parts[3] = {0, 1, 2};
+  EXPECT_NO_THROW(record_hybrid(m, HybridType::Prism, verts, parts, 1, 0));
+  Index wrong[3] = {0, 1, 1};
+  EXPECT_THROW(record_hybrid(m, HybridType::Prism, verts, wrong, 1, 0), Error);
+  EXPECT_EQ(tet2hybrid(m)[2], 1);  // the later record covers it
+  m.remove_tet(1);
+  EXPECT_FALSE(hybrid_intact(m, 0));
+  EXPECT_EQ(drop_broken_hybrids(m), 2);
+  EXPECT_TRUE(m.hybrids.empty());
+}
+
+TEST(Hybrid, NeighbouringPrismsAgreeOnSharedQuad) {
+  // Two prisms sharing quad face (1,2,5,4)/(1,2,5,4) with arbitrary ids.
+  Mesh m;
+  for (double z : {0.0, 1.0}) {
+    m.add_vertex({0, 0, z});
+    m.add_vertex({1, 0, z});
+    m.add_vertex({0, 1, z});
+    m.add_vertex({1, 1, z});
+  }
+  // Prism A: 0,1,2 / 4,5,6 ; prism B: 1,3,2 / 5,7,6. Shared quad: 1,2,6,5.
+  Index a[6] = {0, 1, 2, 4, 5, 6}, b[6] = {1, 3, 2, 5, 7, 6};
+  add_hybrid(m, HybridType::Prism, a, 1);
+  add_hybrid(m, HybridType::Prism, b, 1);
+  for (Index t = 0; t < 6; ++t) EXPECT_GT(tet_volume(m, t), 0);
+  m.build_adjacency();
+  // Conforming: every interior face has a neighbour (the shared quad matched).
+  int internal = 0;
+  for (Index t = 0; t < 6; ++t)
+    for (int i = 0; i < 4; ++i) internal += link_is_tet(m.mirror(t, i));
+  // 2 internal faces per prism (8 half-faces) + the 2 triangles of the shared
+  // quad (4 half-faces); a non-conforming split would leave those 4 open.
+  EXPECT_EQ(internal, 12);
+}
