@@ -14,6 +14,7 @@ option(LAMINA_WERROR "Treat warnings as errors (CI)" OFF)
 option(LAMINA_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(LAMINA_BUILD_TESTS "Build the tests" ON)
 option(LAMINA_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(LAMINA_FUZZ "Build the libFuzzer targets (clang only)" OFF)
 
 include(GNUInstallDirs)
 include(cmake/LaminaDependencies.cmake)
