@@ -1,11 +1,14 @@
 # One library target per folder; dependencies point down only:
 #   base <- mesh <- io <- plex
+#           mesh <- geometry <- operators
 add_subdirectory(base)
 add_subdirectory(mesh)
 add_subdirectory(io)
 add_subdirectory(plex)
+add_subdirectory(geometry)
+add_subdirectory(operators)
 
 # Umbrella target that consumers link: Lamina::lamina
 add_library(lamina INTERFACE)
-target_link_libraries(lamina INTERFACE lamina_base lamina_mesh lamina_io lamina_plex)
+target_link_libraries(lamina INTERFACE lamina_base lamina_mesh lamina_io lamina_plex lamina_geometry lamina_operators)
 add_library(Lamina::lamina ALIAS lamina)

@@ -84,6 +84,27 @@ void Mesh::remove_tet(Index t) {
   free_tets_.push_back(t);
 }
 
+void Mesh::remove_tri(Index k) {
+  FaceLink f = tri2face[k];
+  if (link_is_tet(f) && tet2tets[f] == link_tri(k)) tet2tets[f] = kNoLink;
+  Index last = num_tris() - 1;
+  if (k != last) {
+    for (int i = 0; i < 3; ++i) tri2verts[3 * k + i] = tri2verts[3 * last + i];
+    tri2tag[k] = tri2tag[last];
+    tri2face[k] = tri2face[last];
+    FaceLink g = tri2face[k];
+    if (link_is_tet(g) && tet2tets[g] == link_tri(last)) tet2tets[g] = link_tri(k);
+  }
+  tri2verts.resize(3 * static_cast<std::size_t>(last));
+  tri2tag.resize(last);
+  tri2face.resize(last);
+}
+
+void Mesh::kill_vertex(Index v) {
+  vert2class[v] = VertexClass::Dead;
+  vert2tet[v] = kInvalid;
+}
+
 void Mesh::set_adjacency(Index t0, int i0, Index t1, int i1) {
   tet2tets[4 * t0 + i0] = link_tet_face(t1, i1);
   tet2tets[4 * t1 + i1] = link_tet_face(t0, i0);

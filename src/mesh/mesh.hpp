@@ -46,7 +46,8 @@ inline Index link_tri_index(FaceLink l) { return -l - 2; }
 
 // Classification slot of a vertex (filled by later stages; Unknown after
 // reading).
-enum class VertexClass : std::uint8_t { Unknown = 0, Interior, Surface, Ridge, Corner };
+// Dead: removed by an operator (no live tet references it); compact() drops it.
+enum class VertexClass : std::uint8_t { Unknown = 0, Interior, Surface, Ridge, Corner, Dead = 255 };
 
 // A prism, pyramid or quad face recorded as a group of simplices. The core
 // records, recovers (checks the group is still present) and writes these as
@@ -105,6 +106,7 @@ class Mesh {
   Index num_tris() const { return static_cast<Index>(tri2verts.size() / 3); }
   Index num_edges() const { return static_cast<Index>(edge2verts.size() / 2); }
   bool tet_alive(Index t) const { return tet2verts[4 * t] != kInvalid; }
+  bool vert_alive(Index v) const { return vert2class[v] != VertexClass::Dead; }
 
   // --- accessors ---
   Vec3 point(Index v) const { return {vert2coords[3 * v], vert2coords[3 * v + 1], vert2coords[3 * v + 2]}; }
@@ -128,6 +130,12 @@ class Mesh {
   // left for the caller to rewrite (operators replace whole cavities).
   void remove_tet(Index t);
   const std::vector<Index>& free_tets() const { return free_tets_; }
+  // Removes boundary triangle k by moving the last triangle into its slot
+  // (its tet link follows it); the tet face k lay on is left kNoLink. Quad
+  // records covering either triangle are not updated (drop_broken_hybrids).
+  void remove_tri(Index k);
+  // Marks a vertex no live tet uses any more as Dead (compact() drops it).
+  void kill_vertex(Index v);
 
   // Connects half-faces (t0,i0) and (t1,i1) both ways.
   void set_adjacency(Index t0, int i0, Index t1, int i1);

@@ -1,0 +1,58 @@
+// The cavity C_P: a face-connected set of tets (the paper's property (1)),
+// with its external faces split into internal faces (a tet outside the
+// cavity across them) and boundary triangles.
+//
+// A Cavity is a reusable workspace: its membership marks live in the object
+// (generation counter, never cleared), so the mesh's own walk marks (ball,
+// shell) can be used while a cavity is being grown.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "mesh/mesh.hpp"
+
+namespace lamina {
+
+class Cavity {
+ public:
+  // Empties the cavity for a new operation on m.
+  void reset(const Mesh& m);
+  bool contains(Index t) const { return t < static_cast<Index>(mark_.size()) && mark_[t] == gen_; }
+  // Adds t; returns false if it was already in.
+  bool add(Index t);
+  const std::vector<Index>& tets() const { return tets_; }
+  Index size() const { return static_cast<Index>(tets_.size()); }
+
+  // External faces (4*t+i, t in the cavity): across `internal` lies a tet
+  // outside the cavity (or nothing: an open face); across `boundary` a
+  // boundary triangle.
+  void external_faces(const Mesh& m, std::vector<FaceLink>& internal, std::vector<FaceLink>& boundary) const;
+  // Property (1): every tet reachable from the first through faces inside
+  // the cavity.
+  bool connected(const Mesh& m) const;
+
+ private:
+  std::vector<Index> tets_;
+  std::vector<std::uint32_t> mark_;
+  std::uint32_t gen_ = 0;
+};
+
+// A connected set of the cavity's boundary triangles (connected through
+// shared edges, one surface tag).
+struct SurfaceComponent {
+  Index tag = 0;
+  std::vector<FaceLink> faces;  // cavity tet faces (4*t+i) the triangles lie on
+  bool contains_vertex = false; // some triangle has the moving vertex P
+};
+
+// Groups boundary faces (as from Cavity::external_faces) into components;
+// `p` marks components touching the moving vertex (kInvalid: none).
+std::vector<SurfaceComponent> surface_components(const Mesh& m, const std::vector<FaceLink>& boundary, Index p);
+
+// The boundary edges of a component: edges (a, b) used by exactly one of
+// its triangles, oriented as in that triangle, with c the triangle's third
+// vertex; returned flat (stride 3: a, b, c).
+std::vector<Index> component_boundary_edges(const Mesh& m, const SurfaceComponent& c);
+
+}  // namespace lamina

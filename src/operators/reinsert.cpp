@@ -1,0 +1,183 @@
+// Algorithm 1: cavity growth for a moving vertex (see reinsert.hpp).
+#include "operators/reinsert.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "mesh/predicates.hpp"
+
+namespace lamina {
+namespace {
+
+bool finite(const Vec3& p) { return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]); }
+
+bool slides_on(const MoveConstraint& c, Index tag) {
+  if (c.motion == Motion::Surface) return tag == c.tag;
+  if (c.motion == Motion::Ridge) return tag == c.tag || tag == c.tag2;
+  return false;
+}
+
+Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+Vec3 cross(const Vec3& a, const Vec3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
+
+}  // namespace
+
+void ReinsertStats::add_cavity(Index tets) {
+  int bin = 0;
+  while (bin < 30 && (Index{1} << (bin + 1)) <= tets) ++bin;
+  if (static_cast<int>(cavity_log2.size()) <= bin) cavity_log2.resize(bin + 1, 0);
+  ++cavity_log2[bin];
+}
+
+Reinserter::Reinserter(Mesh& m, ReinsertOptions options) : m_(m), options_(options) {}
+
+void Reinserter::finish(Status s) { stats_.status.add(s); }
+
+// The tet of face f with its opposite vertex replaced by point: positive?
+bool Reinserter::visible(FaceLink f, const Vec3& point) const {
+  const Index* v = m_.tet(link_tet(f));
+  const int i = link_face(f);
+  Vec3 p[4];
+  for (int k = 0; k < 4; ++k) p[k] = k == i ? point : m_.point(v[k]);
+  return orient3d_sign(p[0], p[1], p[2], p[3]) > 0;
+}
+
+// New boundary triangle (a, b, target) replacing (a, b, c) on the same side:
+// same orientation as the old one and no angle below the bound.
+bool Reinserter::good_triangle(Index a, Index b, Index c, const Vec3& target) const {
+  const Vec3 pa = m_.point(a), pb = m_.point(b), pc = m_.point(c);
+  const Vec3 n_old = cross(sub(pb, pa), sub(pc, pa)), n_new = cross(sub(pb, pa), sub(target, pa));
+  if (!(dot(n_old, n_new) > 0)) return false;
+  const Vec3 q[3] = {pa, pb, target};
+  const double min_sin = std::sin(options_.min_surface_angle_deg * M_PI / 180.0);
+  const double area2 = norm(n_new);
+  for (int k = 0; k < 3; ++k) {
+    const double l1 = norm(sub(q[(k + 1) % 3], q[k])), l2 = norm(sub(q[(k + 2) % 3], q[k]));
+    if (!(area2 >= min_sin * l1 * l2)) return false;  // sin(angle at k) = area2 / (l1 l2)
+  }
+  return true;
+}
+
+Status Reinserter::move(Index p, const Vec3& target, const MoveConstraint& c, const FrozenSet* frozen) {
+  if (p < 0 || p >= m_.num_verts() || !m_.vert_alive(p) || m_.vert2tet[p] == kInvalid || !finite(target)) {
+    finish(Status::InvalidInput);
+    return Status::InvalidInput;
+  }
+  if (c.motion == Motion::Corner) {
+    finish(Status::Corner);
+    return Status::Corner;
+  }
+  std::vector<FaceLink> blocking;
+  Status s = move_once(p, target, c, frozen, &blocking);
+  if (s == Status::ConstrainedFace && options_.steiner) s = try_steiner(p, target, c, frozen, blocking);
+  finish(s);
+  return s;
+}
+
+Status Reinserter::move_once(Index p, const Vec3& target, const MoveConstraint& c, const FrozenSet* frozen,
+                             std::vector<FaceLink>* blocking) {
+  Status s = grow(p, target, c, frozen, blocking);
+  if (s != Status::Applied) return s;
+  s = make_plan(p, c);
+  if (s != Status::Applied) return s;
+  commit(p, target);
+  return Status::Applied;
+}
+
+Status Reinserter::grow(Index p, const Vec3& target, const MoveConstraint& c, const FrozenSet* frozen,
+                        std::vector<FaceLink>* blocking) {
+  cavity_.reset(m_);
+  m_.ball(p, scratch_);
+  for (Index t : scratch_) {
+    if (frozen && frozen->contains(t)) return Status::Frozen;
+    cavity_.add(t);
+  }
+  const Index ball_size = cavity_.size();
+  std::size_t next = 0;
+  for (int round = 0; round < options_.max_rounds; ++round) {
+    Status s = grow_volume(p, target, frozen, next);
+    if (s != Status::Applied) return s;
+    bool changed = false;
+    s = surface_part(p, target, c, frozen, blocking, changed);
+    if (s != Status::Applied) return s;
+    if (!changed) {
+      stats_.enlargements += cavity_.size() - ball_size;
+      return Status::Applied;
+    }
+  }
+  return Status::Topology;
+}
+
+// Volume part: add the tet behind every internal face P_new does not see.
+Status Reinserter::grow_volume(Index p, const Vec3& target, const FrozenSet* frozen, std::size_t& next) {
+  for (; next < cavity_.tets().size(); ++next) {
+    const Index t = cavity_.tets()[next];
+    for (int i = 0; i < 4; ++i) {
+      const FaceLink l = m_.mirror(t, i);
+      if (link_is_tri(l)) continue;  // surface part
+      if (link_is_tet(l) && cavity_.contains(link_tet(l))) continue;
+      if (p != kInvalid && m_.tet(t)[i] != p && m_.local_vertex(t, p) >= 0) continue;  // face holds P
+      if (visible(link_tet_face(t, i), target)) continue;
+      if (!link_is_tet(l)) return Status::Topology;  // open face: not a closed mesh
+      const Index n = link_tet(l);
+      if (frozen && frozen->contains(n)) return Status::Frozen;
+      cavity_.add(n);
+      if (cavity_.size() > options_.max_cavity_tets) return Status::CavityTooLarge;
+    }
+  }
+  return Status::Applied;
+}
+
+// Surface part: type the boundary components, test the kept ones for
+// visibility and the sliding ones' new triangles; enlarge by shells.
+Status Reinserter::surface_part(Index p, const Vec3& target, const MoveConstraint& c, const FrozenSet* frozen,
+                                std::vector<FaceLink>* blocking, bool& changed) {
+  cavity_.external_faces(m_, internal_, boundary_);
+  comps_ = surface_components(m_, boundary_, p);
+  std::vector<FaceLink> local;
+  std::vector<FaceLink>& blocked = blocking ? *blocking : local;
+  blocked.clear();
+  for (const auto& comp : comps_) {
+    if (comp.contains_vertex) {
+      if (!slides_on(c, comp.tag)) return Status::InvalidInput;  // P lies on a surface it may not leave
+      continue;
+    }
+    for (FaceLink f : comp.faces)
+      if (!visible(f, target)) blocked.push_back(f);
+  }
+  if (!blocked.empty()) return Status::ConstrainedFace;
+
+  std::vector<Index> fan_keys;  // (min, max) of every new triangle's base edge
+  Status failure = Status::Applied;
+  for (const auto& comp : comps_) {
+    if (!comp.contains_vertex) continue;
+    const std::vector<Index> edges = component_boundary_edges(m_, comp);
+    for (std::size_t e = 0; e < edges.size(); e += 3) {
+      const Index a = edges[e], b = edges[e + 1], o = edges[e + 2];
+      if (a == p || b == p) continue;
+      fan_keys.insert(fan_keys.end(), {std::min(a, b), std::max(a, b)});
+      if (good_triangle(a, b, o, target)) continue;
+      m_.shell(a, b, scratch_);
+      bool grew = false;
+      for (Index t : scratch_) {
+        if (frozen && frozen->contains(t)) return Status::Frozen;
+        grew |= cavity_.add(t);
+      }
+      if (!grew) failure = Status::SurfaceQuality;
+      changed |= grew;
+    }
+  }
+  // Topology: a base edge of two new triangles would carry three.
+  std::vector<std::pair<Index, Index>> keys;
+  for (std::size_t k = 0; k < fan_keys.size(); k += 2) keys.emplace_back(fan_keys[k], fan_keys[k + 1]);
+  std::sort(keys.begin(), keys.end());
+  if (std::adjacent_find(keys.begin(), keys.end()) != keys.end() && !changed) return Status::Topology;
+  if (cavity_.size() > options_.max_cavity_tets) return Status::CavityTooLarge;
+  return changed ? Status::Applied : failure;
+}
+
+}  // namespace lamina

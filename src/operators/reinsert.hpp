@@ -1,0 +1,119 @@
+// Generalized point reinsertion (the paper's Algorithm 1) and the point
+// inserter built on the same cavity machinery.
+//
+//   H_{k+1} = H_k - C_P + B_P
+//
+// move(): P goes to P_new in one call. The cavity starts as the ball of P and
+// grows (volume part) until P_new sees every internal external face; the
+// boundary triangles of the cavity are grouped into surface components:
+//   (i)/(ii) not containing P: kept, they must see P_new (else the move
+//            exits on a constrained face and a Steiner point is tried);
+//   (iii)    containing P, on a surface P may slide on: re-triangulated as a
+//            fan from P_new over the component's boundary edges; each new
+//            triangle is tested for orientation, minimum angle and topology,
+//            and the shell of a failing edge joins the cavity.
+// Either the mesh changes into a valid mesh, or the call declines with a
+// Status and the mesh is bit-identical.
+//
+// insert(): a new vertex at a point inside the mesh, same algorithm with the
+// cavity seeded by the tet containing the point (used for Steiner points and
+// by the layer inserter).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "mesh/mesh.hpp"
+#include "operators/cavity.hpp"
+#include "operators/frozen.hpp"
+#include "operators/status.hpp"
+
+namespace lamina {
+
+// How the moving vertex is constrained.
+enum class Motion : std::uint8_t {
+  Interior,  // a volume vertex: no boundary triangle may contain it
+  Surface,   // slides on surface `tag`
+  Ridge,     // slides along the ridge between surfaces `tag` and `tag2`
+  Corner,    // never moves
+};
+
+struct MoveConstraint {
+  Motion motion = Motion::Interior;
+  Index tag = kInvalid;
+  Index tag2 = kInvalid;
+  static MoveConstraint interior() { return {}; }
+  static MoveConstraint surface(Index t) { return {Motion::Surface, t, kInvalid}; }
+  static MoveConstraint ridge(Index a, Index b) { return {Motion::Ridge, a, b}; }
+  static MoveConstraint corner() { return {Motion::Corner, kInvalid, kInvalid}; }
+};
+
+struct ReinsertOptions {
+  double min_surface_angle_deg = 1.0;  // smallest angle of a new boundary triangle
+  Index max_cavity_tets = 50000;       // larger cavities are declined
+  int max_rounds = 64;                 // volume/surface alternations
+  bool steiner = true;                 // try a Steiner point on a constrained exit
+};
+
+struct ReinsertStats {
+  StatusCounts status;
+  std::int64_t steiner_points = 0;       // Steiner points that unblocked a move
+  std::int64_t enlargements = 0;         // tets added beyond the initial ball
+  std::int64_t removed_vertices = 0;     // vertices swallowed by cavities
+  std::vector<std::int64_t> cavity_log2; // histogram of applied cavity sizes: bin k holds [2^k, 2^(k+1))
+  void add_cavity(Index tets);
+};
+
+class Reinserter {
+ public:
+  explicit Reinserter(Mesh& m, ReinsertOptions options = {});
+
+  // Moves vertex p to target. frozen may be null.
+  Status move(Index p, const Vec3& target, const MoveConstraint& c, const FrozenSet* frozen = nullptr);
+  // Inserts a new vertex at `point`; seed is a tet near it (kInvalid: any).
+  Status insert(const Vec3& point, Index seed, const FrozenSet* frozen = nullptr, Index* new_vertex = nullptr);
+
+  const ReinsertStats& stats() const { return stats_; }
+  Index last_cavity_size() const { return last_cavity_; }
+  const ReinsertOptions& options() const { return options_; }
+
+ private:
+  struct Plan {
+    std::vector<FaceLink> cone;   // faces that get a new tet with P
+    std::vector<FaceLink> slide;  // faces on type (iii) triangles, removed
+    std::vector<Index> fan;       // stride 3: a, b, tag of each new triangle (a, b, P)
+    std::vector<Index> dead;      // vertices that disappear
+  };
+
+  Status move_once(Index p, const Vec3& target, const MoveConstraint& c, const FrozenSet* frozen,
+                   std::vector<FaceLink>* blocking);
+  Status grow(Index p, const Vec3& target, const MoveConstraint& c, const FrozenSet* frozen,
+              std::vector<FaceLink>* blocking);
+  Status grow_volume(Index p, const Vec3& target, const FrozenSet* frozen, std::size_t& next);
+  Status surface_part(Index p, const Vec3& target, const MoveConstraint& c, const FrozenSet* frozen,
+                      std::vector<FaceLink>* blocking, bool& changed);
+  Status make_plan(Index p, const MoveConstraint& c);
+  void commit(Index p, const Vec3& target);
+  Status insert_impl(const Vec3& point, Index seed, const FrozenSet* frozen, Index* new_vertex);
+  Status try_steiner(Index p, const Vec3& target, const MoveConstraint& c, const FrozenSet* frozen,
+                     const std::vector<FaceLink>& blocking);
+  bool visible(FaceLink f, const Vec3& point) const;
+  bool good_triangle(Index a, Index b, Index c, const Vec3& target) const;
+  void finish(Status s);
+
+  Mesh& m_;
+  ReinsertOptions options_;
+  ReinsertStats stats_;
+  Cavity cavity_;
+  Plan plan_;
+  std::vector<Index> scratch_;
+  std::vector<FaceLink> internal_, boundary_;
+  std::vector<SurfaceComponent> comps_;
+  Index last_cavity_ = 0;
+};
+
+// Tet containing point (exact orientation walk from seed, with a linear
+// fallback); kInvalid when the point is outside the mesh.
+Index locate_point(const Mesh& m, const Vec3& point, Index seed);
+
+}  // namespace lamina

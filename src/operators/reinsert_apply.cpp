@@ -1,0 +1,243 @@
+// The second half of the reinserter: checking the plan, H - C_P + B_P, the
+// Steiner fallback, point insertion and point location.
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "mesh/predicates.hpp"
+#include "operators/reinsert.hpp"
+
+namespace lamina {
+namespace {
+
+using EdgeKey = std::pair<Index, Index>;
+EdgeKey edge_key(Index a, Index b) { return {std::min(a, b), std::max(a, b)}; }
+
+struct ConeFace {
+  std::array<Index, 4> verts;
+  Index tag;
+  int slot;       // the local vertex replaced by P
+  FaceLink outside;
+};
+
+}  // namespace
+
+// Checks that the cone over the kept faces closes exactly onto the fans and
+// lists the vertices that disappear; nothing is changed.
+Status Reinserter::make_plan(Index p, const MoveConstraint& c) {
+  plan_.cone.clear();
+  plan_.slide.clear();
+  plan_.fan.clear();
+  plan_.dead.clear();
+  for (FaceLink f : internal_) {
+    auto v = m_.face_verts(link_tet(f), link_face(f));
+    if (p != kInvalid && (v[0] == p || v[1] == p || v[2] == p)) return Status::Topology;
+    plan_.cone.push_back(f);
+  }
+  for (const auto& comp : comps_) {
+    auto& dst = comp.contains_vertex ? plan_.slide : plan_.cone;
+    dst.insert(dst.end(), comp.faces.begin(), comp.faces.end());
+    if (!comp.contains_vertex) continue;
+    const std::vector<Index> edges = component_boundary_edges(m_, comp);
+    for (std::size_t e = 0; e < edges.size(); e += 3)
+      if (edges[e] != p && edges[e + 1] != p) plan_.fan.insert(plan_.fan.end(), {edges[e], edges[e + 1], comp.tag});
+  }
+  // Edges of the cone base used once must be exactly the fan edges.
+  std::vector<EdgeKey> cone_edges, fan_edges;
+  for (FaceLink f : plan_.cone) {
+    auto v = m_.face_verts(link_tet(f), link_face(f));
+    for (int e = 0; e < 3; ++e) cone_edges.push_back(edge_key(v[e], v[(e + 1) % 3]));
+  }
+  for (std::size_t e = 0; e < plan_.fan.size(); e += 3) fan_edges.push_back(edge_key(plan_.fan[e], plan_.fan[e + 1]));
+  std::sort(cone_edges.begin(), cone_edges.end());
+  std::sort(fan_edges.begin(), fan_edges.end());
+  std::vector<EdgeKey> single;
+  for (std::size_t k = 0; k < cone_edges.size();) {
+    std::size_t e = k + 1;
+    while (e < cone_edges.size() && cone_edges[e] == cone_edges[k]) ++e;
+    if (e - k > 2) return Status::Topology;
+    if (e - k == 1) single.push_back(cone_edges[k]);
+    k = e;
+  }
+  if (single != fan_edges) return Status::Topology;
+
+  // Vertices of the cavity on no cone face disappear; features must not.
+  std::vector<Index> keep;
+  for (FaceLink f : plan_.cone) {
+    auto v = m_.face_verts(link_tet(f), link_face(f));
+    keep.insert(keep.end(), v.begin(), v.end());
+  }
+  std::sort(keep.begin(), keep.end());
+  for (Index t : cavity_.tets())
+    for (int i = 0; i < 4; ++i) {
+      Index v = m_.tet(t)[i];
+      if (v != p && !std::binary_search(keep.begin(), keep.end(), v)) plan_.dead.push_back(v);
+    }
+  std::sort(plan_.dead.begin(), plan_.dead.end());
+  plan_.dead.erase(std::unique(plan_.dead.begin(), plan_.dead.end()), plan_.dead.end());
+  for (Index v : plan_.dead) {
+    VertexClass k = m_.vert2class[v];
+    if (k == VertexClass::Ridge || k == VertexClass::Corner) return Status::Topology;
+  }
+  if (!plan_.dead.empty() && !m_.edge2verts.empty()) {
+    for (Index v : m_.edge2verts)
+      if (std::binary_search(plan_.dead.begin(), plan_.dead.end(), v)) return Status::Topology;
+  }
+  (void)c;
+  return Status::Applied;
+}
+
+// H - C_P + B_P. p == kInvalid inserts a new vertex at target.
+void Reinserter::commit(Index p, const Vec3& target) {
+  std::vector<ConeFace> cone;
+  cone.reserve(plan_.cone.size());
+  for (FaceLink f : plan_.cone) {
+    const Index t = link_tet(f);
+    ConeFace cf;
+    std::copy_n(m_.tet(t), 4, cf.verts.begin());
+    cf.tag = m_.tet2tag[t];
+    cf.slot = link_face(f);
+    cf.outside = m_.mirror(t, cf.slot);
+    cone.push_back(cf);
+  }
+  std::vector<Index> slide_tris;
+  for (FaceLink f : plan_.slide) slide_tris.push_back(link_tri_index(m_.mirror(link_tet(f), link_face(f))));
+  last_cavity_ = cavity_.size();
+  stats_.add_cavity(last_cavity_);
+  for (Index t : cavity_.tets()) m_.remove_tet(t);
+  if (p == kInvalid)
+    p = m_.add_vertex(target);
+  else
+    m_.set_point(p, target);
+
+  struct Side {
+    EdgeKey key;
+    Index tet;
+    int face;
+    bool operator<(const Side& o) const { return key < o.key; }
+  };
+  std::vector<Side> sides;
+  sides.reserve(3 * cone.size());
+  for (ConeFace& cf : cone) {
+    cf.verts[cf.slot] = p;
+    const Index nt = m_.add_tet(cf.verts[0], cf.verts[1], cf.verts[2], cf.verts[3], cf.tag);
+    if (link_is_tet(cf.outside))
+      m_.set_adjacency(nt, cf.slot, link_tet(cf.outside), link_face(cf.outside));
+    else if (link_is_tri(cf.outside))
+      m_.link_boundary(nt, cf.slot, link_tri_index(cf.outside));
+    for (int j = 0; j < 4; ++j) {
+      if (j == cf.slot) continue;
+      auto v = m_.face_verts(nt, j);
+      Index a = kInvalid, b = kInvalid;
+      for (Index x : v)
+        if (x != p) (a == kInvalid ? a : b) = x;
+      sides.push_back({edge_key(a, b), nt, j});
+    }
+  }
+  std::sort(sides.begin(), sides.end());
+  for (std::size_t k = 0; k < sides.size();) {
+    if (k + 1 < sides.size() && sides[k + 1].key == sides[k].key) {
+      m_.set_adjacency(sides[k].tet, sides[k].face, sides[k + 1].tet, sides[k + 1].face);
+      k += 2;
+      continue;
+    }
+    Index tag = 0;
+    for (std::size_t e = 0; e < plan_.fan.size(); e += 3)
+      if (edge_key(plan_.fan[e], plan_.fan[e + 1]) == sides[k].key) tag = plan_.fan[e + 2];
+    auto v = m_.face_verts(sides[k].tet, sides[k].face);
+    m_.link_boundary(sides[k].tet, sides[k].face, m_.add_tri(v[0], v[1], v[2], tag));
+    ++k;
+  }
+  std::sort(slide_tris.rbegin(), slide_tris.rend());
+  for (Index k : slide_tris) m_.remove_tri(k);
+  for (Index v : plan_.dead) m_.kill_vertex(v);
+  stats_.removed_vertices += static_cast<std::int64_t>(plan_.dead.size());
+}
+
+// The paper's fallback: a volume point P + alpha (P_new - P) that sees the
+// faces that blocked the move, then the move again. Undone if it fails.
+Status Reinserter::try_steiner(Index p, const Vec3& target, const MoveConstraint& c, const FrozenSet* frozen,
+                               const std::vector<FaceLink>& blocking) {
+  if (blocking.empty()) return Status::SteinerFailed;
+  const Vec3 from = m_.point(p);
+  for (double alpha : {0.5, 0.25, 0.75, 0.1, 0.9}) {
+    Vec3 s;
+    for (int d = 0; d < 3; ++d) s[d] = from[d] + alpha * (target[d] - from[d]);
+    bool sees_all = std::all_of(blocking.begin(), blocking.end(), [&](FaceLink f) { return visible(f, s); });
+    if (!sees_all) continue;
+    Mesh backup = m_;
+    const ReinsertStats stats_backup = stats_;
+    Index seed = link_tet(blocking.front());
+    if (insert_impl(s, seed, frozen, nullptr) == Status::Applied &&
+        move_once(p, target, c, frozen, nullptr) == Status::Applied) {
+      ++stats_.steiner_points;
+      return Status::Applied;
+    }
+    m_ = std::move(backup);
+    stats_ = stats_backup;
+  }
+  return Status::SteinerFailed;
+}
+
+Status Reinserter::insert(const Vec3& point, Index seed, const FrozenSet* frozen, Index* new_vertex) {
+  Status s = insert_impl(point, seed, frozen, new_vertex);
+  finish(s);
+  return s;
+}
+
+Status Reinserter::insert_impl(const Vec3& point, Index seed, const FrozenSet* frozen, Index* new_vertex) {
+  if (!std::isfinite(point[0]) || !std::isfinite(point[1]) || !std::isfinite(point[2])) return Status::InvalidInput;
+  const Index t0 = locate_point(m_, point, seed);
+  if (t0 == kInvalid) return Status::Outside;
+  if (frozen && frozen->contains(t0)) return Status::Frozen;
+  cavity_.reset(m_);
+  cavity_.add(t0);
+  std::size_t next = 0;
+  Status s = grow_volume(kInvalid, point, frozen, next);
+  if (s != Status::Applied) return s;
+  bool changed = false;
+  std::vector<FaceLink> blocking;
+  s = surface_part(kInvalid, point, MoveConstraint::interior(), frozen, &blocking, changed);
+  if (s != Status::Applied) return s;
+  s = make_plan(kInvalid, MoveConstraint::interior());
+  if (s != Status::Applied) return s;
+  commit(kInvalid, point);
+  if (new_vertex) *new_vertex = m_.num_verts() - 1;
+  return Status::Applied;
+}
+
+Index locate_point(const Mesh& m, const Vec3& point, Index seed) {
+  auto inside = [&](Index t, int* exit_face) {
+    const Index* v = m.tet(t);
+    for (int i = 0; i < 4; ++i) {
+      Vec3 q[4];
+      for (int k = 0; k < 4; ++k) q[k] = k == i ? point : m.point(v[k]);
+      if (orient3d_sign(q[0], q[1], q[2], q[3]) < 0) {
+        *exit_face = i;
+        return false;
+      }
+    }
+    return true;
+  };
+  Index t = seed;
+  if (t < 0 || t >= m.num_tet_slots() || !m.tet_alive(t)) {
+    t = kInvalid;
+    for (Index u = 0; u < m.num_tet_slots() && t == kInvalid; ++u)
+      if (m.tet_alive(u)) t = u;
+    if (t == kInvalid) return kInvalid;
+  }
+  for (int step = 0; step < 10000; ++step) {
+    int face = -1;
+    if (inside(t, &face)) return t;
+    FaceLink l = m.mirror(t, face);
+    if (!link_is_tet(l)) break;  // left the domain (or non-convex): scan
+    t = link_tet(l);
+  }
+  for (Index u = 0; u < m.num_tet_slots(); ++u) {
+    int face = -1;
+    if (m.tet_alive(u) && inside(u, &face)) return u;
+  }
+  return kInvalid;
+}
+
+}  // namespace lamina

@@ -1,0 +1,184 @@
+// Point reinsertion (Algorithm 1): one fixture per branch, validity after
+// every change, bit-identical meshes after every decline.
+#include "operators/reinsert.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "mesh/check.hpp"
+#include "mesh/generate.hpp"
+#include "mesh/predicates.hpp"
+
+using namespace lamina;
+
+namespace {
+
+Index lattice(int n, int i, int j, int k) { return i + (n + 1) * (j + (n + 1) * k); }
+
+double total_volume(const Mesh& m) {
+  double v = 0;
+  for (Index t = 0; t < m.num_tet_slots(); ++t)
+    if (m.tet_alive(t)) v += tet_volume(m, t);
+  return v;
+}
+
+void expect_valid(const Mesh& m) {
+  CheckOptions o;
+  ValidityReport r = check_mesh(m, o);
+  EXPECT_TRUE(r.ok()) << r.summary();
+}
+
+// Bit-identical: every array the same.
+void expect_identical(const Mesh& a, const Mesh& b) {
+  EXPECT_EQ(a.vert2coords, b.vert2coords);
+  EXPECT_EQ(a.vert2tet, b.vert2tet);
+  EXPECT_EQ(a.vert2class, b.vert2class);
+  EXPECT_EQ(a.tet2verts, b.tet2verts);
+  EXPECT_EQ(a.tet2tets, b.tet2tets);
+  EXPECT_EQ(a.tet2tag, b.tet2tag);
+  EXPECT_EQ(a.tri2verts, b.tri2verts);
+  EXPECT_EQ(a.tri2tag, b.tri2tag);
+  EXPECT_EQ(a.tri2face, b.tri2face);
+  EXPECT_EQ(a.free_tets(), b.free_tets());
+}
+
+// Boundary triangles as a sorted multiset of (sorted vertex triple, tag).
+std::vector<std::array<Index, 4>> boundary_of(const Mesh& m) {
+  std::vector<std::array<Index, 4>> out;
+  for (Index k = 0; k < m.num_tris(); ++k) {
+    std::array<Index, 4> e{m.tri(k)[0], m.tri(k)[1], m.tri(k)[2], m.tri2tag[k]};
+    std::sort(e.begin(), e.begin() + 3);
+    out.push_back(e);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace
+
+TEST(Reinsert, PureVolumeMoveStaysInTheBall) {
+  const int n = 4;
+  Mesh m = generate_box(n);
+  const Index p = lattice(n, 2, 2, 2);
+  const double vol = total_volume(m);
+  Reinserter r(m);
+  Vec3 target = m.point(p);
+  target[0] += 0.02;
+  target[1] -= 0.01;
+  ASSERT_EQ(r.move(p, target, MoveConstraint::interior()), Status::Applied);
+  EXPECT_EQ(r.last_cavity_size(), 24);
+  EXPECT_EQ(r.stats().enlargements, 0);
+  EXPECT_EQ(m.point(p), target);
+  EXPECT_EQ(m.num_live_tets(), 6 * n * n * n);
+  EXPECT_NEAR(total_volume(m), vol, 1e-14);
+  expect_valid(m);
+}
+
+TEST(Reinsert, LongMoveEnlargesAndSwallowsVertices) {
+  const int n = 6;
+  Mesh m = generate_box(n);
+  const auto boundary = boundary_of(m);
+  const Index p = lattice(n, 2, 3, 3);
+  const double vol = total_volume(m);
+  Reinserter r(m);
+  // Two and a half cells along x: several layers of vertices must go.
+  Vec3 target = m.point(p);
+  target[0] += 2.5 / n;
+  target[2] += 0.3 / n;
+  ASSERT_EQ(r.move(p, target, MoveConstraint::interior()), Status::Applied);
+  EXPECT_GT(r.stats().enlargements, 0);
+  EXPECT_GE(r.stats().removed_vertices, 2);
+  EXPECT_GT(r.last_cavity_size(), 24);
+  EXPECT_NEAR(total_volume(m), vol, 1e-13);
+  EXPECT_EQ(boundary_of(m), boundary) << "an interior move must not touch the boundary";
+  expect_valid(m);
+}
+
+TEST(Reinsert, SlidesOnSymmetryPlane) {
+  const int n = 5;
+  Mesh m = generate_box(n);
+  const Index p = lattice(n, 2, 2, 0);  // on z = 0, tag 5
+  Reinserter r(m);
+  Vec3 target = m.point(p);
+  target[0] += 0.05;
+  target[1] += 0.03;
+  ASSERT_EQ(r.move(p, target, MoveConstraint::surface(5)), Status::Applied);
+  EXPECT_EQ(m.point(p)[2], 0.0);
+  expect_valid(m);
+  // Every triangle with p is still tagged 5 and flat.
+  for (Index k = 0; k < m.num_tris(); ++k) {
+    const Index* v = m.tri(k);
+    if (v[0] != p && v[1] != p && v[2] != p) continue;
+    EXPECT_EQ(m.tri2tag[k], 5);
+    for (int i = 0; i < 3; ++i) EXPECT_EQ(m.point(v[i])[2], 0.0);
+  }
+  // A long slide across two cells re-triangulates the surface patch (type iii
+  // with shell enlargements) and stays valid.
+  Vec3 far = m.point(p);
+  far[0] += 2.2 / n;
+  ASSERT_EQ(r.move(p, far, MoveConstraint::surface(5)), Status::Applied);
+  EXPECT_GT(r.stats().removed_vertices, 0);
+  expect_valid(m);
+  double area = 0;
+  for (Index k = 0; k < m.num_tris(); ++k) {
+    if (m.tri2tag[k] != 5) continue;
+    Vec3 a = m.point(m.tri(k)[0]), b = m.point(m.tri(k)[1]), c = m.point(m.tri(k)[2]);
+    area += 0.5 * std::abs((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
+  }
+  EXPECT_NEAR(area, 1.0, 1e-12) << "the plane z = 0 must stay covered exactly once";
+}
+
+TEST(Reinsert, SurfaceVertexMayNotLeaveItsSurface) {
+  Mesh m = generate_box(3);
+  const Mesh before = m;
+  Reinserter r(m);
+  const Index p = lattice(3, 1, 1, 0);
+  Vec3 target = m.point(p);
+  target[2] += 0.1;
+  EXPECT_EQ(r.move(p, target, MoveConstraint::interior()), Status::InvalidInput);
+  EXPECT_EQ(r.move(p, target, MoveConstraint::surface(2)), Status::InvalidInput);
+  expect_identical(m, before);
+}
+
+TEST(Reinsert, DeclinedMovesLeaveTheMeshBitIdentical) {
+  Mesh m = generate_box(4);
+  const Mesh before = m;
+  Reinserter r(m);
+  const Index p = lattice(4, 2, 2, 2);
+  // Outside the domain: kept boundary faces cannot see the target.
+  Vec3 out = m.point(p);
+  out[0] = 1.7;
+  Status s = r.move(p, out, MoveConstraint::interior());
+  EXPECT_TRUE(s == Status::SteinerFailed || s == Status::ConstrainedFace) << to_string(s);
+  expect_identical(m, before);
+  // Frozen tets in the way.
+  FrozenSet frozen;
+  for (Index t : m.ball(lattice(4, 3, 2, 2))) frozen.insert(t);
+  Vec3 far = m.point(p);
+  far[0] += 0.3;
+  EXPECT_EQ(r.move(p, far, MoveConstraint::interior(), &frozen), Status::Frozen);
+  expect_identical(m, before);
+  EXPECT_EQ(r.move(p, far, MoveConstraint::corner()), Status::Corner);
+  Vec3 nan = far;
+  nan[1] = std::nan("");
+  EXPECT_EQ(r.move(p, nan, MoveConstraint::interior()), Status::InvalidInput);
+  EXPECT_EQ(r.move(-1, far, MoveConstraint::interior()), Status::InvalidInput);
+  expect_identical(m, before);
+  EXPECT_EQ(r.stats().status[Status::Applied], 0);
+  EXPECT_EQ(r.stats().status.declined(), 5);
+}
+
+TEST(Reinsert, InsertPointCreatesItsBall) {
+  Mesh m = generate_box(3);
+  const double vol = total_volume(m);
+  Reinserter r(m);
+  Index v = kInvalid;
+  ASSERT_EQ(r.insert({0.41, 0.52, 0.37}, kInvalid, nullptr, &v), Status::Applied);
+  EXPECT_EQ(v, m.num_verts() - 1);
+  EXPECT_FALSE(m.ball(v).empty());
+  EXPECT_NEAR(total_volume(m), vol, 1e-14);
+  expect_valid(m);
+  EXPECT_EQ(r.insert({1.5, 0.5, 0.5}, kInvalid), Status::Outside);
+}
