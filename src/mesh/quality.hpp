@@ -17,15 +17,22 @@ struct TetQuality {
   double aspect_ratio = 0;     // longest edge / (2 sqrt(6) inradius): 1 for regular, inf when flat
 };
 
+// Degenerate tets give no NaN: zero volume gives mean_ratio 0 and
+// aspect_ratio +inf; a face of zero area gives dihedral angles 0 and 180.
+// Inverted tets have the angles and aspect ratio of their mirror image.
 TetQuality tet_quality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 TetQuality tet_quality(const Mesh& m, Index t);
 
 struct Histogram {
   double lo = 0, hi = 1;                // range of the bins; values outside go to the end bins
   std::vector<std::int64_t> counts;     // equal-width bins over [lo, hi]
+  // Counts value in its bin: hi itself and above (+inf) in the last bin, lo
+  // and below (-inf, NaN) in the first. No-op while counts is empty.
   void add(double value);
 };
 
+// min, max and mean (arithmetic) are of the measure itself (0 when count is
+// 0); the aspect-ratio histogram bins log10 of the measure.
 struct MeasureSummary {
   std::int64_t count = 0;
   double min = 0, max = 0, mean = 0;
