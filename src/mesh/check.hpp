@@ -10,13 +10,18 @@
 //  - boundary triangles not matching exactly one tet face, or matching it
 //    with inward orientation;
 //  - a boundary surface that is not closed and manifold (edge used by a
-//    number of triangles other than 2);
+//    number of triangles other than 2) or not consistently oriented (edge of
+//    2 triangles running the same way); faces allowed open by open_face_ok
+//    count as surface triangles here;
+//  - out-of-range vertex ids and array sizes that disagree (reported, never
+//    read out of bounds);
 //  - unreferenced vertices; duplicate tets (same vertex set); dead tets still
 //    linked; vert2tet pointing at a tet not containing the vertex.
 #pragma once
 
 #include <array>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mesh/mesh.hpp"
@@ -46,11 +51,22 @@ struct ValidityReport {
   std::vector<std::array<Index, 2>> duplicate_tets;
   std::vector<Index> bad_vert2tet;             // vertices whose vert2tet is wrong
   std::vector<Index> bad_vertex_ids;           // tets/tris referencing out-of-range vertices (tet ids)
+  // Added by the checker (not in the first contract):
+  std::vector<Index> bad_tri_vertex_ids;       // triangles referencing out-of-range vertices
+  std::vector<Index> bad_tri_links;            // tri2face missing or not pointing back (tri ids)
+  std::vector<std::array<Index, 2>> misoriented_edges;  // boundary edge of 2 triangles in the same direction
+  std::vector<std::string> size_mismatches;    // arrays whose size disagrees with the entity counts
+  // {t, v0, v1, v2, v3} for every tet listed above (sorted by t), so that
+  // summary() can print vertices without the mesh.
+  std::vector<std::array<Index, 5>> tet_vertices;
 
   bool ok() const;
   std::size_t num_problems() const;
   // Human-readable, listing at most max_list entities per kind.
   std::string summary(std::size_t max_list = 10) const;
+  // (kind, count) for every kind, in a fixed order, with stable snake_case
+  // names (same as the member names): for JSON output.
+  std::vector<std::pair<std::string, std::size_t>> counts() const;
 };
 
 ValidityReport check_mesh(const Mesh& m, const CheckOptions& options = {});
