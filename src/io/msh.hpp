@@ -8,6 +8,11 @@
 // Tags: the physical group of an element when it has one, else its entity
 // tag. $PhysicalNames fill Mesh::{region,surface,curve}_names. Node tags may
 // be sparse and in any order; they are renumbered 0..n-1 in file order.
+// Not carried by MSH: HybridElement::layer (read back as -1), vertex refs
+// (read as 0), and the split chosen for a hybrid record whose parts were not
+// made by add_hybrid (read back as add_hybrid's split). Dead tet slots are
+// not written. In MSH 2.2 an element listed once per physical group is read
+// once per listing.
 #pragma once
 
 #include <string>
