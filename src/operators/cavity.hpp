@@ -44,6 +44,7 @@ struct SurfaceComponent {
   Index tag = 0;
   std::vector<FaceLink> faces;  // cavity tet faces (4*t+i) the triangles lie on
   bool contains_vertex = false; // some triangle has the moving vertex P
+  bool slides = false;          // type (iii): re-triangulated as a fan (set by the operator)
 };
 
 // Groups boundary faces (as from Cavity::external_faces) into components;

@@ -96,7 +96,13 @@ Status Reinserter::grow(Index p, const Vec3& target, const MoveConstraint& c, co
     if (frozen && frozen->contains(t)) return Status::Frozen;
     cavity_.add(t);
   }
-  const Index ball_size = cavity_.size();
+  return enlarge(p, target, c, frozen, blocking);
+}
+
+// Alternates the volume and surface parts until the cavity stops changing.
+Status Reinserter::enlarge(Index p, const Vec3& target, const MoveConstraint& c, const FrozenSet* frozen,
+                           std::vector<FaceLink>* blocking) {
+  const Index initial = cavity_.size();
   std::size_t next = 0;
   for (int round = 0; round < options_.max_rounds; ++round) {
     Status s = grow_volume(p, target, frozen, next);
@@ -105,7 +111,7 @@ Status Reinserter::grow(Index p, const Vec3& target, const MoveConstraint& c, co
     s = surface_part(p, target, c, frozen, blocking, changed);
     if (s != Status::Applied) return s;
     if (!changed) {
-      stats_.enlargements += cavity_.size() - ball_size;
+      stats_.enlargements += cavity_.size() - initial;
       return Status::Applied;
     }
   }
@@ -141,8 +147,10 @@ Status Reinserter::surface_part(Index p, const Vec3& target, const MoveConstrain
   std::vector<FaceLink> local;
   std::vector<FaceLink>& blocked = blocking ? *blocking : local;
   blocked.clear();
-  for (const auto& comp : comps_) {
-    if (comp.contains_vertex) {
+  for (auto& comp : comps_) {
+    // Type (iii): a moving P's own surface, or the surface a new point lies on.
+    comp.slides = p != kInvalid ? comp.contains_vertex : slides_on(c, comp.tag);
+    if (comp.slides) {
       if (!slides_on(c, comp.tag)) return Status::InvalidInput;  // P lies on a surface it may not leave
       continue;
     }
@@ -154,11 +162,11 @@ Status Reinserter::surface_part(Index p, const Vec3& target, const MoveConstrain
   std::vector<Index> fan_keys;  // (min, max) of every new triangle's base edge
   Status failure = Status::Applied;
   for (const auto& comp : comps_) {
-    if (!comp.contains_vertex) continue;
+    if (!comp.slides) continue;
     const std::vector<Index> edges = component_boundary_edges(m_, comp);
     for (std::size_t e = 0; e < edges.size(); e += 3) {
       const Index a = edges[e], b = edges[e + 1], o = edges[e + 2];
-      if (a == p || b == p) continue;
+      if (p != kInvalid && (a == p || b == p)) continue;
       fan_keys.insert(fan_keys.end(), {std::min(a, b), std::max(a, b)});
       if (good_triangle(a, b, o, target)) continue;
       m_.shell(a, b, scratch_);

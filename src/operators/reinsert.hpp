@@ -72,6 +72,14 @@ class Reinserter {
   Status move(Index p, const Vec3& target, const MoveConstraint& c, const FrozenSet* frozen = nullptr);
   // Inserts a new vertex at `point`; seed is a tet near it (kInvalid: any).
   Status insert(const Vec3& point, Index seed, const FrozenSet* frozen = nullptr, Index* new_vertex = nullptr);
+  // Constrained insertion (Section 3): the cavity starts as `seed` (e.g. the
+  // ball of P minus K, or a union of balls or shells: the caller chooses),
+  // which must be face-connected and unfrozen; enlargement that needs a
+  // frozen tet exits with Frozen. `c` says where the new point lies:
+  // Interior, or Surface(tag) for a point on a symmetry plane, whose
+  // surface components are re-triangulated as fans (type iii).
+  Status insert_seeded(const std::vector<Index>& seed, const Vec3& point, const MoveConstraint& c,
+                       const FrozenSet* frozen, Index* new_vertex = nullptr);
 
   const ReinsertStats& stats() const { return stats_; }
   Index last_cavity_size() const { return last_cavity_; }
@@ -89,6 +97,9 @@ class Reinserter {
                    std::vector<FaceLink>* blocking);
   Status grow(Index p, const Vec3& target, const MoveConstraint& c, const FrozenSet* frozen,
               std::vector<FaceLink>* blocking);
+  Status enlarge(Index p, const Vec3& target, const MoveConstraint& c, const FrozenSet* frozen,
+                 std::vector<FaceLink>* blocking);
+  Status insert_grown(const Vec3& point, const MoveConstraint& c, const FrozenSet* frozen, Index* new_vertex);
   Status grow_volume(Index p, const Vec3& target, const FrozenSet* frozen, std::size_t& next);
   Status surface_part(Index p, const Vec3& target, const MoveConstraint& c, const FrozenSet* frozen,
                       std::vector<FaceLink>* blocking, bool& changed);

@@ -35,12 +35,13 @@ Status Reinserter::make_plan(Index p, const MoveConstraint& c) {
     plan_.cone.push_back(f);
   }
   for (const auto& comp : comps_) {
-    auto& dst = comp.contains_vertex ? plan_.slide : plan_.cone;
+    auto& dst = comp.slides ? plan_.slide : plan_.cone;
     dst.insert(dst.end(), comp.faces.begin(), comp.faces.end());
-    if (!comp.contains_vertex) continue;
+    if (!comp.slides) continue;
     const std::vector<Index> edges = component_boundary_edges(m_, comp);
     for (std::size_t e = 0; e < edges.size(); e += 3)
-      if (edges[e] != p && edges[e + 1] != p) plan_.fan.insert(plan_.fan.end(), {edges[e], edges[e + 1], comp.tag});
+      if (p == kInvalid || (edges[e] != p && edges[e + 1] != p))
+        plan_.fan.insert(plan_.fan.end(), {edges[e], edges[e + 1], comp.tag});
   }
   // Edges of the cone base used once must be exactly the fan edges.
   std::vector<EdgeKey> cone_edges, fan_edges;
@@ -192,14 +193,35 @@ Status Reinserter::insert_impl(const Vec3& point, Index seed, const FrozenSet* f
   if (frozen && frozen->contains(t0)) return Status::Frozen;
   cavity_.reset(m_);
   cavity_.add(t0);
-  std::size_t next = 0;
-  Status s = grow_volume(kInvalid, point, frozen, next);
-  if (s != Status::Applied) return s;
-  bool changed = false;
+  return insert_grown(point, MoveConstraint::interior(), frozen, new_vertex);
+}
+
+Status Reinserter::insert_seeded(const std::vector<Index>& seed, const Vec3& point, const MoveConstraint& c,
+                                 const FrozenSet* frozen, Index* new_vertex) {
+  Status s = Status::InvalidInput;
+  if (!seed.empty() && std::isfinite(point[0]) && std::isfinite(point[1]) && std::isfinite(point[2]) &&
+      c.motion != Motion::Corner && c.motion != Motion::Ridge) {
+    cavity_.reset(m_);
+    s = Status::Applied;
+    for (Index t : seed) {
+      if (t < 0 || t >= m_.num_tet_slots() || !m_.tet_alive(t)) s = Status::InvalidInput;
+      else if (frozen && frozen->contains(t)) s = Status::Frozen;
+      else cavity_.add(t);
+    }
+    if (s == Status::Applied && !cavity_.connected(m_)) s = Status::Disconnected;
+    if (s == Status::Applied) s = insert_grown(point, c, frozen, new_vertex);
+  }
+  finish(s);
+  return s;
+}
+
+// Grows the seeded cavity for a new vertex at point, plans and commits.
+Status Reinserter::insert_grown(const Vec3& point, const MoveConstraint& c, const FrozenSet* frozen,
+                                Index* new_vertex) {
   std::vector<FaceLink> blocking;
-  s = surface_part(kInvalid, point, MoveConstraint::interior(), frozen, &blocking, changed);
+  Status s = enlarge(kInvalid, point, c, frozen, &blocking);
   if (s != Status::Applied) return s;
-  s = make_plan(kInvalid, MoveConstraint::interior());
+  s = make_plan(kInvalid, c);
   if (s != Status::Applied) return s;
   commit(kInvalid, point);
   if (new_vertex) *new_vertex = m_.num_verts() - 1;

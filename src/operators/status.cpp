@@ -16,6 +16,7 @@ const char* to_string(Status s) {
     case Status::SteinerFailed: return "steiner-failed";
     case Status::CavityTooLarge: return "cavity-too-large";
     case Status::Outside: return "outside";
+    case Status::Disconnected: return "disconnected";
     case Status::kCount: break;
   }
   return "unknown";

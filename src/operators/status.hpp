@@ -21,6 +21,7 @@ enum class Status : std::uint8_t {
   SteinerFailed,    // the Steiner point did not unblock the move
   CavityTooLarge,   // the cavity exceeded options.max_cavity_tets
   Outside,          // the point lies outside the mesh
+  Disconnected,     // the initial cavity (e.g. ball minus K) is not face-connected
   kCount
 };
 
