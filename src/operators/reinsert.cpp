@@ -26,6 +26,18 @@ double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
 
 }  // namespace
 
+// A new point on a ridge (two sliding surfaces) that lies inside the ridge
+// edge (a, b) splits it: that edge gets no fan triangle.
+bool Reinserter::splits_edge(Index a, Index b, const Vec3& q) const {
+  const Vec3 pa = m_.point(a), ab = sub(m_.point(b), pa), aq = sub(q, pa);
+  const double l2 = dot(ab, ab);
+  if (!(l2 > 0)) return false;
+  const double t = dot(aq, ab) / l2;
+  if (!(t > 0 && t < 1)) return false;
+  const Vec3 off{aq[0] - t * ab[0], aq[1] - t * ab[1], aq[2] - t * ab[2]};
+  return dot(off, off) <= 1e-18 * l2;
+}
+
 void ReinsertStats::add_cavity(Index tets) {
   int bin = 0;
   while (bin < 30 && (Index{1} << (bin + 1)) <= tets) ++bin;
@@ -82,7 +94,7 @@ Status Reinserter::move_once(Index p, const Vec3& target, const MoveConstraint& 
                              std::vector<FaceLink>* blocking) {
   Status s = grow(p, target, c, frozen, blocking);
   if (s != Status::Applied) return s;
-  s = make_plan(p, c);
+  s = make_plan(p, target, c);
   if (s != Status::Applied) return s;
   commit(p, target);
   return Status::Applied;
@@ -167,6 +179,7 @@ Status Reinserter::surface_part(Index p, const Vec3& target, const MoveConstrain
     for (std::size_t e = 0; e < edges.size(); e += 3) {
       const Index a = edges[e], b = edges[e + 1], o = edges[e + 2];
       if (p != kInvalid && (a == p || b == p)) continue;
+      if (p == kInvalid && c.motion == Motion::Ridge && splits_edge(a, b, target)) continue;
       fan_keys.insert(fan_keys.end(), {std::min(a, b), std::max(a, b)});
       if (good_triangle(a, b, o, target)) continue;
       m_.shell(a, b, scratch_);

@@ -76,8 +76,9 @@ class Reinserter {
   // ball of P minus K, or a union of balls or shells: the caller chooses),
   // which must be face-connected and unfrozen; enlargement that needs a
   // frozen tet exits with Frozen. `c` says where the new point lies:
-  // Interior, or Surface(tag) for a point on a symmetry plane, whose
-  // surface components are re-triangulated as fans (type iii).
+  // Interior, Surface(tag) for a point on a symmetry plane, or Ridge(a, b)
+  // for a point on two of them; the components of those surfaces are
+  // re-triangulated as fans (type iii).
   Status insert_seeded(const std::vector<Index>& seed, const Vec3& point, const MoveConstraint& c,
                        const FrozenSet* frozen, Index* new_vertex = nullptr);
 
@@ -103,7 +104,8 @@ class Reinserter {
   Status grow_volume(Index p, const Vec3& target, const FrozenSet* frozen, std::size_t& next);
   Status surface_part(Index p, const Vec3& target, const MoveConstraint& c, const FrozenSet* frozen,
                       std::vector<FaceLink>* blocking, bool& changed);
-  Status make_plan(Index p, const MoveConstraint& c);
+  Status make_plan(Index p, const Vec3& target, const MoveConstraint& c);
+  bool splits_edge(Index a, Index b, const Vec3& q) const;
   void commit(Index p, const Vec3& target);
   Status insert_impl(const Vec3& point, Index seed, const FrozenSet* frozen, Index* new_vertex);
   Status try_steiner(Index p, const Vec3& target, const MoveConstraint& c, const FrozenSet* frozen,

@@ -24,7 +24,7 @@ struct ConeFace {
 
 // Checks that the cone over the kept faces closes exactly onto the fans and
 // lists the vertices that disappear; nothing is changed.
-Status Reinserter::make_plan(Index p, const MoveConstraint& c) {
+Status Reinserter::make_plan(Index p, const Vec3& target, const MoveConstraint& c) {
   plan_.cone.clear();
   plan_.slide.clear();
   plan_.fan.clear();
@@ -40,7 +40,8 @@ Status Reinserter::make_plan(Index p, const MoveConstraint& c) {
     if (!comp.slides) continue;
     const std::vector<Index> edges = component_boundary_edges(m_, comp);
     for (std::size_t e = 0; e < edges.size(); e += 3)
-      if (p == kInvalid || (edges[e] != p && edges[e + 1] != p))
+      if (p == kInvalid ? !(c.motion == Motion::Ridge && splits_edge(edges[e], edges[e + 1], target))
+                        : (edges[e] != p && edges[e + 1] != p))
         plan_.fan.insert(plan_.fan.end(), {edges[e], edges[e + 1], comp.tag});
   }
   // Edges of the cone base used once must be exactly the fan edges.
@@ -84,7 +85,6 @@ Status Reinserter::make_plan(Index p, const MoveConstraint& c) {
     for (Index v : m_.edge2verts)
       if (std::binary_search(plan_.dead.begin(), plan_.dead.end(), v)) return Status::Topology;
   }
-  (void)c;
   return Status::Applied;
 }
 
@@ -200,7 +200,7 @@ Status Reinserter::insert_seeded(const std::vector<Index>& seed, const Vec3& poi
                                  const FrozenSet* frozen, Index* new_vertex) {
   Status s = Status::InvalidInput;
   if (!seed.empty() && std::isfinite(point[0]) && std::isfinite(point[1]) && std::isfinite(point[2]) &&
-      c.motion != Motion::Corner && c.motion != Motion::Ridge) {
+      c.motion != Motion::Corner) {
     cavity_.reset(m_);
     s = Status::Applied;
     for (Index t : seed) {
@@ -221,7 +221,7 @@ Status Reinserter::insert_grown(const Vec3& point, const MoveConstraint& c, cons
   std::vector<FaceLink> blocking;
   Status s = enlarge(kInvalid, point, c, frozen, &blocking);
   if (s != Status::Applied) return s;
-  s = make_plan(kInvalid, c);
+  s = make_plan(kInvalid, point, c);
   if (s != Status::Applied) return s;
   commit(kInvalid, point);
   if (new_vertex) *new_vertex = m_.num_verts() - 1;

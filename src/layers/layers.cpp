@@ -1,0 +1,297 @@
+// The layer loop (Algorithm 2, mono-normal): see layers.hpp.
+#include "layers/layers.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "base/error.hpp"
+#include "base/log.hpp"
+#include "layers/normals.hpp"
+#include "mesh/hybrid.hpp"
+#include "mesh/predicates.hpp"
+
+namespace lamina {
+namespace {
+
+Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+Vec3 cross(const Vec3& a, const Vec3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
+
+// Unit normal of (a, b, c) (right-hand rule); zero when degenerate.
+Vec3 unit_normal(const Vec3& a, const Vec3& b, const Vec3& c) {
+  Vec3 n = cross(sub(b, a), sub(c, a));
+  double l = norm(n);
+  return l > 0 ? Vec3{n[0] / l, n[1] / l, n[2] / l} : Vec3{0, 0, 0};
+}
+
+bool has(const std::vector<Index>& v, Index x) { return std::find(v.begin(), v.end(), x) != v.end(); }
+
+void check_options(const LayerOptions& o) {
+  if (o.layers < 1 || o.layers > 10000) throw_error("layers: number of layers must be in [1, 10000], got ", o.layers);
+  if (!(o.first_height > 0) || !std::isfinite(o.first_height))
+    throw_error("layers: first height must be positive and finite, got ", o.first_height);
+  if (!(o.growth > 0) || !std::isfinite(o.growth) || o.growth > 100)
+    throw_error("layers: growth ratio must be in (0, 100], got ", o.growth);
+  if (!(o.max_thickness > 0)) throw_error("layers: thickness cap must be positive, got ", o.max_thickness);
+  if (!(o.max_stretch >= 1) || !std::isfinite(o.max_stretch))
+    throw_error("layers: max stretch must be >= 1 and finite, got ", o.max_stretch);
+  if (o.wall_tags.empty()) throw_error("layers: no wall surface given");
+  for (Index t : o.wall_tags)
+    if (has(o.slide_tags, t)) throw_error("layers: surface ", t, " is both a wall and a sliding surface");
+}
+
+}  // namespace
+
+const char* to_string(ColumnStop s) {
+  switch (s) {
+    case ColumnStop::Active: return "active";
+    case ColumnStop::NoNormal: return "no-visible-normal";
+    case ColumnStop::Insertion: return "insertion-declined";
+    case ColumnStop::NonSlidingSurface: return "touches-non-sliding-surface";
+    case ColumnStop::ThicknessCap: return "thickness-cap";
+    case ColumnStop::kCount: break;
+  }
+  return "unknown";
+}
+
+double first_height_from_yplus(double yplus, double reynolds, double ref_length) {
+  if (!(yplus > 0) || !(reynolds > 0) || !(ref_length > 0) || !std::isfinite(yplus * reynolds * ref_length))
+    throw_error("y+ estimate: y+, Reynolds number and reference length must be positive and finite");
+  const double cf = 0.026 * std::pow(reynolds, -1.0 / 7.0);
+  return yplus * ref_length / (reynolds * std::sqrt(cf / 2.0));
+}
+
+LayerBuilder::LayerBuilder(Mesh& m, LayerOptions options) : m_(m), opt_(std::move(options)), inserter_(m, opt_.insert) {
+  check_options(opt_);
+  collect_wall();
+}
+
+double LayerBuilder::layer_height(int k) const { return opt_.first_height * std::pow(opt_.growth, k); }
+
+void LayerBuilder::collect_wall() {
+  for (Index t : opt_.wall_tags)
+    if (std::find(m_.tri2tag.begin(), m_.tri2tag.end(), t) == m_.tri2tag.end())
+      throw_error("layers: wall surface ", t, " has no boundary triangle");
+  vert2wall_.assign(m_.num_verts(), kInvalid);
+  for (Index k = 0; k < m_.num_tris(); ++k) {
+    if (!has(opt_.wall_tags, m_.tri2tag[k])) continue;
+    std::array<Index, 3> cols;
+    for (int i = 0; i < 3; ++i) {
+      Index v = m_.tri(k)[i];
+      if (vert2wall_[v] == kInvalid) {
+        vert2wall_[v] = static_cast<Index>(wall_verts_.size());
+        wall_verts_.push_back(v);
+      }
+      cols[i] = vert2wall_[v];
+    }
+    wall_tris_.push_back(k);
+    face2cols_.push_back(cols);
+  }
+  const Index nc = static_cast<Index>(wall_verts_.size());
+  wall2faces_start_.assign(nc + 1, 0);
+  for (const auto& f : face2cols_)
+    for (Index c : f) ++wall2faces_start_[c + 1];
+  for (Index c = 0; c < nc; ++c) wall2faces_start_[c + 1] += wall2faces_start_[c];
+  wall2faces_.resize(wall2faces_start_[nc]);
+  std::vector<Index> fill(wall2faces_start_.begin(), wall2faces_start_.end() - 1);
+  for (Index f = 0; f < static_cast<Index>(face2cols_.size()); ++f)
+    for (Index c : face2cols_[f]) wall2faces_[fill[c]++] = f;
+
+  columns_.assign(nc, {});
+  for (Index c = 0; c < nc; ++c) columns_[c] = {wall_verts_[c]};
+  column_layers_.assign(nc, 0);
+  column_stop_.assign(nc, ColumnStop::Active);
+  column_status_.assign(nc, Status::Applied);
+  col_slide_.assign(nc, {kInvalid, kInvalid});
+  slide_normal_.assign(nc, {Vec3{0, 0, 0}, Vec3{0, 0, 0}});
+  // Other surfaces meeting the wall: up to two sliding planes (a column on
+  // two slides along their intersection), or the column cannot move.
+  for (Index k = 0; k < m_.num_tris(); ++k) {
+    const Index tag = m_.tri2tag[k];
+    if (has(opt_.wall_tags, tag)) continue;
+    const Vec3 n = unit_normal(m_.point(m_.tri(k)[0]), m_.point(m_.tri(k)[1]), m_.point(m_.tri(k)[2]));
+    for (int i = 0; i < 3; ++i) {
+      const Index c = vert2wall_[m_.tri(k)[i]];
+      if (c == kInvalid) continue;
+      auto& slots = col_slide_[c];
+      int slot = slots[0] == tag ? 0 : (slots[1] == tag ? 1 : (slots[0] == kInvalid ? 0 : (slots[1] == kInvalid ? 1 : -1)));
+      if (!has(opt_.slide_tags, tag) || slot < 0) {
+        column_stop_[c] = ColumnStop::NonSlidingSurface;
+        continue;
+      }
+      slots[slot] = tag;
+      for (int d = 0; d < 3; ++d) slide_normal_[c][slot][d] += n[d];
+    }
+  }
+  for (auto& pair : slide_normal_)
+    for (auto& n : pair) {
+      const double l = norm(n);
+      if (l > 0)
+        for (auto& x : n) x /= l;
+    }
+}
+
+// The step x of column c for the current layer (see normals.hpp).
+Vec3 LayerBuilder::step(Index c, int /*layer*/, bool* ok) {
+  std::vector<Vec3> normals;
+  for (Index k = wall2faces_start_[c]; k < wall2faces_start_[c + 1]; ++k) {
+    const auto& cols = face2cols_[wall2faces_[k]];
+    // Wall triangles point out of the domain: the interface normal is the opposite.
+    Vec3 n = unit_normal(m_.point(columns_[cols[0]].back()), m_.point(columns_[cols[2]].back()),
+                         m_.point(columns_[cols[1]].back()));
+    if (n != Vec3{0, 0, 0}) normals.push_back(n);
+  }
+  MostNormal mn = most_normal(normals.data(), static_cast<int>(normals.size()));
+  *ok = mn.ok;
+  if (!mn.ok) return {0, 0, 0};
+  Vec3 x = mn.x;
+  const auto& slide = col_slide_[c];
+  if (slide[1] != kInvalid) {  // along the intersection line of two planes
+    Vec3 dir = cross(slide_normal_[c][0], slide_normal_[c][1]);
+    const double l = norm(dir);
+    if (l < 1e-8) {
+      *ok = false;
+      return {0, 0, 0};
+    }
+    const double xd = dot(x, dir) / (l * l);
+    for (int d = 0; d < 3; ++d) x[d] = xd * dir[d];
+  } else if (slide[0] != kInvalid) {
+    const Vec3& s = slide_normal_[c][0];
+    const double xs = dot(x, s);
+    for (int d = 0; d < 3; ++d) x[d] -= xs * s[d];
+  }
+  const double len = norm(x);
+  if (len > opt_.max_stretch)
+    for (auto& v : x) v *= opt_.max_stretch / len;
+  return x;
+}
+
+bool LayerBuilder::insert_column(Index c, const Vec3& q) {
+  const Index v = columns_[c].back();
+  std::vector<Index> seed;
+  for (Index t : m_.ball(v))
+    if (!frozen_.contains(t)) seed.push_back(t);
+  const auto& slide = col_slide_[c];
+  const MoveConstraint mc = slide[1] != kInvalid   ? MoveConstraint::ridge(slide[0], slide[1])
+                            : slide[0] != kInvalid ? MoveConstraint::surface(slide[0])
+                                                   : MoveConstraint::interior();
+  Index nv = kInvalid;
+  const Status s = inserter_.insert_seeded(seed, q, mc, &frozen_, &nv);
+  column_status_[c] = s;
+  if (s != Status::Applied) return false;
+  if (static_cast<Index>(vert2wall_.size()) < m_.num_verts()) vert2wall_.resize(m_.num_verts(), kInvalid);
+  new_top_[c] = nv;
+  freeze_new_tets(c, nv);
+  return true;
+}
+
+// New tets of q lying inside the prism (or pyramid, tet) of a wall face of
+// column c join K (the paper's K1, K2, K3).
+void LayerBuilder::freeze_new_tets(Index c, Index q) {
+  for (Index t : m_.ball(q)) {
+    const Index* tv = m_.tet(t);
+    for (Index k = wall2faces_start_[c]; k < wall2faces_start_[c + 1]; ++k) {
+      const Index f = wall2faces_[k];
+      Index set[6];
+      int n = 0;
+      for (Index col : face2cols_[f]) {
+        set[n++] = columns_[col].back();
+        if (new_top_[col] != kInvalid) set[n++] = new_top_[col];
+      }
+      bool inside = true;
+      for (int i = 0; i < 4 && inside; ++i) inside = std::find(set, set + n, tv[i]) != set + n;
+      if (!inside) continue;
+      frozen_.insert(t);
+      face_tets_[f].push_back(t);
+      break;
+    }
+  }
+}
+
+// Favour the shorter quad diagonals: column c before neighbour u when the
+// diagonal Q_c - top_u is shorter than Q_u - top_c.
+std::vector<Index> LayerBuilder::order_columns(const std::vector<Index>& todo, const std::vector<Vec3>& targets) const {
+  std::vector<int> wins(columns_.size(), 0);
+  std::vector<char> in(columns_.size(), 0);
+  for (Index c : todo) in[c] = 1;
+  for (Index c : todo)
+    for (Index k = wall2faces_start_[c]; k < wall2faces_start_[c + 1]; ++k)
+      for (Index u : face2cols_[wall2faces_[k]]) {
+        if (u == c || !in[u]) continue;
+        const double cu = norm(sub(targets[c], m_.point(columns_[u].back())));
+        const double uc = norm(sub(targets[u], m_.point(columns_[c].back())));
+        if (cu < uc) ++wins[c];
+      }
+  std::vector<Index> order = todo;
+  std::stable_sort(order.begin(), order.end(), [&](Index a, Index b) { return wins[a] > wins[b]; });
+  return order;
+}
+
+bool LayerBuilder::next_layer() {
+  if (layer_ >= opt_.layers) return false;
+  const auto start = std::chrono::steady_clock::now();
+  LayerStats st;
+  st.layer = layer_;
+  st.height = layer_height(layer_);
+  double below = 0;
+  for (int k = 0; k < layer_; ++k) below += layer_height(k);
+  const Index nc = static_cast<Index>(columns_.size());
+  new_top_.assign(nc, kInvalid);
+  face_tets_.assign(face2cols_.size(), {});
+  std::vector<Vec3> targets(nc, Vec3{0, 0, 0});
+  std::vector<Index> todo;
+  for (Index c = 0; c < nc; ++c) {
+    if (column_stop_[c] != ColumnStop::Active) continue;
+    if (below + st.height > opt_.max_thickness) {
+      column_stop_[c] = ColumnStop::ThicknessCap;
+      continue;
+    }
+    bool ok = false;
+    const Vec3 x = step(c, layer_, &ok);
+    if (!ok) {
+      column_stop_[c] = ColumnStop::NoNormal;
+      continue;
+    }
+    const Vec3 top = m_.point(columns_[c].back());
+    for (int d = 0; d < 3; ++d) targets[c][d] = top[d] + st.height * x[d];
+    todo.push_back(c);
+  }
+  st.attempted = static_cast<Index>(todo.size());
+  std::vector<Index> remaining = order_columns(todo, targets);
+  for (st.sweeps = 0; st.sweeps < opt_.max_sweeps && !remaining.empty(); ++st.sweeps) {
+    std::vector<Index> failed;
+    for (Index c : remaining)
+      if (!insert_column(c, targets[c])) failed.push_back(c);
+    const bool progress = failed.size() < remaining.size();
+    remaining.swap(failed);
+    if (!progress) break;
+  }
+  for (Index c : remaining) {
+    column_stop_[c] = ColumnStop::Insertion;
+    st.declines.add(column_status_[c]);
+  }
+  for (Index c = 0; c < nc; ++c)
+    if (new_top_[c] != kInvalid) {
+      columns_[c].push_back(new_top_[c]);
+      ++column_layers_[c];
+      ++st.inserted;
+    }
+  collect_elements(st);
+  st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  log::info("layer ", layer_ + 1, "/", opt_.layers, ": inserted ", st.inserted, " of ", st.attempted, " points, ",
+            st.prisms, " prisms, ", st.pyramids, " pyramids, ", st.tets, " tets, ", st.seconds, " s");
+  stats_.push_back(st);
+  ++layer_;
+  return st.inserted > 0 && layer_ < opt_.layers;
+}
+
+void LayerBuilder::run() {
+  while (next_layer()) {
+  }
+}
+
+}  // namespace lamina

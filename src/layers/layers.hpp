@@ -1,0 +1,136 @@
+// Boundary-layer insertion by constrained point insertion (Section 3,
+// Algorithm 2, mono-normal).
+//
+// Every wall vertex owns a column. Layer k moves each column top v to
+// Q = v + h_k x (x: the most normal step of the interface faces around v) by
+// inserting Q with the cavity seeded by B_v - K (K: the frozen layer tets).
+// The cone from Q over the cavity creates the edge v-Q; a wall face whose
+// three columns were extruded gets K1 = [A,B,C,A'], K2 = [A',B',B,C],
+// K3 = [C',A',B',C]: a prism, recorded in K. A column whose point cannot be
+// inserted (after re-sweeps for Schonhardt configurations) stops: its faces
+// get pyramids or tets, and the mesh stays valid.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "mesh/mesh.hpp"
+#include "operators/frozen.hpp"
+#include "operators/reinsert.hpp"
+
+namespace lamina {
+
+struct LayerOptions {
+  int layers = 10;                 // N
+  double first_height = 1e-3;      // h0
+  double growth = 1.2;             // r: h_k = h0 r^k
+  double max_thickness = std::numeric_limits<double>::infinity();  // cap on the total
+  std::vector<Index> wall_tags;    // surfaces that grow layers
+  std::vector<Index> slide_tags;   // symmetry planes: column points stay in them
+  double max_stretch = 3.0;        // cap on |x| (the step at folds)
+  int max_sweeps = 10;             // re-sweeps over points not inserted yet
+  ReinsertOptions insert;          // options of the constrained inserter
+};
+
+// Why a column stopped (or kActive).
+enum class ColumnStop : std::uint8_t {
+  Active = 0,
+  NoNormal,        // empty cone of visible directions (saddle)
+  Insertion,       // the constrained inserter declined (see stop_status)
+  NonSlidingSurface,  // the wall vertex touches a surface it may not slide on
+  ThicknessCap,
+  kCount
+};
+const char* to_string(ColumnStop s);
+
+struct LayerStats {
+  int layer = 0;
+  double height = 0;
+  Index attempted = 0, inserted = 0;
+  Index prisms = 0, pyramids = 0, tets = 0;  // elements of this layer by kind
+  int sweeps = 0;
+  double seconds = 0;
+  StatusCounts declines;  // last status of each column that stopped here
+};
+
+// A layer element recovered from K: the wall face it stands on, the layer,
+// and its tets.
+struct LayerElement {
+  Index wall_tri = kInvalid;
+  int layer = 0;
+  HybridType type = HybridType::Prism;  // Prism, Pyramid; `is_tet` for a single tet
+  bool is_tet = false;
+  std::array<Index, 6> verts{};  // Gmsh order (prism: bottom 0-2, top 3-5; pyramid: base 0-3, apex 4)
+  std::array<Index, 3> tets{kInvalid, kInvalid, kInvalid};
+  bool complete = false;  // the frozen tets found are exactly the expected 3 / 2 / 1
+};
+
+class LayerBuilder {
+ public:
+  // Throws Error when a wall tag has no triangle or options are out of range.
+  LayerBuilder(Mesh& m, LayerOptions options);
+
+  // Inserts the next layer; returns false when every column has stopped
+  // or all N layers are done.
+  bool next_layer();
+  // All N layers.
+  void run();
+
+  const std::vector<LayerStats>& stats() const { return stats_; }
+  const FrozenSet& frozen() const { return frozen_; }
+  const std::vector<LayerElement>& elements() const { return elements_; }
+  // Per wall vertex (index into wall_verts()): number of layers reached and stop reason.
+  const std::vector<Index>& wall_verts() const { return wall_verts_; }
+  const std::vector<int>& column_layers() const { return column_layers_; }
+  const std::vector<ColumnStop>& column_stops() const { return column_stop_; }
+  const std::vector<Status>& column_status() const { return column_status_; }
+  // Column of wall vertex w (index), layer k: the vertex (k = 0: the wall vertex).
+  Index column_vertex(Index w, int k) const { return columns_[w][k]; }
+  const std::vector<Index>& wall_tris() const { return wall_tris_; }
+  // Records the layer elements as HybridElement (prisms, pyramids) in the
+  // mesh, tagged with their layer.
+  void record_hybrids() const;
+  double layer_height(int k) const;
+
+ private:
+  void collect_wall();
+  Vec3 step(Index w, int k, bool* ok);
+  bool insert_column(Index w, const Vec3& q);
+  void freeze_new_tets(Index w, Index q);
+  void collect_elements(LayerStats& st);
+  std::vector<Index> order_columns(const std::vector<Index>& todo, const std::vector<Vec3>& targets) const;
+
+  Mesh& m_;
+  LayerOptions opt_;
+  Reinserter inserter_;
+  FrozenSet frozen_;
+  std::vector<Index> wall_tris_;       // triangle ids of the wall
+  std::vector<Index> wall_verts_;      // distinct wall vertices (column ids)
+  std::vector<Index> vert2wall_;       // mesh vertex -> column id of its wall vertex, or kInvalid
+  std::vector<Index> wall2faces_, wall2faces_start_;  // CSR column -> wall faces (index into wall_tris_)
+  std::vector<std::array<Index, 3>> face2cols_;      // wall face -> its 3 columns (wall order)
+  std::vector<Vec3> face_normal0_;     // inward unit normal of each wall face
+  std::vector<std::array<Index, 2>> col_slide_;  // up to two sliding planes of each column
+  std::vector<std::array<Vec3, 2>> slide_normal_;  // their unit normals at the wall vertex
+  std::vector<std::vector<Index>> face_tets_;  // wall face -> tets frozen for it in the current layer
+  std::vector<std::vector<Index>> columns_;  // column -> vertices bottom to top
+  std::vector<int> column_layers_;
+  std::vector<ColumnStop> column_stop_;
+  std::vector<Status> column_status_;
+  std::vector<LayerStats> stats_;
+  std::vector<LayerElement> elements_;
+  std::vector<Index> new_top_;         // column -> vertex inserted in the current layer
+  int layer_ = 0;
+};
+
+// y+ based first height (documented in layers.cpp): flat-plate skin friction
+// cf = 0.026 Re_x^(-1/7) (Schlichting-type power law, Re_x = Re at x = L),
+// u_tau = U sqrt(cf / 2), y = y+ nu / u_tau; in units of L with U = nu Re / L:
+//   h0 = y+ L / (Re sqrt(cf / 2)).
+double first_height_from_yplus(double yplus, double reynolds, double ref_length);
+
+}  // namespace lamina

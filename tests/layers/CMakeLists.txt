@@ -1,0 +1,5 @@
+file(GLOB LAMINA_LAYERS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+foreach(src ${LAMINA_LAYERS_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  lamina_add_test(NAME layers_${name} SOURCES ${src} LIBS lamina_layers lamina_io)
+endforeach()

@@ -1,0 +1,143 @@
+// Layer insertion (Section 3): K1/K2/K3, planar walls, stops, validity.
+#include "layers/layers.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "base/error.hpp"
+#include "mesh/check.hpp"
+#include "mesh/generate.hpp"
+#include "mesh/hybrid.hpp"
+
+using namespace lamina;
+
+namespace {
+
+void expect_valid(const Mesh& m) {
+  ValidityReport r = check_mesh(m);
+  EXPECT_TRUE(r.ok()) << r.summary();
+}
+
+LayerOptions planar_options(int layers, double h0, double growth) {
+  LayerOptions o;
+  o.layers = layers;
+  o.first_height = h0;
+  o.growth = growth;
+  o.wall_tags = {5};            // z = 0
+  o.slide_tags = {1, 2, 3, 4};  // the side planes
+  return o;
+}
+
+}  // namespace
+
+TEST(Layers, PlanarWallGivesFullPrismLayersAtExactHeights) {
+  Mesh m = generate_box(6);
+  const int n = 4;
+  LayerBuilder b(m, planar_options(n, 0.01, 1.2));
+  for (int k = 0; k < n; ++k) {
+    b.next_layer();
+    expect_valid(m);
+  }
+  ASSERT_EQ(static_cast<int>(b.stats().size()), n);
+  const Index faces = static_cast<Index>(b.wall_tris().size());
+  EXPECT_EQ(faces, 72);
+  for (const auto& s : b.stats()) {
+    EXPECT_EQ(s.inserted, s.attempted);
+    EXPECT_EQ(s.prisms, faces);
+    EXPECT_EQ(s.pyramids + s.tets, 0);
+  }
+  // Heights exact to 1e-12 relative: every column vertex sits at the sum of heights.
+  double z = 0;
+  for (int k = 1; k <= n; ++k) {
+    z += 0.01 * std::pow(1.2, k - 1);
+    for (Index c = 0; c < static_cast<Index>(b.wall_verts().size()); ++c) {
+      ASSERT_EQ(b.column_layers()[c], n);
+      const Vec3 p = m.point(b.column_vertex(c, k)), w = m.point(b.column_vertex(c, 0));
+      EXPECT_NEAR(p[2], z, 1e-12 * z);
+      EXPECT_EQ(p[0], w[0]);
+      EXPECT_EQ(p[1], w[1]);
+    }
+  }
+  // K holds exactly 3 tets per prism.
+  EXPECT_EQ(b.frozen().count(), 3 * faces * n);
+  for (const auto& e : b.elements()) EXPECT_TRUE(e.complete);
+  b.record_hybrids();
+  EXPECT_EQ(static_cast<Index>(m.hybrids.size()), faces * n);
+  for (Index h = 0; h < static_cast<Index>(m.hybrids.size()); ++h) EXPECT_TRUE(hybrid_intact(m, h));
+}
+
+TEST(Layers, OneWallFaceGivesK1K2K3) {
+  // A triangular prism domain: wall = its bottom triangle, sides slide.
+  Mesh m;
+  const Vec3 base[3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  for (double z : {0.0, 1.0})
+    for (const auto& p : base) m.add_vertex({p[0], p[1], z});
+  add_hybrid(m, HybridType::Prism, std::array<Index, 6>{0, 1, 2, 3, 4, 5}.data(), 1);
+  m.hybrids.clear();
+  m.build_adjacency();
+  close_boundary(m, [](const Vec3& c) -> Index {
+    if (c[2] < 1e-9) return 10;      // wall
+    if (c[2] > 1 - 1e-9) return 20;  // top
+    if (c[1] < 1e-9) return 1;
+    if (c[0] < 1e-9) return 2;
+    return 3;
+  });
+  expect_valid(m);
+  LayerOptions o;
+  o.layers = 1;
+  o.first_height = 0.1;
+  o.wall_tags = {10};
+  o.slide_tags = {1, 2, 3};
+  LayerBuilder b(m, o);
+  b.run();
+  expect_valid(m);
+  ASSERT_EQ(b.stats().size(), 1u);
+  EXPECT_EQ(b.stats()[0].inserted, 3);
+  EXPECT_EQ(b.stats()[0].prisms, 1);
+  ASSERT_EQ(b.frozen().count(), 3);
+  ASSERT_EQ(b.elements().size(), 1u);
+  const LayerElement& e = b.elements()[0];
+  ASSERT_TRUE(e.complete);
+  // The three tets are K1 = [A,B,C,A'], K2 = [A',B',B,C], K3 = [C',A',B',C]
+  // for the insertion order used: each holds the previous one's new vertex.
+  std::set<std::set<Index>> tets;
+  for (Index t : e.tets) tets.insert(std::set<Index>(m.tet(t), m.tet(t) + 4));
+  const Index A = 0, B = 1, C = 2;
+  std::vector<Index> order;  // columns in insertion order = new vertices by id
+  for (Index c = 0; c < 3; ++c) order.push_back(b.column_vertex(c, 1));
+  // Map each new vertex to its wall vertex.
+  std::map<Index, Index> up;
+  for (Index c = 0; c < 3; ++c) up[b.column_vertex(c, 0)] = b.column_vertex(c, 1);
+  std::vector<Index> seq = {A, B, C};
+  std::sort(seq.begin(), seq.end(), [&](Index x, Index y) { return up[x] < up[y]; });
+  const Index a = seq[0], bb = seq[1], c = seq[2];
+  std::set<std::set<Index>> expect = {{a, bb, c, up[a]}, {up[a], up[bb], bb, c}, {up[c], up[a], up[bb], c}};
+  EXPECT_EQ(tets, expect);
+  for (Index c2 = 0; c2 < 3; ++c2) EXPECT_NEAR(m.point(b.column_vertex(c2, 1))[2], 0.1, 1e-15);
+}
+
+TEST(Layers, RejectsBadOptions) {
+  Mesh m = generate_box(2);
+  LayerOptions o = planar_options(3, 0.01, 1.2);
+  o.first_height = -1;
+  EXPECT_THROW(LayerBuilder(m, o), Error);
+  o = planar_options(0, 0.01, 1.2);
+  EXPECT_THROW(LayerBuilder(m, o), Error);
+  o = planar_options(3, 0.01, std::nan(""));
+  EXPECT_THROW(LayerBuilder(m, o), Error);
+  o = planar_options(3, 0.01, 1.2);
+  o.wall_tags = {42};
+  EXPECT_THROW(LayerBuilder(m, o), Error);
+}
+
+TEST(Layers, YPlusEstimate) {
+  // Re = 1e6, L = 1, y+ = 1: cf = 0.026 / 1e6^(1/7), h = 1 / (1e6 sqrt(cf/2)).
+  const double cf = 0.026 * std::pow(1e6, -1.0 / 7.0);
+  EXPECT_NEAR(first_height_from_yplus(1, 1e6, 1), 1.0 / (1e6 * std::sqrt(cf / 2)), 1e-18);
+  EXPECT_GT(first_height_from_yplus(1, 1e6, 1), 1e-6);
+  EXPECT_LT(first_height_from_yplus(1, 1e6, 1), 1e-4);
+  EXPECT_THROW(first_height_from_yplus(-1, 1e6, 1), Error);
+}
