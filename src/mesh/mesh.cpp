@@ -22,18 +22,6 @@ void Mesh::set_point(Index v, const Vec3& p) {
   for (int d = 0; d < 3; ++d) vert2coords[3 * v + d] = p[d];
 }
 
-int Mesh::local_vertex(Index t, Index v) const {
-  const Index* tv = tet(t);
-  for (int i = 0; i < 4; ++i)
-    if (tv[i] == v) return i;
-  return -1;
-}
-
-std::array<Index, 3> Mesh::face_verts(Index t, int face) const {
-  const Index* tv = tet(t);
-  return {tv[kFaceVerts[face][0]], tv[kFaceVerts[face][1]], tv[kFaceVerts[face][2]]};
-}
-
 Index Mesh::add_vertex(const Vec3& p, Index ref) {
   vert2coords.insert(vert2coords.end(), p.begin(), p.end());
   vert2ref.push_back(ref);
@@ -103,16 +91,6 @@ void Mesh::remove_tri(Index k) {
 void Mesh::kill_vertex(Index v) {
   vert2class[v] = VertexClass::Dead;
   vert2tet[v] = kInvalid;
-}
-
-void Mesh::set_adjacency(Index t0, int i0, Index t1, int i1) {
-  tet2tets[4 * t0 + i0] = link_tet_face(t1, i1);
-  tet2tets[4 * t1 + i1] = link_tet_face(t0, i0);
-}
-
-void Mesh::link_boundary(Index t, int i, Index tri) {
-  tet2tets[4 * t + i] = link_tri(tri);
-  tri2face[tri] = link_tet_face(t, i);
 }
 
 void Mesh::build_vert2tet() {

@@ -114,9 +114,15 @@ class Mesh {
   const Index* tet(Index t) const { return &tet2verts[4 * t]; }
   const Index* tri(Index k) const { return &tri2verts[3 * k]; }
   // Local index (0..3) of vertex v in tet t, or -1.
-  int local_vertex(Index t, Index v) const;
+  int local_vertex(Index t, Index v) const {
+    const Index* tv = &tet2verts[4 * t];
+    return tv[0] == v ? 0 : tv[1] == v ? 1 : tv[2] == v ? 2 : tv[3] == v ? 3 : -1;
+  }
   // The three vertices of local face i of tet t, outward ordered.
-  std::array<Index, 3> face_verts(Index t, int face) const;
+  std::array<Index, 3> face_verts(Index t, int face) const {
+    const Index* tv = &tet2verts[4 * t];
+    return {tv[kFaceVerts[face][0]], tv[kFaceVerts[face][1]], tv[kFaceVerts[face][2]]};
+  }
 
   // --- building ---
   Index add_vertex(const Vec3& p, Index ref = 0);
@@ -138,9 +144,15 @@ class Mesh {
   void kill_vertex(Index v);
 
   // Connects half-faces (t0,i0) and (t1,i1) both ways.
-  void set_adjacency(Index t0, int i0, Index t1, int i1);
+  void set_adjacency(Index t0, int i0, Index t1, int i1) {
+    tet2tets[4 * t0 + i0] = link_tet_face(t1, i1);
+    tet2tets[4 * t1 + i1] = link_tet_face(t0, i0);
+  }
   // Puts boundary triangle tri on face i of tet t (both directions).
-  void link_boundary(Index t, int i, Index tri);
+  void link_boundary(Index t, int i, Index tri) {
+    tet2tets[4 * t + i] = link_tri(tri);
+    tri2face[tri] = link_tet_face(t, i);
+  }
   // The link seen from the other side of face i of t: (t', i') such that
   // mirror(mirror(t,i)) == (t,i); kNoLink or a triangle link otherwise.
   FaceLink mirror(Index t, int i) const { return tet2tets[4 * t + i]; }

@@ -37,20 +37,28 @@ void Cavity::external_faces(const Mesh& m, std::vector<FaceLink>& internal, std:
 
 bool Cavity::connected(const Mesh& m) const {
   if (tets_.empty()) return true;
-  std::vector<Index> seen{tets_[0]}, stack{tets_[0]};
-  while (!stack.empty()) {
-    Index t = stack.back();
-    stack.pop_back();
+  if (seen_.size() < mark_.size()) seen_.resize(mark_.size(), 0);
+  if (++seen_gen_ == 0) {
+    std::fill(seen_.begin(), seen_.end(), 0);
+    seen_gen_ = 1;
+  }
+  std::size_t count = 1;
+  stack_.assign(1, tets_[0]);
+  seen_[tets_[0]] = seen_gen_;
+  while (!stack_.empty()) {
+    const Index t = stack_.back();
+    stack_.pop_back();
     for (int i = 0; i < 4; ++i) {
-      FaceLink l = m.mirror(t, i);
+      const FaceLink l = m.mirror(t, i);
       if (!link_is_tet(l) || !contains(link_tet(l))) continue;
-      Index n = link_tet(l);
-      if (std::find(seen.begin(), seen.end(), n) != seen.end()) continue;
-      seen.push_back(n);
-      stack.push_back(n);
+      const Index n = link_tet(l);
+      if (seen_[n] == seen_gen_) continue;
+      seen_[n] = seen_gen_;
+      ++count;
+      stack_.push_back(n);
     }
   }
-  return seen.size() == tets_.size();
+  return count == tets_.size();
 }
 
 namespace {

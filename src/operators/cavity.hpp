@@ -36,6 +36,9 @@ class Cavity {
   std::vector<Index> tets_;
   std::vector<std::uint32_t> mark_;
   std::uint32_t gen_ = 0;
+  mutable std::vector<std::uint32_t> seen_;  // connected(): its own marks
+  mutable std::uint32_t seen_gen_ = 0;
+  mutable std::vector<Index> stack_;
 };
 
 // A connected set of the cavity's boundary triangles (connected through

@@ -144,7 +144,9 @@ TEST(Mesh, FreeListReuseAndCompaction) {
     for (int i = 0; i < 4; ++i) {
       EXPECT_EQ(m.tet(old2new[t])[i], v_old2new[before.tet(t)[i]]);
       FaceLink l = before.mirror(t, i), n = m.mirror(old2new[t], i);
-      if (link_is_tet(l)) EXPECT_EQ(n, link_tet_face(old2new[link_tet(l)], link_face(l)));
+      if (link_is_tet(l)) {
+        EXPECT_EQ(n, link_tet_face(old2new[link_tet(l)], link_face(l)));
+      }
     }
   }
   for (Index v = 0; v < m.num_verts(); ++v) EXPECT_GE(m.local_vertex(m.vert2tet[v], v), 0);

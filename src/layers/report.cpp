@@ -1,0 +1,176 @@
+#include "layers/report.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "base/json.hpp"
+#include "mesh/check.hpp"
+#include "mesh/quality.hpp"
+
+namespace lamina {
+namespace {
+
+Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+Vec3 cross(const Vec3& a, const Vec3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+Vec3 unit(const Vec3& a) {
+  const double l = std::sqrt(dot(a, a));
+  return l > 0 ? Vec3{a[0] / l, a[1] / l, a[2] / l} : a;
+}
+// Inward unit normal of wall triangle k (wall triangles point out of the domain).
+Vec3 inward(const Mesh& m, Index k) {
+  const Vec3 a = m.point(m.tri(k)[0]), b = m.point(m.tri(k)[1]), c = m.point(m.tri(k)[2]);
+  return unit(cross(sub(c, a), sub(b, a)));
+}
+
+void first_heights(const Mesh& m, const LayerBuilder& b, double h0, LayerReport& r) {
+  const Index nc = static_cast<Index>(b.wall_verts().size());
+  std::vector<std::vector<Vec3>> col_normals(nc);
+  std::vector<Index> vert2col(m.num_verts(), kInvalid);
+  for (Index c = 0; c < nc; ++c) vert2col[b.wall_verts()[c]] = c;
+  for (Index k : b.wall_tris())
+    for (int i = 0; i < 3; ++i) col_normals[vert2col[m.tri(k)[i]]].push_back(inward(m, k));
+  std::vector<double> all, ridges;
+  for (Index c = 0; c < nc; ++c) {
+    if (b.column_layers()[c] < 1) continue;
+    const Vec3 step = sub(m.point(b.column_vertex(c, 1)), m.point(b.column_vertex(c, 0)));
+    double h = INFINITY, min_cos = 1;
+    for (const Vec3& n : col_normals[c]) {
+      h = std::min(h, dot(step, n));
+      for (const Vec3& n2 : col_normals[c]) min_cos = std::min(min_cos, dot(n, n2));
+    }
+    all.push_back(h / h0);
+    if (min_cos < std::cos(30.0 * M_PI / 180.0)) ridges.push_back(h / h0);
+  }
+  r.first_height_ratio = Distribution::of(all);
+  r.first_height_ratio_ridges = Distribution::of(ridges);
+}
+
+void coverage(const Mesh& m, const LayerBuilder& b, int layers, LayerReport& r) {
+  std::map<Index, std::vector<int>> prisms_by_face;  // wall tri -> prism count
+  for (Index k : b.wall_tris()) prisms_by_face[k] = {0};
+  for (const LayerElement& e : b.elements())
+    if (!e.is_tet && e.type == HybridType::Prism && e.complete) ++prisms_by_face[e.wall_tri][0];
+  std::map<Index, std::pair<Index, double>> full_and_sum;
+  for (const auto& [k, count] : prisms_by_face) {
+    TagCoverage& t = r.coverage[m.tri2tag[k]];
+    ++t.faces;
+    full_and_sum[m.tri2tag[k]].first += count[0] >= layers;
+    full_and_sum[m.tri2tag[k]].second += count[0];
+  }
+  for (auto& [tag, t] : r.coverage) {
+    t.full_fraction = t.faces ? double(full_and_sum[tag].first) / t.faces : 0;
+    t.mean_layers = t.faces ? full_and_sum[tag].second / t.faces : 0;
+  }
+}
+
+void element_quality(const Mesh& m, const LayerBuilder& b, LayerReport& r) {
+  std::vector<double> dihedral, aspect, skew;
+  const auto& bytes = b.frozen().bytes();
+  for (Index t = 0; t < static_cast<Index>(bytes.size()); ++t) {
+    if (!bytes[t] || !m.tet_alive(t)) continue;
+    const TetQuality q = tet_quality(m, t);
+    dihedral.push_back(q.min_dihedral_deg);
+    aspect.push_back(q.aspect_ratio);
+  }
+  for (const LayerElement& e : b.elements()) {
+    if (e.is_tet || e.type != HybridType::Prism) continue;
+    const Vec3 n = unit(cross(sub(m.point(e.verts[1]), m.point(e.verts[0])), sub(m.point(e.verts[2]), m.point(e.verts[0]))));
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 edge = unit(sub(m.point(e.verts[i + 3]), m.point(e.verts[i])));
+      skew.push_back(std::acos(std::clamp(dot(edge, n), -1.0, 1.0)) * 180.0 / M_PI);
+    }
+  }
+  r.min_dihedral_deg = Distribution::of(dihedral);
+  r.aspect_ratio = Distribution::of(aspect);
+  r.column_skew_deg = Distribution::of(skew);
+}
+
+void write_distribution(JsonWriter& j, const char* name, const Distribution& d) {
+  j.key(name).begin_object();
+  j.key("count").value(static_cast<double>(d.count));
+  j.key("min").value(d.min).key("mean").value(d.mean).key("max").value(d.max);
+  j.key("quantiles_0_5_25_50_75_95_100").begin_array();
+  for (double q : d.quantiles) j.value(q);
+  j.end_array().end_object();
+}
+
+}  // namespace
+
+Distribution Distribution::of(std::vector<double> v) {
+  Distribution d;
+  d.count = static_cast<std::int64_t>(v.size());
+  if (v.empty()) return d;
+  std::sort(v.begin(), v.end());
+  d.min = v.front();
+  d.max = v.back();
+  double sum = 0;
+  for (double x : v) sum += x;
+  d.mean = sum / v.size();
+  for (double q : {0.0, 0.05, 0.25, 0.5, 0.75, 0.95, 1.0}) d.quantiles.push_back(v[static_cast<std::size_t>(q * (v.size() - 1))]);
+  return d;
+}
+
+LayerReport make_layer_report(const Mesh& m, const LayerBuilder& b, const LayerOptions& o) {
+  LayerReport r;
+  r.layers_requested = o.layers;
+  r.first_height = o.first_height;
+  r.per_layer = b.stats();
+  for (const auto& s : r.per_layer) r.seconds += s.seconds;
+  coverage(m, b, o.layers, r);
+  first_heights(m, b, o.first_height, r);
+  element_quality(m, b, r);
+  for (Index c = 0; c < static_cast<Index>(b.column_stops().size()); ++c) {
+    const ColumnStop s = b.column_stops()[c];
+    if (s == ColumnStop::Active) continue;
+    std::string why = to_string(s);
+    if (s == ColumnStop::Insertion) why += std::string(":") + to_string(b.column_status()[c]);
+    ++r.column_stops[why];
+  }
+  const ValidityReport v = check_mesh(m);
+  r.valid = v.ok();
+  r.problems = v.num_problems();
+  return r;
+}
+
+void write_layer_report_json(const LayerReport& r, std::ostream& os) {
+  JsonWriter j(os);
+  j.begin_object();
+  j.key("layers_requested").value(r.layers_requested);
+  j.key("first_height").value(r.first_height);
+  j.key("seconds").value(r.seconds);
+  j.key("valid").value(r.valid);
+  j.key("problems").value(static_cast<double>(r.problems));
+  j.key("per_layer").begin_array();
+  for (const auto& s : r.per_layer) {
+    j.begin_object();
+    j.key("layer").value(s.layer + 1).key("height").value(s.height);
+    j.key("attempted").value(s.attempted).key("inserted").value(s.inserted);
+    j.key("prisms").value(s.prisms).key("pyramids").value(s.pyramids).key("tets").value(s.tets);
+    j.key("sweeps").value(s.sweeps).key("seconds").value(s.seconds);
+    j.key("prisms_per_second").value(s.seconds > 0 ? s.prisms / s.seconds : 0.0);
+    j.end_object();
+  }
+  j.end_array();
+  j.key("coverage").begin_object();
+  for (const auto& [tag, c] : r.coverage) {
+    j.key(std::to_string(tag)).begin_object();
+    j.key("faces").value(c.faces).key("full_fraction").value(c.full_fraction).key("mean_layers").value(c.mean_layers);
+    j.end_object();
+  }
+  j.end_object();
+  write_distribution(j, "first_height_reached_over_requested", r.first_height_ratio);
+  write_distribution(j, "first_height_reached_over_requested_at_ridges", r.first_height_ratio_ridges);
+  write_distribution(j, "layer_tet_min_dihedral_deg", r.min_dihedral_deg);
+  write_distribution(j, "layer_tet_aspect_ratio", r.aspect_ratio);
+  write_distribution(j, "prism_column_skew_deg", r.column_skew_deg);
+  j.key("column_stops").begin_object();
+  for (const auto& [why, n] : r.column_stops) j.key(why).value(n);
+  j.end_object();
+  j.end_object();
+  os << "\n";
+}
+
+}  // namespace lamina

@@ -1,0 +1,44 @@
+// What a layer run achieved, measured on the mesh (issue: the layer report).
+#pragma once
+
+#include <map>
+#include <ostream>
+#include <vector>
+
+#include "layers/layers.hpp"
+
+namespace lamina {
+
+struct Distribution {
+  std::int64_t count = 0;
+  double min = 0, mean = 0, max = 0;
+  std::vector<double> quantiles;  // 0, 5, 25, 50, 75, 95, 100 %
+  static Distribution of(std::vector<double> values);
+};
+
+struct TagCoverage {
+  Index faces = 0;
+  double full_fraction = 0;   // faces with all N layers as prisms
+  double mean_layers = 0;     // mean number of prism layers per face
+};
+
+struct LayerReport {
+  int layers_requested = 0;
+  double first_height = 0;
+  std::vector<LayerStats> per_layer;
+  std::map<Index, TagCoverage> coverage;  // by wall tag
+  Distribution first_height_ratio;        // reached / requested, columns with >= 1 layer
+  Distribution first_height_ratio_ridges; // the same at ridge columns (feature angle > 30 deg)
+  Distribution min_dihedral_deg;          // tets of K
+  Distribution aspect_ratio;              // tets of K
+  Distribution column_skew_deg;           // angle of lateral edges to the base normal (prisms)
+  std::map<std::string, Index> column_stops;  // reason -> columns
+  bool valid = false;
+  std::size_t problems = 0;
+  double seconds = 0;
+};
+
+LayerReport make_layer_report(const Mesh& m, const LayerBuilder& b, const LayerOptions& o);
+void write_layer_report_json(const LayerReport& r, std::ostream& os);
+
+}  // namespace lamina
