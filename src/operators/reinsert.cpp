@@ -103,8 +103,8 @@ Status Reinserter::move_once(Index p, const Vec3& target, const MoveConstraint& 
 Status Reinserter::grow(Index p, const Vec3& target, const MoveConstraint& c, const FrozenSet* frozen,
                         std::vector<FaceLink>* blocking) {
   cavity_.reset(m_);
-  m_.ball(p, scratch_);
-  for (Index t : scratch_) {
+  m_.ball(p, walk_);
+  for (Index t : walk_) {
     if (frozen && frozen->contains(t)) return Status::Frozen;
     cavity_.add(t);
   }
@@ -182,9 +182,9 @@ Status Reinserter::surface_part(Index p, const Vec3& target, const MoveConstrain
       if (p == kInvalid && c.motion == Motion::Ridge && splits_edge(a, b, target)) continue;
       fan_keys.insert(fan_keys.end(), {std::min(a, b), std::max(a, b)});
       if (good_triangle(a, b, o, target)) continue;
-      m_.shell(a, b, scratch_);
+      m_.shell(a, b, walk_);
       bool grew = false;
-      for (Index t : scratch_) {
+      for (Index t : walk_) {
         if (frozen && frozen->contains(t)) return Status::Frozen;
         grew |= cavity_.add(t);
       }

@@ -20,7 +20,9 @@
 // by the layer inserter).
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "mesh/mesh.hpp"
@@ -66,6 +68,8 @@ struct ReinsertStats {
 
 class Reinserter {
  public:
+  using EdgeKey = std::pair<Index, Index>;
+
   explicit Reinserter(Mesh& m, ReinsertOptions options = {});
 
   // Moves vertex p to target. frozen may be null.
@@ -114,12 +118,33 @@ class Reinserter {
   bool good_triangle(Index a, Index b, Index c, const Vec3& target) const;
   void finish(Status s);
 
+  struct ConeFace {
+    std::array<Index, 4> verts;
+    Index tag;
+    int slot;  // the local vertex replaced by P
+    FaceLink outside;
+  };
+  struct Side {
+    EdgeKey key;
+    Index tet;
+    int face;
+    bool operator<(const Side& o) const { return key < o.key; }
+  };
+  // Buffers reused across calls (no allocation in the steady state).
+  struct Scratch {
+    std::vector<EdgeKey> cone_edges, fan_edges, single;
+    std::vector<Index> keep, slide_tris;
+    std::vector<ConeFace> cone;
+    std::vector<Side> sides;
+  };
+
   Mesh& m_;
   ReinsertOptions options_;
+  Scratch scratch_;
   ReinsertStats stats_;
   Cavity cavity_;
   Plan plan_;
-  std::vector<Index> scratch_;
+  std::vector<Index> walk_;
   std::vector<FaceLink> internal_, boundary_;
   std::vector<SurfaceComponent> comps_;
   Index last_cavity_ = 0;

@@ -10,15 +10,8 @@
 namespace lamina {
 namespace {
 
-using EdgeKey = std::pair<Index, Index>;
+using EdgeKey = Reinserter::EdgeKey;
 EdgeKey edge_key(Index a, Index b) { return {std::min(a, b), std::max(a, b)}; }
-
-struct ConeFace {
-  std::array<Index, 4> verts;
-  Index tag;
-  int slot;       // the local vertex replaced by P
-  FaceLink outside;
-};
 
 }  // namespace
 
@@ -45,7 +38,12 @@ Status Reinserter::make_plan(Index p, const Vec3& target, const MoveConstraint& 
         plan_.fan.insert(plan_.fan.end(), {edges[e], edges[e + 1], comp.tag});
   }
   // Edges of the cone base used once must be exactly the fan edges.
-  std::vector<EdgeKey> cone_edges, fan_edges;
+  auto& cone_edges = scratch_.cone_edges;
+  auto& fan_edges = scratch_.fan_edges;
+  auto& single = scratch_.single;
+  cone_edges.clear();
+  fan_edges.clear();
+  single.clear();
   for (FaceLink f : plan_.cone) {
     auto v = m_.face_verts(link_tet(f), link_face(f));
     for (int e = 0; e < 3; ++e) cone_edges.push_back(edge_key(v[e], v[(e + 1) % 3]));
@@ -53,7 +51,6 @@ Status Reinserter::make_plan(Index p, const Vec3& target, const MoveConstraint& 
   for (std::size_t e = 0; e < plan_.fan.size(); e += 3) fan_edges.push_back(edge_key(plan_.fan[e], plan_.fan[e + 1]));
   std::sort(cone_edges.begin(), cone_edges.end());
   std::sort(fan_edges.begin(), fan_edges.end());
-  std::vector<EdgeKey> single;
   for (std::size_t k = 0; k < cone_edges.size();) {
     std::size_t e = k + 1;
     while (e < cone_edges.size() && cone_edges[e] == cone_edges[k]) ++e;
@@ -64,7 +61,8 @@ Status Reinserter::make_plan(Index p, const Vec3& target, const MoveConstraint& 
   if (single != fan_edges) return Status::Topology;
 
   // Vertices of the cavity on no cone face disappear; features must not.
-  std::vector<Index> keep;
+  auto& keep = scratch_.keep;
+  keep.clear();
   for (FaceLink f : plan_.cone) {
     auto v = m_.face_verts(link_tet(f), link_face(f));
     keep.insert(keep.end(), v.begin(), v.end());
@@ -90,8 +88,8 @@ Status Reinserter::make_plan(Index p, const Vec3& target, const MoveConstraint& 
 
 // H - C_P + B_P. p == kInvalid inserts a new vertex at target.
 void Reinserter::commit(Index p, const Vec3& target) {
-  std::vector<ConeFace> cone;
-  cone.reserve(plan_.cone.size());
+  auto& cone = scratch_.cone;
+  cone.clear();
   for (FaceLink f : plan_.cone) {
     const Index t = link_tet(f);
     ConeFace cf;
@@ -101,7 +99,8 @@ void Reinserter::commit(Index p, const Vec3& target) {
     cf.outside = m_.mirror(t, cf.slot);
     cone.push_back(cf);
   }
-  std::vector<Index> slide_tris;
+  auto& slide_tris = scratch_.slide_tris;
+  slide_tris.clear();
   for (FaceLink f : plan_.slide) slide_tris.push_back(link_tri_index(m_.mirror(link_tet(f), link_face(f))));
   last_cavity_ = cavity_.size();
   stats_.add_cavity(last_cavity_);
@@ -111,14 +110,8 @@ void Reinserter::commit(Index p, const Vec3& target) {
   else
     m_.set_point(p, target);
 
-  struct Side {
-    EdgeKey key;
-    Index tet;
-    int face;
-    bool operator<(const Side& o) const { return key < o.key; }
-  };
-  std::vector<Side> sides;
-  sides.reserve(3 * cone.size());
+  auto& sides = scratch_.sides;
+  sides.clear();
   for (ConeFace& cf : cone) {
     cf.verts[cf.slot] = p;
     const Index nt = m_.add_tet(cf.verts[0], cf.verts[1], cf.verts[2], cf.verts[3], cf.tag);
