@@ -33,7 +33,10 @@ struct LayerOptions {
   std::vector<Index> slide_tags;   // symmetry planes: column points stay in them
   double max_stretch = 3.0;        // cap on |x| (the step at folds)
   int max_sweeps = 10;             // re-sweeps over points not inserted yet
-  ReinsertOptions insert;          // options of the constrained inserter
+  // Options of the constrained inserter. New boundary triangles on sliding
+  // planes are as thin as the layer (angles ~ h / edge), so no minimum angle
+  // is imposed here, only orientation; no Steiner points.
+  ReinsertOptions insert{0.0, 50000, 64, false};
 };
 
 // Why a column stopped (or kActive).

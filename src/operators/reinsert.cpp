@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "base/log.hpp"
 #include "mesh/predicates.hpp"
 
 namespace lamina {
@@ -67,6 +68,7 @@ bool Reinserter::good_triangle(Index a, Index b, Index c, const Vec3& target) co
   const Vec3 q[3] = {pa, pb, target};
   const double min_sin = std::sin(options_.min_surface_angle_deg * M_PI / 180.0);
   const double area2 = norm(n_new);
+  if (!(area2 > 0)) return false;
   for (int k = 0; k < 3; ++k) {
     const double l1 = norm(sub(q[(k + 1) % 3], q[k])), l2 = norm(sub(q[(k + 2) % 3], q[k]));
     if (!(area2 >= min_sin * l1 * l2)) return false;  // sin(angle at k) = area2 / (l1 l2)
@@ -142,7 +144,13 @@ Status Reinserter::grow_volume(Index p, const Vec3& target, const FrozenSet* fro
       if (visible(link_tet_face(t, i), target)) continue;
       if (!link_is_tet(l)) return Status::Topology;  // open face: not a closed mesh
       const Index n = link_tet(l);
-      if (frozen && frozen->contains(n)) return Status::Frozen;
+      if (frozen && frozen->contains(n)) {
+        if (log::enabled(LogLevel::Debug)) {
+          auto f = m_.face_verts(t, i);
+          log::debug("cavity needs frozen tet ", n, " behind face (", f[0], " ", f[1], " ", f[2], ") of tet ", t);
+        }
+        return Status::Frozen;
+      }
       cavity_.add(n);
       if (cavity_.size() > options_.max_cavity_tets) return Status::CavityTooLarge;
     }
