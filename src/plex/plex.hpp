@@ -5,7 +5,13 @@
 // says whether it is collective. Orientation: DMPlex wants tets with
 // det[v1-v0, v2-v0, v3-v0] < 0, the opposite of Mesh; conversion swaps two
 // vertices each way. Labels: "Face Sets" (boundary triangle tags), "Cell
-// Sets" (region tags), as the Gmsh reader and PETSc adaptors use.
+// Sets" (region tags), "Edge Sets" (feature edge tags, on DM edges) and
+// "Vertex Sets" (non-zero vertex references), as the Gmsh reader and PETSc
+// adaptors use. Not carried by a DM: tag names, vertex classes, hybrid
+// records; feature edges come back lower vertex number first.
+//
+// Errors: a PETSc error code; a failure on one rank is agreed on (the other
+// ranks return an error too) before any further collective call.
 #pragma once
 
 #include <petscdmplex.h>
@@ -37,22 +43,50 @@ struct PartitionInterior {
 };
 
 // Collective. Extracts this rank's cells of a distributed (overlap 0) dm.
+// Local vertex i is DM vertex point vStart + i; local tet t is cell t.
+// Boundary triangles are the true boundary faces (with their Face Sets tag);
+// faces on the partition interface have no triangle, are left unlinked
+// (kNoLink) and are flagged in face2interface. A tet is frozen when any of
+// its vertices is shared with another rank through the point SF (this covers
+// interface faces and partitions that touch only at an edge or a vertex).
+// vert2global: DMPlexGetVertexNumbering (the same on every rank holding the
+// vertex); vert2owner: the rank owning the vertex in the point SF.
 PetscErrorCode extract_partition_interior(DM dm, PartitionInterior* part);
 
 // Collective. Rebuilds one distributed DMPlex from every rank's (possibly
 // changed) partition: cells keep their rank, vertices keep their global
 // number where they had one and new vertices get fresh numbers; labels
 // "Face Sets" and "Cell Sets" are rebuilt.
+// Input rules: live tets of part.mesh are the rank's cells (dead slots are
+// skipped); a vertex with vert2global < 0, or beyond the end of vert2global,
+// is new and owned by this rank; other vertices keep vert2owner. Shared
+// (frozen) vertices must be unchanged. Vertices are renumbered so that every
+// rank owns a contiguous block (its owned vertices still in use, in local
+// order); unused owned vertices are dropped. Every triangle of part.mesh must
+// be a face of its tets (it gets "Face Sets" = tri2tag).
 PetscErrorCode rebuild_distributed(MPI_Comm comm, const PartitionInterior& part, DM* dm);
 
 // Collective. Repartitions a distributed dm (DMPlexDistribute on it) so that
 // former partition-interface cells become interior on some rank.
 PetscErrorCode repartition(DM dm, DM* moved);
+// Collective. The interface shift behind repartition: every cell with a
+// vertex also held by a higher rank (towards_higher) or a lower rank moves to
+// the highest (lowest) such rank, so the cells that were frozen on one side
+// become interior on the other. repartition uses towards_higher = true;
+// alternate the direction between rounds to keep the load balanced. On one
+// rank, *moved is dm with a new reference.
+PetscErrorCode repartition_shift(DM dm, PetscBool towards_higher, DM* moved);
 
 // Collective. HDF5 through PETSc's DMPlex viewer plus an XDMF file beside it
-// (path with .xmf) for ParaView. Written atomically (temporary, renamed).
+// (path with .h5 replaced by .xmf, or .xmf appended) for ParaView, written by
+// us from the datasets /viz/topology/cells and /geometry/vertices (no h5py
+// needed). The .h5 is written to "<path>.tmp-<pid>" and renamed; the .xmf
+// through AtomicFile. The DM is stored under the name "lamina" (its own name
+// is restored afterwards).
 PetscErrorCode write_dmplex_h5(DM dm, const std::string& path);
 // Collective. Loads on rank 0 (PETSc 3.18 DMLoad), interpolated, labels kept.
+// A missing file, a file without the HDF5 signature, a broken HDF5 file or
+// one without a DMPlex topology is an error naming the path.
 PetscErrorCode read_dmplex_h5(MPI_Comm comm, const std::string& path, DM* dm);
 
 // Convenience for the CLI and tests (PETSc must be initialised): file <-> Mesh

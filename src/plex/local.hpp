@@ -1,0 +1,82 @@
+// Internal to src/plex: a rank's local view of an interpolated tet DMPlex,
+// in Mesh conventions (positively oriented tets, outward triangles), and the
+// small PETSc helpers shared by the bridge's files.
+#pragma once
+
+#include <petscdmplex.h>
+#include <petscsf.h>
+
+#include <string>
+#include <vector>
+
+#include "mesh/mesh.hpp"
+
+namespace lamina::plex::detail {
+
+// The local cells of a DM, vertices numbered p - vStart (all local vertices).
+struct LocalView {
+  PetscInt vStart = 0, vEnd = 0;          // vertex stratum
+  PetscInt cStart = 0, cEnd = 0;          // cell stratum
+  std::vector<double> vert2coords;        // stride 3, local vertices
+  std::vector<char> vert2shared;          // 1: in the point SF (leaf or root with degree > 0)
+  std::vector<int> vert2owner;            // owner rank of each local vertex
+  std::vector<Index> vert2ref;            // "Vertex Sets" value, 0 when none
+  std::vector<PetscInt> tet2verts;        // stride 4, local vertex ids, Mesh orientation
+  std::vector<Index> tet2tag;             // "Cell Sets" value, 0 when none
+  std::vector<PetscInt> tri2verts;        // stride 3: true boundary faces, outward
+  std::vector<Index> tri2tag;             // "Face Sets" value, 0 when none
+  std::vector<PetscInt> tri2face;         // DM face point of each triangle
+  std::vector<char> face2interface;       // per 4*t+i: face is shared with another rank
+  std::vector<PetscInt> edge2verts;       // stride 2: edges with an "Edge Sets" value
+  std::vector<Index> edge2tag;            // their "Edge Sets" value
+  std::vector<char> edge2owned;           // 1: this rank owns the edge point
+};
+
+// Not collective (but the point SF degree computation is: call on all ranks).
+// dm must be an interpolated 3D tet DMPlex (overlap 0 when distributed).
+PetscErrorCode read_local_view(DM dm, LocalView* view);
+
+// Marks points of [pStart, pEnd) that are shared through the point SF
+// (leaves and roots of degree > 0); point2owner gets the owner rank
+// (this rank for roots). Collective.
+PetscErrorCode shared_points(DM dm, std::vector<char>* point2shared, std::vector<int>* point2owner);
+
+// Vertex points (in [vStart, vEnd)) of a point's closure, in closure order.
+PetscErrorCode closure_vertices(DM dm, PetscInt point, std::vector<PetscInt>* verts);
+
+// det[b-a, c-a, d-a] of four points (stride-3 coordinates).
+double orient_det(const double* a, const double* b, const double* c, const double* d);
+
+// Labels the join of n vertex points (an edge for 2, a face for 3) with
+// value in label name; errors naming the vertices when they span no point.
+PetscErrorCode label_join(DM dm, const char* name, PetscInt n, const PetscInt pts[], PetscInt value);
+
+// Collective agreement on a local status: returns ierr on the ranks where it
+// failed and an error on the others when any rank failed, so no rank goes on
+// to a collective call alone.
+PetscErrorCode agree(MPI_Comm comm, PetscErrorCode ierr);
+
+// Label value or fallback when the label or value is absent.
+PetscErrorCode label_value(DM dm, const char* name, PetscInt point, PetscInt fallback, PetscInt* value);
+
+// Pushes an error handler that records the first PETSc error message
+// (without printing) for the lifetime of the object.
+class ErrorCapture {
+ public:
+  ErrorCapture();
+  ~ErrorCapture();
+  ErrorCapture(const ErrorCapture&) = delete;
+  ErrorCapture& operator=(const ErrorCapture&) = delete;
+  // "function: message" of the first error since construction, "" if none.
+  const std::string& message() const { return message_; }
+
+ private:
+  static PetscErrorCode handler(MPI_Comm comm, int line, const char* func, const char* file, PetscErrorCode n,
+                                PetscErrorType p, const char* mess, void* ctx);
+  std::string message_;
+};
+
+// Throws lamina::Error "<what>: <PETSc message>" when ierr != 0.
+void throw_on_petsc_error(PetscErrorCode ierr, const ErrorCapture& capture, const std::string& what);
+
+}  // namespace lamina::plex::detail

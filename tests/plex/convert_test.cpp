@@ -1,0 +1,163 @@
+// Mesh <-> DMPlex conversion on one rank.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "mesh/check.hpp"
+#include "mesh/generate.hpp"
+#include "plex/plex.hpp"
+#include "plex_test_util.hpp"
+
+namespace lamina::plex {
+namespace {
+
+TEST(PlexConvert, BoxRoundTripIsExact) {
+  const Mesh box = generate_box(4);
+  DM dm = nullptr;
+  ASSERT_EQ(mesh_to_dmplex(PETSC_COMM_SELF, box, &dm), 0);
+  PetscInt cStart, cEnd, vStart, vEnd;
+  DMPlexGetHeightStratum(dm, 0, &cStart, &cEnd);
+  DMPlexGetDepthStratum(dm, 0, &vStart, &vEnd);
+  EXPECT_EQ(cEnd - cStart, box.num_live_tets());
+  EXPECT_EQ(vEnd - vStart, box.num_verts());
+  EXPECT_EQ(test::check_dm(dm), 0);
+
+  Mesh back;
+  ASSERT_EQ(dmplex_to_mesh(dm, &back), 0);
+  DMDestroy(&dm);
+  // Vertex order is the global vertex number, i.e. the original order.
+  EXPECT_EQ(back.vert2coords, box.vert2coords);
+  EXPECT_EQ(test::canonical_difference(back, box), "");
+  // Exactly the same content (tet vertex order included) but the tag names,
+  // which a DM does not carry.
+  Mesh unnamed = box;
+  unnamed.region_names.clear();
+  unnamed.surface_names.clear();
+  std::string why;
+  EXPECT_TRUE(back.same_content(unnamed, &why)) << why;
+  const ValidityReport report = check_mesh(back);
+  EXPECT_TRUE(report.ok()) << report.summary();
+}
+
+TEST(PlexConvert, VertexRefsAndFeatureEdgesRoundTrip) {
+  const Mesh box = test::decorated_box(3);
+  ASSERT_EQ(box.num_edges(), 12 * 3);
+  DM dm = nullptr;
+  ASSERT_EQ(mesh_to_dmplex(PETSC_COMM_SELF, box, &dm), 0);
+  const auto edge_sets = test::global_stratum_sizes(dm, "Edge Sets");
+  EXPECT_EQ(edge_sets.size(), 3u);
+  for (const auto& [tag, n] : edge_sets) EXPECT_EQ(n, 4 * 3) << "Edge Sets " << tag;
+  Mesh back;
+  ASSERT_EQ(dmplex_to_mesh(dm, &back), 0);
+  DMDestroy(&dm);
+  EXPECT_EQ(back.vert2ref, box.vert2ref);
+  EXPECT_EQ(test::canonical_difference(back, box), "");
+  // Edges come back lower vertex first, as decorated_box stores them.
+  Mesh unnamed = box;
+  unnamed.region_names.clear();
+  unnamed.surface_names.clear();
+  std::string why;
+  EXPECT_TRUE(back.same_content(unnamed, &why)) << why;
+}
+
+TEST(PlexConvert, LabelsCarryTags) {
+  Mesh box = generate_box(3);
+  for (Index t = 0; t < box.num_tet_slots(); ++t) box.tet2tag[t] = 10 + t % 3;
+  DM dm = nullptr;
+  ASSERT_EQ(mesh_to_dmplex(PETSC_COMM_SELF, box, &dm), 0);
+  const auto faces = test::global_stratum_sizes(dm, "Face Sets");
+  const auto cells = test::global_stratum_sizes(dm, "Cell Sets");
+  const auto tri_counts = test::tri_tag_counts(box);
+  ASSERT_EQ(faces.size(), tri_counts.size());
+  for (const auto& [tag, n] : tri_counts) EXPECT_EQ(faces.at(tag), n) << "Face Sets " << tag;
+  ASSERT_EQ(cells.size(), 3u);
+  Index total = 0;
+  for (const auto& [tag, n] : cells) total += n;
+  EXPECT_EQ(total, box.num_live_tets());
+  // Labelled faces are faces (height 1).
+  DMLabel label;
+  DMGetLabel(dm, "Face Sets", &label);
+  IS is;
+  DMLabelGetStratumIS(label, 1, &is);
+  PetscInt n;
+  const PetscInt* pts;
+  ISGetLocalSize(is, &n);
+  ISGetIndices(is, &pts);
+  PetscInt fStart, fEnd;
+  DMPlexGetHeightStratum(dm, 1, &fStart, &fEnd);
+  for (PetscInt k = 0; k < n; ++k) EXPECT_TRUE(pts[k] >= fStart && pts[k] < fEnd);
+  ISRestoreIndices(is, &pts);
+  ISDestroy(&is);
+
+  Mesh back;
+  ASSERT_EQ(dmplex_to_mesh(dm, &back), 0);
+  DMDestroy(&dm);
+  EXPECT_EQ(test::canonical_difference(back, box), "");
+}
+
+TEST(PlexConvert, SplitTetRoundTrip) {
+  Mesh box = generate_box(2);
+  const Index before = box.num_live_tets();
+  test::split_tet(box, 0);  // tet 0 has a boundary face
+  box.build_adjacency();
+  ASSERT_TRUE(check_mesh(box).ok()) << check_mesh(box).summary();
+  DM dm = nullptr;
+  ASSERT_EQ(mesh_to_dmplex(PETSC_COMM_SELF, box, &dm), 0);
+  EXPECT_EQ(test::check_dm(dm), 0);
+  Mesh back;
+  ASSERT_EQ(dmplex_to_mesh(dm, &back), 0);
+  DMDestroy(&dm);
+  EXPECT_EQ(back.num_live_tets(), before + 3);
+  EXPECT_EQ(test::canonical_difference(back, box), "");
+}
+
+TEST(PlexConvert, SerialExtractAndRebuild) {
+  const Mesh box = test::decorated_box(3);
+  DM dm = nullptr, rebuilt = nullptr;
+  ASSERT_EQ(mesh_to_dmplex(PETSC_COMM_SELF, box, &dm), 0);
+  PartitionInterior part;
+  ASSERT_EQ(extract_partition_interior(dm, &part), 0);
+  // One rank: no interface, nothing frozen, global numbers are the original ones.
+  EXPECT_EQ(std::count(part.tet2frozen.begin(), part.tet2frozen.end(), 1), 0);
+  EXPECT_EQ(std::count(part.face2interface.begin(), part.face2interface.end(), 1), 0);
+  for (Index v = 0; v < part.mesh.num_verts(); ++v) EXPECT_EQ(part.vert2global[v], v);
+  EXPECT_EQ(test::canonical_difference(part.mesh, box), "");
+  test::split_tet(part.mesh, 5);
+  part.vert2global.push_back(-1);
+  ASSERT_EQ(rebuild_distributed(PETSC_COMM_SELF, part, &rebuilt), 0);
+  EXPECT_EQ(test::check_dm(rebuilt), 0);
+  Mesh back;
+  ASSERT_EQ(dmplex_to_mesh(rebuilt, &back), 0);
+  EXPECT_EQ(test::canonical_difference(back, part.mesh), "");
+  EXPECT_EQ(back.num_verts(), box.num_verts() + 1);
+  DM moved = nullptr;
+  ASSERT_EQ(repartition(rebuilt, &moved), 0);
+  EXPECT_EQ(moved, rebuilt);  // nothing to move on one rank
+  DMDestroy(&moved);
+  DMDestroy(&rebuilt);
+  DMDestroy(&dm);
+}
+
+TEST(PlexConvert, TriangleOffTheMeshIsAnError) {
+  Mesh box = generate_box(2);
+  // Three vertices that do not span a face: the corners (0,0,0), (1,0,0), (0,1,1).
+  Index v0 = kInvalid, v1 = kInvalid, v2 = kInvalid;
+  for (Index v = 0; v < box.num_verts(); ++v) {
+    const Vec3 p = box.point(v);
+    if (p == Vec3{0, 0, 0}) v0 = v;
+    if (p == Vec3{1, 0, 0}) v1 = v;
+    if (p == Vec3{0, 1, 1}) v2 = v;
+  }
+  ASSERT_NE(v2, kInvalid);
+  box.tri2verts.insert(box.tri2verts.end(), {v0, v1, v2});
+  box.tri2tag.push_back(9);
+  DM dm = nullptr;
+  PetscPushErrorHandler(PetscReturnErrorHandler, nullptr);
+  const PetscErrorCode ierr = mesh_to_dmplex(PETSC_COMM_SELF, box, &dm);
+  PetscPopErrorHandler();
+  EXPECT_NE(ierr, 0);
+  DMDestroy(&dm);
+}
+
+}  // namespace
+}  // namespace lamina::plex
