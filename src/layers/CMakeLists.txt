@@ -1,1 +1,1 @@
-lamina_folder_library(lamina_layers DEPS lamina_operators lamina_mesh)
+lamina_folder_library(lamina_layers DEPS lamina_operators lamina_mesh lamina_io)

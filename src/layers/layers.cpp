@@ -172,15 +172,16 @@ Vec3 LayerBuilder::step(Index c, int /*layer*/, bool* ok) {
 
 bool LayerBuilder::insert_column(Index c, const Vec3& q) {
   const Index v = columns_[c].back();
-  std::vector<Index> seed;
-  for (Index t : m_.ball(v))
-    if (!frozen_.contains(t)) seed.push_back(t);
+  m_.ball(v, ball_);
+  seed_.clear();
+  for (Index t : ball_)
+    if (!frozen_.contains(t)) seed_.push_back(t);
   const auto& slide = col_slide_[c];
   const MoveConstraint mc = slide[1] != kInvalid   ? MoveConstraint::ridge(slide[0], slide[1])
                             : slide[0] != kInvalid ? MoveConstraint::surface(slide[0])
                                                    : MoveConstraint::interior();
   Index nv = kInvalid;
-  const Status s = inserter_.insert_seeded(seed, q, mc, &frozen_, &nv);
+  const Status s = inserter_.insert_seeded(seed_, q, mc, &frozen_, &nv);
   column_status_[c] = s;
   if (s != Status::Applied) return false;
   if (static_cast<Index>(vert2wall_.size()) < m_.num_verts()) vert2wall_.resize(m_.num_verts(), kInvalid);
@@ -192,21 +193,33 @@ bool LayerBuilder::insert_column(Index c, const Vec3& q) {
 // New tets of q lying inside the prism (or pyramid, tet) of a wall face of
 // column c join K (the paper's K1, K2, K3).
 void LayerBuilder::freeze_new_tets(Index c, Index q) {
-  for (Index t : m_.ball(q)) {
+  // The vertex sets of the prisms around the column, built once.
+  struct PrismSet {
+    Index face;
+    Index verts[6];
+    int n;
+  };
+  PrismSet sets[64];
+  int nsets = 0;
+  for (Index k = wall2faces_start_[c]; k < wall2faces_start_[c + 1] && nsets < 64; ++k) {
+    PrismSet& p = sets[nsets++];
+    p.face = wall2faces_[k];
+    p.n = 0;
+    for (Index col : face2cols_[p.face]) {
+      p.verts[p.n++] = columns_[col].back();
+      if (new_top_[col] != kInvalid) p.verts[p.n++] = new_top_[col];
+    }
+  }
+  m_.ball(q, ball_);
+  for (Index t : ball_) {
     const Index* tv = m_.tet(t);
-    for (Index k = wall2faces_start_[c]; k < wall2faces_start_[c + 1]; ++k) {
-      const Index f = wall2faces_[k];
-      Index set[6];
-      int n = 0;
-      for (Index col : face2cols_[f]) {
-        set[n++] = columns_[col].back();
-        if (new_top_[col] != kInvalid) set[n++] = new_top_[col];
-      }
+    for (int s = 0; s < nsets; ++s) {
+      const PrismSet& p = sets[s];
       bool inside = true;
-      for (int i = 0; i < 4 && inside; ++i) inside = std::find(set, set + n, tv[i]) != set + n;
+      for (int i = 0; i < 4 && inside; ++i) inside = std::find(p.verts, p.verts + p.n, tv[i]) != p.verts + p.n;
       if (!inside) continue;
       frozen_.insert(t);
-      face_tets_[f].push_back(t);
+      face_tets_[p.face].push_back(t);
       break;
     }
   }

@@ -127,6 +127,7 @@ class LayerBuilder {
   std::vector<LayerStats> stats_;
   std::vector<LayerElement> elements_;
   std::vector<Index> new_top_;         // column -> vertex inserted in the current layer
+  std::vector<Index> ball_, seed_;     // walk buffers
   int layer_ = 0;
 };
 

@@ -54,12 +54,12 @@ Index Mesh::add_tet(Index a, Index b, Index c, Index d, Index tag) {
     tet2tag[t] = tag;
   } else {
     t = num_tet_slots();
-    tet2verts.insert(tet2verts.end(), {a, b, c, d});
-    tet2tets.insert(tet2tets.end(), 4, kNoLink);
+    for (Index v : {a, b, c, d}) tet2verts.push_back(v);
+    for (int i = 0; i < 4; ++i) tet2tets.push_back(kNoLink);
     tet2tag.push_back(tag);
   }
   if (vert2tet.size() < vert2coords.size() / 3) vert2tet.resize(vert2coords.size() / 3, kInvalid);
-  for (Index v : {a, b, c, d}) vert2tet[v] = t;
+  vert2tet[a] = vert2tet[b] = vert2tet[c] = vert2tet[d] = t;
   return t;
 }
 
