@@ -1,0 +1,133 @@
+// lamina layers MESH --wall TAGS ... -o OUT: boundary layers by constrained
+// point insertion inside the given mesh.
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "base/error.hpp"
+#include "base/log.hpp"
+#include "cli.hpp"
+#include "io/file.hpp"
+#include "layers/run.hpp"
+
+namespace lamina::cli {
+namespace {
+
+const char* kLayersUsage =
+    "usage: lamina layers MESH --wall TAGS --layers N (--first-height H | --yplus Y --reynolds RE --ref-length L)\n"
+    "                     [--growth R] [--slide TAGS] [--thickness T] [--hybrid] -o OUT [--report R.json]\n"
+    "\n"
+    "Inserts N boundary layers on the wall surfaces inside the existing mesh,\n"
+    "layer by layer, with the constrained point inserter (no remeshing of the\n"
+    "rest of the volume; cavities reach it only where the layers need room).\n"
+    "\n"
+    "options:\n"
+    "  --wall TAGS         wall surfaces: comma-separated tags or physical names\n"
+    "  --layers N          number of layers (1..10000)\n"
+    "  --first-height H    height of the first layer (mesh units)\n"
+    "  --growth R          ratio between consecutive layer heights (default 1.2)\n"
+    "  --yplus Y           instead of --first-height: y+ of the first cell, with\n"
+    "  --reynolds RE       the Reynolds number and\n"
+    "  --ref-length L      the reference length (flat-plate skin friction\n"
+    "                      cf = 0.026 Re^(-1/7), h0 = Y L / (RE sqrt(cf/2)))\n"
+    "  --slide TAGS        symmetry planes: layer points on them stay in them\n"
+    "  --thickness T       cap on the total layer thickness\n"
+    "  --hybrid            write prisms and pyramids (default: tets only)\n"
+    "  -o, --output OUT    output mesh (.msh .mesh .meshb .vtu .h5)\n"
+    "  --report R.json     write the layer report as JSON\n"
+    "  -h, --help          this help\n";
+
+// "3,wing,7" -> tags, names looked up in the mesh's surface names.
+std::vector<Index> parse_tags(const std::string& text, const Mesh& m, const std::string& option) {
+  std::vector<Index> tags;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item.empty()) throw UsageError(option + ": empty entry in '" + text + "'");
+    bool numeric = item.find_first_not_of("-0123456789") == std::string::npos;
+    if (numeric) {
+      tags.push_back(parse_int(item, option, -(1 << 30), 1 << 30));
+      continue;
+    }
+    bool found = false;
+    for (const auto& [tag, name] : m.surface_names)
+      if (name == item) {
+        tags.push_back(tag);
+        found = true;
+      }
+    if (!found) throw UsageError(option + ": no surface named '" + item + "' in the mesh");
+  }
+  return tags;
+}
+
+void print_summary(const LayerReport& r) {
+  std::cout << "layers: " << r.per_layer.size() << " of " << r.layers_requested << " inserted in " << r.seconds
+            << " s, mesh " << (r.valid ? "valid" : "INVALID") << "\n";
+  for (const auto& [tag, c] : r.coverage)
+    std::cout << "  wall " << tag << ": " << c.faces << " faces, full layers on " << 100.0 * c.full_fraction
+              << "%, mean layers " << c.mean_layers << "\n";
+  std::cout << "  first height reached / requested: min " << r.first_height_ratio.min << ", mean "
+            << r.first_height_ratio.mean << ", max " << r.first_height_ratio.max << "\n";
+  for (const auto& [why, n] : r.column_stops) std::cout << "  columns stopped (" << why << "): " << n << "\n";
+}
+
+}  // namespace
+
+int cmd_layers(const Context& ctx, const std::vector<std::string>& argv) {
+  const Args args = parse_args(argv, {{"--wall", true, ""}, {"--layers", true, ""}, {"--first-height", true, ""},
+                                      {"--growth", true, ""}, {"--yplus", true, ""}, {"--reynolds", true, ""},
+                                      {"--ref-length", true, ""}, {"--slide", true, ""}, {"--thickness", true, ""},
+                                      {"--hybrid", false, ""}, {"--output", true, "-o"}, {"--report", true, ""}});
+  if (args.help) {
+    std::cout << kLayersUsage;
+    return kExitOk;
+  }
+  expect_positional(args, 1, "MESH");
+  for (const char* required : {"--wall", "--layers", "--output"})
+    if (!args.has(required)) throw UsageError(std::string("missing ") + required);
+  const bool yplus = args.has("--yplus") || args.has("--reynolds") || args.has("--ref-length");
+  if (yplus == args.has("--first-height"))
+    throw UsageError("give either --first-height or all of --yplus, --reynolds and --ref-length");
+  if (yplus && !(args.has("--yplus") && args.has("--reynolds") && args.has("--ref-length")))
+    throw UsageError("--yplus needs --reynolds and --ref-length");
+  const std::string out = args.get("--output");
+  if (!io::can_write(out) && io::extension(out) != ".h5") throw UsageError("cannot write '" + out + "': unknown extension");
+
+  Mesh m = read_any(args.positional[0]);
+  LayerOptions o;
+  o.wall_tags = parse_tags(args.get("--wall"), m, "--wall");
+  if (args.has("--slide")) o.slide_tags = parse_tags(args.get("--slide"), m, "--slide");
+  o.layers = parse_int(args.get("--layers"), "--layers", 1, 10000);
+  if (args.has("--growth")) o.growth = parse_double(args.get("--growth"), "--growth");
+  if (args.has("--thickness")) o.max_thickness = parse_double(args.get("--thickness"), "--thickness");
+  if (yplus)
+    o.first_height = first_height_from_yplus(parse_double(args.get("--yplus"), "--yplus"),
+                                             parse_double(args.get("--reynolds"), "--reynolds"),
+                                             parse_double(args.get("--ref-length"), "--ref-length"));
+  else
+    o.first_height = parse_double(args.get("--first-height"), "--first-height");
+  log::info("layers on ", o.wall_tags.size(), " wall surface(s): ", o.layers, " layers, first height ",
+            o.first_height, ", growth ", o.growth);
+  const LayerRun run = build_layers(m, o, args.has("--hybrid"));
+  print_summary(run.report);
+  write_any(m, out, false, {{"layer", layer_cell_data(m, run.tet2layer)}});
+  if (args.has("--report")) {
+    const std::string path = args.get("--report");
+    std::ostringstream json;
+    write_layer_report_json(run.report, json);
+    io::AtomicFile f(path, false);
+    f.write(json.str());
+    f.commit();
+    log::info("wrote ", path);
+  }
+  (void)ctx;
+  return run.report.valid ? kExitOk : kExitInvalid;
+}
+
+namespace {
+const CommandRegistration kLayers{"layers", "MESH --wall TAGS --layers N --first-height H ...  boundary layers",
+                                  cmd_layers};
+}  // namespace
+
+}  // namespace lamina::cli

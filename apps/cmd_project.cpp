@@ -1,0 +1,153 @@
+// lamina project MESH --cad MODEL [-o OUT]: moves every surface vertex onto
+// its CAD entity with the reinsertion operator (adapt/reproject.hpp).
+#include <iostream>
+#include <memory>
+
+#include "adapt/reproject.hpp"
+#include "base/log.hpp"
+#include "cli.hpp"
+#include "geometry/discrete.hpp"
+#include "geometry/mapping.hpp"
+#include "geometry/occ.hpp"
+#include "io/file.hpp"
+#include "io/mesh_io.hpp"
+#include "mesh/check.hpp"
+
+namespace lamina::cli {
+
+int cmd_project(const Context& ctx, const std::vector<std::string>& argv);
+
+namespace {
+
+const CommandRegistration kProject{"project", "MESH --cad MODEL [-o OUT]  move boundary vertices onto the CAD model",
+                                   cmd_project};
+
+const char* kProjectUsage =
+    "usage: lamina project MESH --cad MODEL [-o OUT] [--map gmsh|nearest]\n"
+    "\n"
+    "Moves every boundary vertex of MESH onto the model with the point\n"
+    "reinsertion operator: surface vertices onto the face of their tag, ridge\n"
+    "vertices onto their curve (when the model has one), corners stay. Works\n"
+    "through thin boundary layers: cells in the way are removed by the move.\n"
+    "Prints the largest distance to the model before and after and how many\n"
+    "moves were declined and why. Exit 1 if the result is invalid (never\n"
+    "expected: declined moves leave the mesh untouched).\n"
+    "\n"
+    "MODEL: .stp/.step, .igs/.iges, .brep/.brp (OpenCASCADE), or a mesh\n"
+    "(.msh, .mesh, .meshb) whose boundary triangles are the piecewise-linear\n"
+    "model (tags must match MESH's).\n"
+    "\n"
+    "options:\n"
+    "  --cad MODEL            the model (required)\n"
+    "  -o, --output OUT       write the projected mesh (.msh .mesh .meshb .vtu .h5)\n"
+    "  --map gmsh|nearest     mesh tags to CAD faces: gmsh entity tags (default,\n"
+    "                         when gmsh meshed the same model) or nearest face\n"
+    "  --map-tolerance REL    a tag maps when its vertices are within REL x the\n"
+    "                         mesh's bounding-box diagonal of the face (default\n"
+    "                         1e-2: the mesh is off the model before projection)\n"
+    "  --passes N             passes over declined vertices (default 5)\n"
+    "  --substeps K           retry a declined move in K steps (default 4, 1: off)\n"
+    "  --feature-angle DEG    dihedral angle making a ridge (default 40)\n"
+    "  --binary               write .msh as binary\n"
+    "  -h, --help             this help\n";
+
+bool is_mesh_file(const std::string& path) {
+  const std::string ext = io::extension(path);
+  return ext == ".msh" || ext == ".mesh" || ext == ".meshb";
+}
+
+// The model as seen through mesh tags; `owned` keeps what it refers to.
+struct Model {
+  std::unique_ptr<geom::Geometry> cad;
+  std::unique_ptr<geom::Geometry> mapped;
+  const geom::Geometry* view = nullptr;
+};
+
+Model load_model(const Mesh& m, const std::string& path, const std::string& map_mode, double map_tolerance) {
+  Model model;
+  if (is_mesh_file(path)) {
+    log::info("reading the discrete model ", path);
+    model.cad = std::make_unique<geom::DiscreteGeometry>(read_any(path));
+    model.view = model.cad.get();
+    return model;
+  }
+  log::info("reading the CAD model ", path);
+  auto occ = std::make_unique<geom::OccGeometry>(path);
+  log::info("model: ", occ->num_faces(), " faces, ", occ->num_edges(), " edges, size ", occ->size());
+  const geom::MapMode mode = map_mode == "gmsh" ? geom::MapMode::GmshEntityTags : geom::MapMode::NearestFace;
+  geom::MapOptions map_options;
+  map_options.tolerance = map_tolerance;
+  geom::TagMapping mapping = geom::map_tags_to_faces(m, *occ, mode, map_options);
+  std::cout << mapping.report();
+  if (!mapping.complete()) log::warning("some tags are not mapped to a face: their vertices are left");
+  model.mapped = std::make_unique<geom::MappedGeometry>(*occ, std::move(mapping));
+  model.cad = std::move(occ);
+  model.view = model.mapped.get();
+  return model;
+}
+
+ReprojectOptions project_options(const Args& args) {
+  ReprojectOptions o;
+  if (args.has("--passes")) o.max_passes = parse_int(args.get("--passes"), "--passes", 1, 1000);
+  if (args.has("--substeps")) o.substeps = parse_int(args.get("--substeps"), "--substeps", 1, 1000);
+  if (args.has("--feature-angle")) {
+    o.classify_options.feature_angle_deg = parse_double(args.get("--feature-angle"), "--feature-angle");
+    if (!(o.classify_options.feature_angle_deg > 0 && o.classify_options.feature_angle_deg < 180))
+      throw UsageError("--feature-angle must be in (0, 180)");
+  }
+  return o;
+}
+
+}  // namespace
+
+int cmd_project(const Context& ctx, const std::vector<std::string>& argv) {
+  const Args args = parse_args(argv, {{"--cad", true, ""},
+                                      {"--output", true, "-o"},
+                                      {"--map", true, ""},
+                                      {"--map-tolerance", true, ""},
+                                      {"--passes", true, ""},
+                                      {"--substeps", true, ""},
+                                      {"--feature-angle", true, ""},
+                                      {"--binary", false, ""}});
+  if (args.help) {
+    std::cout << kProjectUsage;
+    return kExitOk;
+  }
+  expect_positional(args, 1, "MESH");
+  if (!args.has("--cad")) throw UsageError("missing --cad MODEL");
+  const std::string map_mode = args.has("--map") ? args.get("--map") : "gmsh";
+  if (map_mode != "gmsh" && map_mode != "nearest") throw UsageError("--map must be gmsh or nearest");
+  const ReprojectOptions options = project_options(args);
+  Mesh m = read_any(args.positional[0]);
+  double map_tolerance = 1e-2;
+  if (args.has("--map-tolerance")) {
+    map_tolerance = parse_double(args.get("--map-tolerance"), "--map-tolerance");
+    if (!(map_tolerance > 0)) throw UsageError("--map-tolerance must be positive");
+  }
+  const Model model = load_model(m, args.get("--cad"), map_mode, map_tolerance);
+  const ReprojectReport r = reproject_surface(m, *model.view, options);
+  std::cout << "largest distance to the model: before " << r.before.max << ", after " << r.after.max << "\n";
+  std::cout << "declined moves: " << r.final_status.declined();
+  for (int s = 1; s < kNumStatus; ++s)
+    if (r.final_status.counts[s] > 0) std::cout << ", " << to_string(static_cast<Status>(s)) << " " << r.final_status.counts[s];
+  std::cout << "\n" << r.summary();
+  if (r.after.worst_vertex != kInvalid) {
+    const Vec3 p = m.point(r.after.worst_vertex);
+    log::info("farthest vertex after: ", r.after.worst_vertex, " at (", p[0], ", ", p[1], ", ", p[2], "), class ",
+              static_cast<int>(m.vert2class[r.after.worst_vertex]), ", distance ", r.after.max);
+  }
+  for (Index v : r.declined_vertices) {
+    const Vec3 p = m.point(v);
+    log::debug("declined: vertex ", v, " at (", p[0], ", ", p[1], ", ", p[2], "), class ",
+               static_cast<int>(m.vert2class[v]));
+  }
+  const ValidityReport v = check_mesh(m);
+  if (!v.ok()) std::cout << "the projected mesh is INVALID:\n" << v.summary();
+  if (args.has("--output")) {
+    m.compact();  // drop the vertices the moves removed
+    write_any(m, args.get("--output"), args.has("--binary"));
+  }
+  return v.ok() ? kExitOk : kExitInvalid;
+}
+
+}  // namespace lamina::cli

@@ -1,0 +1,272 @@
+#!/usr/bin/env bash
+# CLI tests for build/bin/lamina: exit codes and output, one case per run.
+# usage: cli_test.sh CASE LAMINA WORK_DIR [SOURCE_DIR]
+# MPI cases use $MPIEXEC (default mpiexec) with --oversubscribe -n 2.
+set -uo pipefail
+case_name=$1 lamina=$2 work=$3 src=${4:-}
+mpiexec=${MPIEXEC:-mpiexec}
+rm -rf "$work"
+mkdir -p "$work"
+cd "$work" || exit 1
+failures=0
+
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+# expect_exit CODE OUTFILE CMD...: runs CMD (stdout+stderr to OUTFILE), checks its exit code.
+expect_exit() {
+  local want=$1 out=$2; shift 2
+  "$@" > "$out" 2>&1
+  local got=$?
+  if [ "$got" -ne "$want" ]; then
+    fail "'$*' exited $got, expected $want; output:"
+    head -20 "$out"
+  fi
+}
+# expect_grep PATTERN FILE: FILE has a line matching the extended regex.
+expect_grep() {
+  grep -Eq -- "$1" "$2" || { fail "no line matching '$1' in $2:"; head -20 "$2"; }
+}
+expect_no_grep() {
+  ! grep -Eq -- "$1" "$2" || fail "unexpected line matching '$1' in $2"
+}
+# The "counts" ... "validity" part of info --json (everything but file/ranks).
+json_body() { awk '/"counts"/ { p = 1 } p { print } p && /"validity"/ { exit }' "$1"; }
+# Counts, tags and bounding box of info --json (no quality).
+json_counts() { awk '/"counts"/ { p = 1 } p && /"validity"/ { exit } p { print }' "$1"; }
+mpirun2() { "$mpiexec" --oversubscribe -n 2 "$@"; }
+
+# The first triangle of a .mesh file is dropped (count decremented): the
+# boundary is open.
+drop_first_triangle() {
+  awk 'state == 2 { state = 3; next }
+       state == 1 { print $1 - 1; state = 2; next }
+       /^ *Triangles *$/ && state == 0 { state = 1 }
+       { print }' "$1" > "$2"
+}
+# The first triangle of a .mesh file gets two vertices swapped (inward).
+flip_first_triangle() {
+  awk 'state == 2 { t = $1; $1 = $2; $2 = t; state = 3 }
+       state == 1 { state = 2 }
+       /^ *Triangles *$/ && state == 0 { state = 1 }
+       { print }' "$1" > "$2"
+}
+# A tet of the first Tetrahedra block of a .mesh file gets two vertices swapped.
+invert_first_tet() {
+  awk 'state == 2 { t = $1; $1 = $2; $2 = t; state = 3 }
+       state == 1 { state = 2 }
+       /^ *Tetrahedra *$/ && state == 0 { state = 1 }
+       { print }' "$1" > "$2"
+}
+
+case $case_name in
+help)
+  expect_exit 0 top.out "$lamina" --help
+  expect_grep '^usage: lamina' top.out
+  for cmd in info check convert generate demo; do
+    expect_exit 0 "$cmd.out" "$lamina" "$cmd" --help
+    expect_grep "^usage: lamina $cmd" "$cmd.out"
+  done
+  expect_exit 0 gen-box.out "$lamina" generate box --help
+  expect_grep '^usage: lamina generate box' gen-box.out
+  expect_exit 2 none.out "$lamina"
+  expect_grep '^usage: lamina' none.out
+  ;;
+check_box)
+  expect_exit 0 gen.out "$lamina" generate box --n 3 -o box.msh
+  test -s box.msh || fail "box.msh not written"
+  expect_exit 0 check.out "$lamina" check box.msh
+  expect_grep '^box.msh: valid \(64 vertices, 162 tets, 108 boundary triangles\)' check.out
+  expect_exit 0 gen2.out "$lamina" generate box --n 2 --lower -1,-2,-3 --upper 1,2,3 -o box.meshb
+  expect_exit 0 info.out "$lamina" info box.meshb
+  expect_grep '^bounding box: \[-1, 1\] x \[-2, 2\] x \[-3, 3\]' info.out
+  expect_grep '^validity: valid' info.out
+  expect_exit 0 sphere.out "$lamina" generate sphere --n 8 -o sphere.mesh
+  expect_exit 0 check-sphere.out "$lamina" check sphere.mesh
+  expect_grep 'valid' check-sphere.out
+  ;;
+check_corrupt)
+  expect_exit 0 gen.out "$lamina" generate box --n 3 -o box.msh
+  size=$(stat -c %s box.msh)
+  head -c $((size / 2)) box.msh > truncated.msh
+  expect_exit 2 trunc.out "$lamina" check truncated.msh
+  expect_grep 'truncated\.msh' trunc.out
+  expect_exit 2 missing.out "$lamina" check does-not-exist.msh
+  expect_grep 'does-not-exist\.msh' missing.out
+  printf 'not a mesh at all\n' > garbage.meshb
+  expect_exit 2 garbage.out "$lamina" check garbage.meshb
+  expect_grep 'garbage\.meshb' garbage.out
+  # A file that parses but holds an inverted tet: invalid, exit 1, named.
+  expect_exit 0 gen2.out "$lamina" generate box --n 2 -o box.mesh
+  invert_first_tet box.mesh inverted.mesh
+  cmp -s box.mesh inverted.mesh && fail "inverted.mesh equals box.mesh (awk found no Tetrahedra)"
+  expect_exit 1 inverted.out "$lamina" check inverted.mesh
+  expect_grep '^inverted.mesh: INVALID' inverted.out
+  expect_exit 0 info-inv.out "$lamina" info inverted.mesh
+  expect_grep '^validity: INVALID' info-inv.out
+  ;;
+bad_options)
+  n=0
+  while IFS= read -r line; do
+    n=$((n + 1))
+    # shellcheck disable=SC2086
+    expect_exit 2 "bad$n.out" "$lamina" $line
+    lines=$(wc -l < "bad$n.out")
+    [ "$lines" -eq 1 ] || fail "'lamina $line' printed $lines lines, expected a one-line message"
+    expect_grep '^lamina' "bad$n.out"
+  done <<'EOF'
+frobnicate
+--frobnicate
+info
+info a.msh b.msh
+info --bogus a.msh
+check
+generate
+generate cube -o x.msh
+generate box -o x.msh
+generate box --n 0 -o x.msh
+generate box --n -3 -o x.msh
+generate box --n nan -o x.msh
+generate box --n 3.5 -o x.msh
+generate box --n 99999999999999 -o x.msh
+generate box --n 2
+generate box --n 2 -o
+generate box --n 2 --lower 0,0 -o x.msh
+generate box --n 2 --lower 0,0,0,0 -o x.msh
+generate box --n 2 --lower a,b,c -o x.msh
+generate box --n 2 --lower nan,0,0 -o x.msh
+generate box --n 2 --lower 1,1,1 --upper 0,0,0 -o x.msh
+generate box --n 2 --n 3 -o x.msh
+generate sphere --radius -1 -o x.msh
+generate sphere --radius 3 --half-width 2 -o x.msh
+generate sphere --radius inf -o x.msh
+convert a.msh
+convert a.msh b.mesh --binary
+demo
+demo -o out --n 1
+EOF
+  expect_grep "unknown option '--bogus'" bad5.out
+  expect_grep "out of range" bad10.out
+  expect_grep "needs a value" bad16.out
+  test -e x.msh && fail "a failed command wrote x.msh"
+  ;;
+convert_roundtrip)
+  expect_exit 0 gen.out "$lamina" generate sphere --n 8 -o a.msh
+  expect_exit 0 c1.out "$lamina" convert a.msh b.meshb
+  expect_exit 0 c2.out "$lamina" convert b.meshb c.msh --binary
+  expect_exit 0 c3.out "$lamina" convert c.msh d.mesh
+  expect_exit 0 c4.out "$lamina" convert d.mesh e.vtu
+  expect_grep '<VTKFile' e.vtu
+  expect_grep 'mean_ratio' e.vtu
+  expect_exit 0 ia.out "$lamina" info --json a.msh
+  expect_exit 0 id.out "$lamina" info --json d.mesh
+  expect_grep '"simplex_tets": [1-9]' ia.out
+  # info --json is valid JSON with the counts a reader expects.
+  "$lamina" --quiet info --json a.msh > a.json 2> /dev/null
+  python3 -c 'import json, sys
+d = json.load(open(sys.argv[1]))
+c = d["counts"]
+assert c["simplex_tets"] > 0 and c["triangles"] > 0, c
+assert sum(s["triangles"] for s in d["surfaces"]) == c["simplex_triangles"], d["surfaces"]
+assert d["validity"]["valid"] is True
+assert d["quality"]["all"]["tets"] == c["simplex_tets"]' a.json || fail "info --json is not the expected JSON"
+  expect_grep '"name": "sphere"' ia.out
+  expect_exit 0 ic.out "$lamina" info --json c.msh
+  # Medit files carry no tag names: compare all but the names.
+  json_body ia.out | grep -v '"name"' > a.body
+  json_body id.out | grep -v '"name"' > d.body
+  test -s a.body || fail "info --json printed no counts"
+  cmp -s a.body d.body || { fail "info differs after msh->meshb->msh->mesh"; diff a.body d.body | head; }
+  # MSH -> binary MSH keeps everything, names included.
+  expect_exit 0 c5.out "$lamina" convert a.msh f.msh --binary
+  expect_exit 0 if.out "$lamina" info --json f.msh
+  json_body ia.out > a.full
+  json_body if.out > f.full
+  cmp -s a.full f.full || { fail "info differs after msh->binary msh"; diff a.full f.full | head; }
+  ;;
+convert_h5)
+  expect_exit 0 gen.out "$lamina" generate box --n 3 -o a.msh
+  expect_exit 0 c1.out "$lamina" convert a.msh b.h5
+  test -s b.h5 || fail "b.h5 not written"
+  expect_exit 0 c2.out "$lamina" convert b.h5 c.msh
+  expect_exit 0 ia.out "$lamina" info --json a.msh
+  expect_exit 0 ic.out "$lamina" info --json c.msh
+  json_body ia.out | grep -E '"(vertices|tets|triangles|tag|count)"' > a.body
+  json_body ic.out | grep -E '"(vertices|tets|triangles|tag|count)"' > c.body
+  test -s a.body || fail "info --json printed no counts"
+  cmp -s a.body c.body || { fail "counts differ after msh->h5->msh"; diff a.body c.body | head; }
+  ;;
+gmsh)
+  gmsh=${GMSH:-gmsh}
+  "$gmsh" -3 "$src/sphere_in_cube.geo" -o g.msh -format msh41 > gmsh.log 2>&1 || { fail "gmsh failed"; tail gmsh.log; }
+  expect_exit 0 check.out "$lamina" check g.msh
+  expect_grep '^g.msh: valid' check.out
+  expect_exit 0 info.out "$lamina" info g.msh
+  expect_grep 'fluid' info.out
+  expect_grep 'boundary' info.out
+  # Hybrid elements: 3 layers of prisms over the bottom triangles, quads on the sides.
+  "$gmsh" -3 "$src/prism_slab.geo" -o p.msh -format msh41 > gmsh-p.log 2>&1 || { fail "gmsh failed"; tail gmsh-p.log; }
+  expect_exit 0 info-p.out "$lamina" info p.msh
+  prisms=$(sed -n 's/^elements: .*prisms \([0-9]*\),.*/\1/p' info-p.out)
+  quads=$(sed -n 's/^elements: .*quads \([0-9]*\),.*/\1/p' info-p.out)
+  bottom=$(sed -n 's/^  1 bottom: \([0-9]*\)$/\1/p' info-p.out)
+  [ -n "$prisms" ] && [ "$prisms" -gt 0 ] || fail "no prisms reported: '$prisms'"
+  [ -n "$quads" ] && [ "$quads" -gt 0 ] || fail "no quads reported: '$quads'"
+  [ -n "$bottom" ] && [ "$prisms" = $((3 * bottom)) ] || fail "prisms $prisms != 3 x bottom triangles $bottom"
+  expect_grep "^simplices: $((3 * prisms)) tets" info-p.out
+  ;;
+mpi)
+  expect_exit 0 gen.out "$lamina" generate sphere --n 8 -o s.msh
+  expect_exit 0 serial.out "$lamina" info --json s.msh
+  expect_exit 0 mpi.out mpirun2 "$lamina" info --json s.msh
+  expect_grep '"ranks": 2' mpi.out
+  expect_grep '"valid": true' mpi.out
+  # Counts, tags and bounding box agree with the serial run.
+  json_counts serial.out > serial.body
+  json_counts mpi.out > mpi.body
+  test -s serial.body || fail "serial info printed no counts"
+  cmp -s serial.body mpi.body || { fail "mpi info counts differ from serial"; diff serial.body mpi.body | head; }
+  expect_exit 0 check.out mpirun2 "$lamina" check s.msh
+  expect_grep 'valid .*checked on 2 ranks' check.out
+  expect_exit 0 gen2.out "$lamina" generate box --n 3 -o box.mesh
+  invert_first_tet box.mesh inverted.mesh
+  expect_exit 1 inv.out mpirun2 "$lamina" check inverted.mesh
+  expect_grep 'INVALID' inv.out
+  flip_first_triangle box.mesh flipped.mesh
+  cmp -s box.mesh flipped.mesh && fail "flipped.mesh equals box.mesh (awk found no Triangles)"
+  expect_exit 1 flipped.out mpirun2 "$lamina" check flipped.mesh
+  expect_grep 'inward' flipped.out
+  drop_first_triangle box.mesh open.mesh
+  cmp -s box.mesh open.mesh && fail "open.mesh equals box.mesh (awk found no Triangles)"
+  expect_exit 1 open-serial.out "$lamina" check open.mesh
+  expect_exit 1 open.out mpirun2 "$lamina" check open.mesh
+  expect_grep 'INVALID' open.out
+  expect_exit 2 missing.out mpirun2 "$lamina" check missing.msh
+  expect_grep 'missing\.msh' missing.out
+  n_err=$(grep -c 'error:' missing.out)
+  [ "$n_err" -eq 1 ] || fail "expected one error line from rank 0, got $n_err"
+  ;;
+demo)
+  expect_exit 0 demo.out "$lamina" demo -o out --n 8
+  expect_grep '^validity: valid' demo.out
+  expect_grep 'sphere' demo.out
+  expect_grep 'mean ratio' demo.out
+  test -s out/sphere.msh || fail "out/sphere.msh not written"
+  test -s out/sphere.vtu || fail "out/sphere.vtu not written"
+  expect_exit 0 check.out "$lamina" check out/sphere.msh
+  expect_exit 0 quiet.out "$lamina" --quiet demo -o out2 --n 8
+  expect_no_grep '^wrote' quiet.out
+  expect_exit 0 verbose.out "$lamina" -v demo -o out3 --n 8
+  expect_grep '^debug: ' verbose.out
+  expect_no_grep '^debug: ' demo.out
+  expect_grep '^wrote out/sphere.msh' demo.out
+  ;;
+*)
+  echo "unknown case $case_name"
+  exit 2
+  ;;
+esac
+
+if [ "$failures" -ne 0 ]; then
+  echo "$case_name: $failures failure(s)"
+  exit 1
+fi
+echo "$case_name: ok"
