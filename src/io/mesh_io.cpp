@@ -4,8 +4,30 @@
 #include "io/medit.hpp"
 #include "io/msh.hpp"
 #include "io/vtu.hpp"
+#include "base/log.hpp"
+#include "mesh/hybrid.hpp"
 
 namespace lamina::io {
+
+Index orient_boundary_outward(Mesh& m) {
+  Index flipped = 0;
+  std::vector<char> flip(m.num_tris(), 0);
+  for (Index k = 0; k < m.num_tris(); ++k) {
+    const FaceLink f = m.tri2face[k];
+    if (!link_is_tet(f)) continue;
+    const auto v = m.face_verts(link_tet(f), link_face(f));
+    const Index* t = m.tri(k);
+    const bool same = (t[0] == v[0] && t[1] == v[1]) || (t[0] == v[1] && t[1] == v[2]) || (t[0] == v[2] && t[1] == v[0]);
+    if (same) continue;
+    std::swap(m.tri2verts[3 * k + 1], m.tri2verts[3 * k + 2]);
+    flip[k] = 1;
+    ++flipped;
+  }
+  for (auto& h : m.hybrids)
+    if (h.type == HybridType::Quad && h.parts[0] >= 0 && h.parts[0] < m.num_tris() && flip[h.parts[0]])
+      std::swap(h.verts[1], h.verts[3]);
+  return flipped;
+}
 
 bool can_read(const std::string& path) {
   std::string e = extension(path);
@@ -28,6 +50,9 @@ Mesh read_mesh(const std::string& path) {
   } catch (const Error& err) {
     throw_error(path, ": ", err.what());
   }
+  const Index flipped = orient_boundary_outward(m);
+  if (flipped > 0)
+    log::info(path, ": oriented ", flipped, " boundary triangles out of the domain (the file gave them inward)");
   return m;
 }
 

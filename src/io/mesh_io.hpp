@@ -14,7 +14,12 @@ struct WriteOptions {
 
 bool can_read(const std::string& path);
 bool can_write(const std::string& path);
-// Reads and builds adjacency. Throws Error on bad input or unknown extension.
+// Turns every boundary triangle lying on a tet face so that it points out of
+// the domain (mesh generators such as gmsh orient surfaces by their own
+// parametrisation, not by the volume). Returns how many were flipped.
+Index orient_boundary_outward(Mesh& m);
+// Reads, builds adjacency and orients the boundary outward (logged). Throws
+// Error on bad input or unknown extension.
 Mesh read_mesh(const std::string& path);
 void write_mesh(const Mesh& m, const std::string& path, const WriteOptions& options = {});
 

@@ -150,8 +150,9 @@ class Reinserter {
   Index last_cavity_ = 0;
 };
 
-// Tet containing point (exact orientation walk from seed, with a linear
-// fallback); kInvalid when the point is outside the mesh.
-Index locate_point(const Mesh& m, const Vec3& point, Index seed);
+// Tet containing point (exact orientation walk from seed, then a linear
+// scan if the walk leaves the domain and scan_fallback is set); kInvalid
+// when the point is outside the mesh (or the walk left it, without scan).
+Index locate_point(const Mesh& m, const Vec3& point, Index seed, bool scan_fallback = true);
 
 }  // namespace lamina

@@ -153,6 +153,9 @@ void Reinserter::commit(Index p, const Vec3& target) {
 Status Reinserter::try_steiner(Index p, const Vec3& target, const MoveConstraint& c, const FrozenSet* frozen,
                                const std::vector<FaceLink>& blocking) {
   if (blocking.empty()) return Status::SteinerFailed;
+  // A target the walk from P cannot reach inside the mesh is outside it: no
+  // Steiner point can make the kept boundary see it.
+  if (locate_point(m_, target, m_.vert2tet[p], false) == kInvalid) return Status::SteinerFailed;
   const Vec3 from = m_.point(p);
   for (double alpha : {0.5, 0.25, 0.75, 0.1, 0.9}) {
     Vec3 s;
@@ -221,7 +224,7 @@ Status Reinserter::insert_grown(const Vec3& point, const MoveConstraint& c, cons
   return Status::Applied;
 }
 
-Index locate_point(const Mesh& m, const Vec3& point, Index seed) {
+Index locate_point(const Mesh& m, const Vec3& point, Index seed, bool scan_fallback) {
   auto inside = [&](Index t, int* exit_face) {
     const Index* v = m.tet(t);
     for (int i = 0; i < 4; ++i) {
@@ -248,6 +251,7 @@ Index locate_point(const Mesh& m, const Vec3& point, Index seed) {
     if (!link_is_tet(l)) break;  // left the domain (or non-convex): scan
     t = link_tet(l);
   }
+  if (!scan_fallback) return kInvalid;
   for (Index u = 0; u < m.num_tet_slots(); ++u) {
     int face = -1;
     if (m.tet_alive(u) && inside(u, &face)) return u;

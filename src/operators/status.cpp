@@ -17,6 +17,8 @@ const char* to_string(Status s) {
     case Status::CavityTooLarge: return "cavity-too-large";
     case Status::Outside: return "outside";
     case Status::Disconnected: return "disconnected";
+    case Status::Inverted: return "inverted";
+    case Status::NoGain: return "no-gain";
     case Status::kCount: break;
   }
   return "unknown";

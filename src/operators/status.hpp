@@ -22,6 +22,8 @@ enum class Status : std::uint8_t {
   CavityTooLarge,   // the cavity exceeded options.max_cavity_tets
   Outside,          // the point lies outside the mesh
   Disconnected,     // the initial cavity (e.g. ball minus K) is not face-connected
+  Inverted,         // a relocation or swap would invert a tet
+  NoGain,           // a relocation or swap would not improve quality
   kCount
 };
 
