@@ -10,6 +10,7 @@
 #include "layers/normals.hpp"
 #include "mesh/hybrid.hpp"
 #include "mesh/predicates.hpp"
+#include "operators/relocate.hpp"
 
 namespace lamina {
 namespace {
@@ -294,12 +295,82 @@ bool LayerBuilder::next_layer() {
       ++st.inserted;
     }
   collect_elements(st);
+  smooth_layer(st);
   st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   log::info("layer ", layer_ + 1, "/", opt_.layers, ": inserted ", st.inserted, " of ", st.attempted, " points, ",
             st.prisms, " prisms, ", st.pyramids, " pyramids, ", st.tets, " tets, ", st.seconds, " s");
   stats_.push_back(st);
   ++layer_;
   return st.inserted > 0 && layer_ < opt_.layers;
+}
+
+// Layer optimisation: each new point's step is blended with its neighbours'
+// (Laplacian smoothing of the directions), kept at least the layer height
+// above every incident interface face and in its sliding planes; a point
+// moves only if its whole ball stays positive and its worst tet does not
+// get worse (relocate_vertex), so validity is never lost.
+void LayerBuilder::smooth_layer(LayerStats& st) {
+  const Index nc = static_cast<Index>(columns_.size());
+  for (int pass = 0; pass < opt_.smoothing_passes; ++pass) {
+    for (Index c = 0; c < nc; ++c) {
+      if (new_top_[c] == kInvalid) continue;
+      const Index bottom = columns_[c][columns_[c].size() - 2];
+      const Vec3 b = m_.point(bottom), q = m_.point(new_top_[c]);
+      Vec3 own = sub(q, b), mean{0, 0, 0};
+      int n = 0;
+      for (Index k = wall2faces_start_[c]; k < wall2faces_start_[c + 1]; ++k)
+        for (Index u : face2cols_[wall2faces_[k]]) {
+          if (u == c || new_top_[u] == kInvalid) continue;
+          const Vec3 d = sub(m_.point(new_top_[u]), m_.point(columns_[u][columns_[u].size() - 2]));
+          for (int i = 0; i < 3; ++i) mean[i] += d[i];
+          ++n;
+        }
+      if (n == 0) continue;
+      // Same length as the own step, the direction blended.
+      const double w = opt_.smoothing_weight, len = norm(own);
+      Vec3 x;
+      for (int i = 0; i < 3; ++i) x[i] = (1 - w) * own[i] / len + w * mean[i] / n / std::max(norm(mean) / n, 1e-300);
+      const double xl = norm(x);
+      if (!(xl > 0)) continue;
+      for (auto& v : x) v *= len / xl;
+      if (!keeps_height(c, bottom, x, st.height)) continue;
+      project_to_slides(c, x);
+      Vec3 target;
+      for (int i = 0; i < 3; ++i) target[i] = b[i] + x[i];
+      if (relocate_vertex(m_, new_top_[c], target) == Status::Applied) ++st.smoothed;
+    }
+  }
+}
+
+// The step x from the layer's base vertex offsets every incident interface
+// face plane by at least the layer height (1e-9 relative slack).
+bool LayerBuilder::keeps_height(Index c, Index bottom, const Vec3& x, double h) const {
+  for (Index k = wall2faces_start_[c]; k < wall2faces_start_[c + 1]; ++k) {
+    const auto& cols = face2cols_[wall2faces_[k]];
+    Index v[3];
+    for (int i = 0; i < 3; ++i) {
+      const auto& col = columns_[cols[i]];
+      v[i] = new_top_[cols[i]] != kInvalid ? col[col.size() - 2] : col.back();
+    }
+    const Vec3 nrm = unit_normal(m_.point(v[0]), m_.point(v[2]), m_.point(v[1]));
+    (void)bottom;
+    if (dot(nrm, x) < h * (1 - 1e-9)) return false;
+  }
+  return true;
+}
+
+void LayerBuilder::project_to_slides(Index c, Vec3& x) const {
+  const auto& slide = col_slide_[c];
+  if (slide[1] != kInvalid) {
+    const Vec3 dir = cross(slide_normal_[c][0], slide_normal_[c][1]);
+    const double l2 = dot(dir, dir);
+    const double xd = l2 > 0 ? dot(x, dir) / l2 : 0;
+    for (int d = 0; d < 3; ++d) x[d] = xd * dir[d];
+  } else if (slide[0] != kInvalid) {
+    const Vec3& s = slide_normal_[c][0];
+    const double xs = dot(x, s);
+    for (int d = 0; d < 3; ++d) x[d] -= xs * s[d];
+  }
 }
 
 void LayerBuilder::run() {

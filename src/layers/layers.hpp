@@ -33,6 +33,8 @@ struct LayerOptions {
   std::vector<Index> slide_tags;   // symmetry planes: column points stay in them
   double max_stretch = 3.0;        // cap on |x| (the step at folds)
   int max_sweeps = 10;             // re-sweeps over points not inserted yet
+  int smoothing_passes = 2;        // layer optimisation: direction smoothing passes (0: none)
+  double smoothing_weight = 0.5;   // blend of a column's own step with its neighbours' mean
   // Options of the constrained inserter. New boundary triangles on sliding
   // planes are as thin as the layer (angles ~ h / edge), so no minimum angle
   // is imposed here, only orientation; no Steiner points.
@@ -56,6 +58,7 @@ struct LayerStats {
   Index attempted = 0, inserted = 0;
   Index prisms = 0, pyramids = 0, tets = 0;  // elements of this layer by kind
   int sweeps = 0;
+  Index smoothed = 0;     // layer points moved by the optimisation
   double seconds = 0;
   StatusCounts declines;  // last status of each column that stopped here
 };
@@ -105,6 +108,9 @@ class LayerBuilder {
   bool insert_column(Index w, const Vec3& q);
   void freeze_new_tets(Index w, Index q);
   void collect_elements(LayerStats& st);
+  void smooth_layer(LayerStats& st);
+  bool keeps_height(Index c, Index bottom, const Vec3& x, double h) const;
+  void project_to_slides(Index c, Vec3& x) const;
   std::vector<Index> order_columns(const std::vector<Index>& todo, const std::vector<Vec3>& targets) const;
 
   Mesh& m_;
