@@ -1,14 +1,16 @@
 # One library target per folder; dependencies point down only:
 #   base <- mesh <- io <- plex
-#           mesh <- geometry <- operators
+#           mesh <- geometry <- operators <- adapt, layers
 add_subdirectory(base)
 add_subdirectory(mesh)
 add_subdirectory(io)
 add_subdirectory(plex)
 add_subdirectory(geometry)
 add_subdirectory(operators)
+add_subdirectory(adapt)
+add_subdirectory(layers)
 
 # Umbrella target that consumers link: Lamina::lamina
 add_library(lamina INTERFACE)
-target_link_libraries(lamina INTERFACE lamina_base lamina_mesh lamina_io lamina_plex lamina_geometry lamina_operators)
+target_link_libraries(lamina INTERFACE lamina_base lamina_mesh lamina_io lamina_plex lamina_geometry lamina_operators lamina_adapt lamina_layers)
 add_library(Lamina::lamina ALIAS lamina)

@@ -1,0 +1,1 @@
+lamina_folder_library(lamina_adapt DEPS lamina_operators lamina_geometry lamina_io)
