@@ -5,10 +5,13 @@
 #include <cerrno>
 #include <cstring>
 #include <iostream>
+#include <sstream>
 
 #include "base/error.hpp"
 #include "base/log.hpp"
 #include "cli.hpp"
+#include "io/file.hpp"
+#include "layers/run.hpp"
 #include "mesh/generate.hpp"
 #include "report.hpp"
 
@@ -20,8 +23,11 @@ const char* kDemoUsage =
     "\n"
     "The default job: generates the built-in curved-wall case (a sphere of\n"
     "radius 0.5 in the box [-2, 2]^3), checks it, prints its report and writes\n"
-    "DIR/sphere.msh and DIR/sphere.vtu (with quality cell data). Exit status 1\n"
-    "when the mesh is invalid.\n"
+    "DIR/sphere.msh and DIR/sphere.vtu (with quality cell data); then inserts\n"
+    "8 boundary layers on the sphere (first height 2e-3, growth 1.2) and writes\n"
+    "DIR/layers.msh (prisms and tets), DIR/layers.vtu (cell data: layer index,\n"
+    "quality) and DIR/layers.json (the layer report). Exit status 1 when a mesh\n"
+    "is invalid.\n"
     "\n"
     "options:\n"
     "  -o, --output DIR  output directory (created if missing)\n"
@@ -66,7 +72,27 @@ int cmd_demo(const Context& ctx, const std::vector<std::string>& argv) {
     log::error("the built-in mesh is invalid");
     return kExitInvalid;
   }
-  return kExitOk;
+  Mesh layered = m;
+  LayerOptions lo;
+  lo.wall_tags = {7};
+  lo.layers = 8;
+  lo.first_height = 2e-3;
+  lo.growth = 1.2;
+  log::info("boundary layers on the sphere: ", lo.layers, " layers, first height ", lo.first_height);
+  const LayerRun run = build_layers(layered, lo, true);
+  const auto& cov = run.report.coverage.at(7);
+  std::cout << "layers: " << run.report.per_layer.size() << " layers, full coverage on " << 100.0 * cov.full_fraction
+            << "% of the " << cov.faces << " wall faces, first height reached/requested "
+            << run.report.first_height_ratio.min << ".." << run.report.first_height_ratio.max << ", mesh "
+            << (run.report.valid ? "valid" : "INVALID") << ", " << run.report.seconds << " s\n";
+  write_any(layered, dir + "/layers.msh");
+  write_any(layered, dir + "/layers.vtu", false, {{"layer", layer_cell_data(layered, run.tet2layer)}});
+  std::ostringstream json;
+  write_layer_report_json(run.report, json);
+  io::AtomicFile f(dir + "/layers.json", false);
+  f.write(json.str());
+  f.commit();
+  return run.report.valid ? kExitOk : kExitInvalid;
 }
 
 }  // namespace lamina::cli

@@ -114,6 +114,8 @@ class Reinserter {
   Status insert_impl(const Vec3& point, Index seed, const FrozenSet* frozen, Index* new_vertex);
   Status try_steiner(Index p, const Vec3& target, const MoveConstraint& c, const FrozenSet* frozen,
                      const std::vector<FaceLink>& blocking);
+  bool steiner_tets(Index p, const Vec3& target, const Vec3& s, const std::vector<FaceLink>& blocked);
+  void commit_steiner(Index p, const Vec3& target, const Vec3& s);
   bool visible(FaceLink f, const Vec3& point) const;
   bool good_triangle(Index a, Index b, Index c, const Vec3& target) const;
   void finish(Status s);
@@ -148,6 +150,8 @@ class Reinserter {
   std::vector<FaceLink> internal_, boundary_;
   std::vector<SurfaceComponent> comps_;
   Index last_cavity_ = 0;
+  bool tolerate_blocked_ = false;  // Steiner planning: grow past blocked kept faces
+  std::vector<std::array<Index, 5>> steiner_new_;  // Steiner commit: verts (apex last) ... see steiner.cpp
 };
 
 // Tet containing point (exact orientation walk from seed, then a linear

@@ -148,34 +148,6 @@ void Reinserter::commit(Index p, const Vec3& target) {
   stats_.removed_vertices += static_cast<std::int64_t>(plan_.dead.size());
 }
 
-// The paper's fallback: a volume point P + alpha (P_new - P) that sees the
-// faces that blocked the move, then the move again. Undone if it fails.
-Status Reinserter::try_steiner(Index p, const Vec3& target, const MoveConstraint& c, const FrozenSet* frozen,
-                               const std::vector<FaceLink>& blocking) {
-  if (blocking.empty()) return Status::SteinerFailed;
-  // A target the walk from P cannot reach inside the mesh is outside it: no
-  // Steiner point can make the kept boundary see it.
-  if (locate_point(m_, target, m_.vert2tet[p], false) == kInvalid) return Status::SteinerFailed;
-  const Vec3 from = m_.point(p);
-  for (double alpha : {0.5, 0.25, 0.75, 0.1, 0.9}) {
-    Vec3 s;
-    for (int d = 0; d < 3; ++d) s[d] = from[d] + alpha * (target[d] - from[d]);
-    bool sees_all = std::all_of(blocking.begin(), blocking.end(), [&](FaceLink f) { return visible(f, s); });
-    if (!sees_all) continue;
-    Mesh backup = m_;
-    const ReinsertStats stats_backup = stats_;
-    Index seed = link_tet(blocking.front());
-    if (insert_impl(s, seed, frozen, nullptr) == Status::Applied &&
-        move_once(p, target, c, frozen, nullptr) == Status::Applied) {
-      ++stats_.steiner_points;
-      return Status::Applied;
-    }
-    m_ = std::move(backup);
-    stats_ = stats_backup;
-  }
-  return Status::SteinerFailed;
-}
-
 Status Reinserter::insert(const Vec3& point, Index seed, const FrozenSet* frozen, Index* new_vertex) {
   Status s = insert_impl(point, seed, frozen, new_vertex);
   finish(s);

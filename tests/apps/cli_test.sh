@@ -42,7 +42,8 @@ drop_first_triangle() {
        /^ *Triangles *$/ && state == 0 { state = 1 }
        { print }' "$1" > "$2"
 }
-# The first triangle of a .mesh file gets two vertices swapped (inward).
+# The first triangle of a .mesh file gets two vertices swapped (inward, as
+# gmsh may write it).
 flip_first_triangle() {
   awk 'state == 2 { t = $1; $1 = $2; $2 = t; state = 3 }
        state == 1 { state = 2 }
@@ -232,8 +233,10 @@ mpi)
   expect_grep 'INVALID' inv.out
   flip_first_triangle box.mesh flipped.mesh
   cmp -s box.mesh flipped.mesh && fail "flipped.mesh equals box.mesh (awk found no Triangles)"
-  expect_exit 1 flipped.out mpirun2 "$lamina" check flipped.mesh
-  expect_grep 'inward' flipped.out
+  # Readers turn boundary triangles out of the domain (gmsh orients surfaces
+  # by their own parametrisation), saying so; the mesh is then valid.
+  expect_exit 0 flipped.out mpirun2 "$lamina" check flipped.mesh
+  expect_grep 'oriented 1 boundary triangles' flipped.out
   drop_first_triangle box.mesh open.mesh
   cmp -s box.mesh open.mesh && fail "open.mesh equals box.mesh (awk found no Triangles)"
   expect_exit 1 open-serial.out "$lamina" check open.mesh
