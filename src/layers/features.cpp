@@ -163,6 +163,52 @@ void classify_vertices(const Mesh& m, const InterfaceSurface& s, const std::vect
   }
 }
 
+// Walks from ridge r0 leaving vertex `from` until a corner or back to the start.
+RidgeLine walk_line(const std::vector<Ridge>& ridges, const std::vector<FeatureVertex>& vs,
+                    const std::vector<std::vector<Index>>& slot2ridges, Index r0, Index from,
+                    std::vector<char>& used) {
+  RidgeLine line;
+  line.kind = ridges[r0].kind;
+  line.min_turn_deg = line.max_turn_deg = ridges[r0].turn_deg;
+  line.verts.push_back(from);
+  Index r = r0, v = from;
+  while (true) {
+    used[r] = 1;
+    line.min_turn_deg = std::min(line.min_turn_deg, ridges[r].turn_deg);
+    line.max_turn_deg = std::max(line.max_turn_deg, ridges[r].turn_deg);
+    v = ridges[r].a == v ? ridges[r].b : ridges[r].a;
+    const std::size_t i = slot(vs, v);
+    if (v == from) {
+      line.closed = true;
+      return line;
+    }
+    line.verts.push_back(v);
+    if (vs[i].corner) return line;
+    Index next = kInvalid;
+    for (Index q : slot2ridges[i])
+      if (!used[q]) next = q;
+    if (next == kInvalid) return line;
+    r = next;
+  }
+}
+
+std::vector<RidgeLine> chain_lines(const std::vector<Ridge>& ridges, const std::vector<FeatureVertex>& vs) {
+  std::vector<std::vector<Index>> slot2ridges(vs.size());
+  for (std::size_t r = 0; r < ridges.size(); ++r) {
+    slot2ridges[slot(vs, ridges[r].a)].push_back(static_cast<Index>(r));
+    slot2ridges[slot(vs, ridges[r].b)].push_back(static_cast<Index>(r));
+  }
+  std::vector<char> used(ridges.size(), 0);
+  std::vector<RidgeLine> lines;
+  for (std::size_t i = 0; i < vs.size(); ++i)
+    if (vs[i].corner)
+      for (Index r : slot2ridges[i])
+        if (!used[r]) lines.push_back(walk_line(ridges, vs, slot2ridges, r, vs[i].vert, used));
+  for (std::size_t r = 0; r < ridges.size(); ++r)  // closed loops without a corner
+    if (!used[r]) lines.push_back(walk_line(ridges, vs, slot2ridges, static_cast<Index>(r), ridges[r].a, used));
+  return lines;
+}
+
 }  // namespace
 
 const char* to_string(RidgeKind k) {
@@ -202,6 +248,7 @@ FeatureReport detect_features(const Mesh& m, const InterfaceSurface& s, const Fe
   r.edges = e.edges;
   classify_vertices(m, s, n, e, o, r.vertices);
   r.ridges = std::move(e.ridges);
+  r.lines = chain_lines(r.ridges, r.vertices);
   r.border_edges = std::move(e.border);
   r.nonmanifold_edges = std::move(e.nonmanifold);
   return r;
@@ -209,6 +256,10 @@ FeatureReport detect_features(const Mesh& m, const InterfaceSurface& s, const Fe
 
 Index FeatureReport::count_ridges(RidgeKind k) const {
   return static_cast<Index>(std::count_if(ridges.begin(), ridges.end(), [k](const Ridge& r) { return r.kind == k; }));
+}
+
+Index FeatureReport::count_lines(RidgeKind k) const {
+  return static_cast<Index>(std::count_if(lines.begin(), lines.end(), [k](const RidgeLine& l) { return l.kind == k; }));
 }
 
 namespace {
@@ -279,6 +330,9 @@ void write_counts(JsonWriter& j, const FeatureReport& r) {
   j.key("convex_ridges").value(static_cast<long>(r.count_ridges(RidgeKind::Convex)));
   j.key("concave_ridges").value(static_cast<long>(r.count_ridges(RidgeKind::Concave)));
   j.key("flat_ridges").value(static_cast<long>(r.count_ridges(RidgeKind::Flat)));
+  j.key("convex_lines").value(static_cast<long>(r.count_lines(RidgeKind::Convex)));
+  j.key("concave_lines").value(static_cast<long>(r.count_lines(RidgeKind::Concave)));
+  j.key("flat_lines").value(static_cast<long>(r.count_lines(RidgeKind::Flat)));
   j.key("border_edges").value(static_cast<unsigned long>(r.border_edges.size()));
   j.key("nonmanifold_edges").value(static_cast<unsigned long>(r.nonmanifold_edges.size()));
   j.key("ridge_vertices").value(static_cast<long>(r.count_ridge_verts()));
@@ -300,11 +354,14 @@ void write_features_json(const Mesh& m, const FeatureReport& r, std::ostream& os
   j.key("corner_patterns_convex_x_concave").begin_object();
   for (const auto& [pattern, count] : r.corner_patterns()) j.key(pattern).value(static_cast<long>(count));
   j.end_object();
-  j.key("ridges").begin_array();
-  for (const Ridge& e : r.ridges) {
-    j.begin_object().key("a").value(static_cast<long>(e.a)).key("b").value(static_cast<long>(e.b));
-    j.key("kind").value(to_string(e.kind)).key("turn_deg").value(e.turn_deg);
-    j.key("volume_angle_deg").value(e.volume_angle_deg).key("tag_border").value(e.tag_border).end_object();
+  j.key("ridge_lines").begin_array();
+  for (const RidgeLine& l : r.lines) {
+    j.begin_object().key("kind").value(to_string(l.kind)).key("closed").value(l.closed);
+    j.key("edges").value(static_cast<unsigned long>(l.closed ? l.verts.size() : l.verts.size() - 1));
+    j.key("min_turn_deg").value(l.min_turn_deg).key("max_turn_deg").value(l.max_turn_deg);
+    j.key("vertices").begin_array();
+    for (Index v : l.verts) j.value(static_cast<long>(v));
+    j.end_array().end_object();
   }
   j.end_array();
   j.key("corner_vertices").begin_array();

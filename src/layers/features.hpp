@@ -60,6 +60,16 @@ struct Ridge {
   bool tag_border = false;      // the two faces carry different tags
 };
 
+// A chain of ridge edges between two corners (or a closed loop with no
+// corner): one curve of the geometry. All its edges have the same kind
+// (a vertex where the kind changes is a corner).
+struct RidgeLine {
+  std::vector<Index> verts;  // mesh vertices along the chain (closed: first not repeated)
+  RidgeKind kind = RidgeKind::Flat;
+  bool closed = false;
+  double min_turn_deg = 0, max_turn_deg = 0;  // over its edges (signed)
+};
+
 // Per interface vertex: the incident ridge pattern and its visibility.
 struct FeatureVertex {
   Index vert = kInvalid;  // mesh vertex
@@ -78,11 +88,13 @@ struct FeatureReport {
   FeatureOptions options;
   Index faces = 0, edges = 0;
   std::vector<FeatureVertex> vertices;  // every interface vertex, by increasing mesh id
-  std::vector<Ridge> ridges;
+  std::vector<Ridge> ridges;             // ridge edges
+  std::vector<RidgeLine> lines;          // ridge edges chained between corners
   std::vector<std::array<Index, 2>> border_edges;       // edges with one face
   std::vector<std::array<Index, 2>> nonmanifold_edges;  // edges with 3+ faces
 
   Index count_ridges(RidgeKind k) const;
+  Index count_lines(RidgeKind k) const;
   Index count_ridge_verts() const;
   Index count_corners() const;
   // Corners whose ridges are all convex (all concave); mixed otherwise.
@@ -102,7 +114,7 @@ struct FeatureReport {
 // direction (inconsistent orientation), naming the face(s).
 FeatureReport detect_features(const Mesh& m, const InterfaceSurface& s, const FeatureOptions& o = {});
 
-// Counts, corner patterns, the ridges (vertex pairs, kind, angle) and the
+// Counts, corner patterns, the ridge lines (kind, turn range, vertices) and the
 // corner and saddle vertices with their coordinates.
 void write_features_json(const Mesh& m, const FeatureReport& r, std::ostream& os);
 

@@ -1,0 +1,282 @@
+// The mono-normal baseline on sharp geometry (issue 5, section 5): runs the
+// current layer inserter on one case and writes, next to the layer report,
+// the feature counts of the wall and the layer measures split by the
+// feature class of each column's wall vertex (smooth, convex ridge, concave
+// ridge, corner, saddle). Driven by benchmarks/sharp_cases.sh.
+//
+//   sharp_cases_bench --case NAME --mesh M.msh --wall 1[,..] [--slide 3[,..]]
+//       [--layers 20] [--growth 1.2] --first-height H --out DIR
+//
+// Writes DIR/NAME.features.json, DIR/NAME.layers.json (write_layer_report_json),
+// DIR/NAME.by_feature.json, and prints one tab-separated summary line
+// (see print_summary) to stdout. Exit status 0 when the run ended (valid or
+// not), 2 on bad arguments, 3 when reading, detection or insertion threw.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "base/error.hpp"
+#include "base/json.hpp"
+#include "io/mesh_io.hpp"
+#include "layers/features.hpp"
+#include "layers/layers.hpp"
+#include "layers/report.hpp"
+
+using namespace lamina;
+
+namespace {
+
+struct Args {
+  std::string name, mesh, out = ".";
+  std::vector<Index> wall, slide;
+  int layers = 20;
+  double growth = 1.2, first_height = 0;
+};
+
+std::vector<Index> parse_tags(const std::string& s) {
+  std::vector<Index> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) out.push_back(static_cast<Index>(std::stol(item)));
+  return out;
+}
+
+Args parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string k = argv[i], v = argv[i + 1];
+    if (k == "--case") a.name = v;
+    else if (k == "--mesh") a.mesh = v;
+    else if (k == "--wall") a.wall = parse_tags(v);
+    else if (k == "--slide") a.slide = parse_tags(v);
+    else if (k == "--layers") a.layers = std::stoi(v);
+    else if (k == "--growth") a.growth = std::stod(v);
+    else if (k == "--first-height") a.first_height = std::stod(v);
+    else if (k == "--out") a.out = v;
+    else throw_error("sharp_cases_bench: unknown option ", k);
+  }
+  if (a.name.empty() || a.mesh.empty() || a.wall.empty() || !(a.first_height > 0))
+    throw_error("usage: sharp_cases_bench --case NAME --mesh M.msh --wall TAGS [--slide TAGS] [--layers N] "
+                "[--growth R] --first-height H --out DIR");
+  return a;
+}
+
+enum Class { kSmooth, kConvex, kConcave, kFlat, kCorner, kSaddle, kClasses };
+const char* kClassNames[kClasses] = {"smooth", "convex_ridge", "concave_ridge", "flat_ridge", "corner", "saddle"};
+
+Class class_of(const FeatureVertex* f) {
+  if (!f) return kSmooth;
+  if (f->saddle) return kSaddle;
+  if (f->corner) return kCorner;
+  if (f->convex) return kConvex;
+  if (f->concave) return kConcave;
+  if (f->flat) return kFlat;
+  return kSmooth;
+}
+
+Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+Vec3 cross(const Vec3& a, const Vec3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+Vec3 unit(const Vec3& a) {
+  const double l = std::sqrt(dot(a, a));
+  return l > 0 ? Vec3{a[0] / l, a[1] / l, a[2] / l} : a;
+}
+
+struct ClassStats {
+  Index columns = 0, full = 0;
+  double layers_sum = 0;
+  std::map<std::string, Index> stops;
+  std::vector<double> first_ratio, skew;
+};
+
+std::string stop_reason(const LayerBuilder& b, Index c) {
+  const ColumnStop s = b.column_stops()[c];
+  std::string why = to_string(s);
+  if (s == ColumnStop::Insertion) why += std::string(":") + to_string(b.column_status()[c]);
+  return why;
+}
+
+// Per column: layers reached, why it stopped, the first height over the
+// requested one (min over the incident wall planes, as the layer report).
+void column_measures(const Mesh& m, const LayerBuilder& b, const InterfaceSurface& s, const FeatureReport& f,
+                     double h0, int layers, std::vector<ClassStats>& out) {
+  std::map<Index, std::vector<Vec3>> vert2normals;
+  for (const auto& t : s.faces) {
+    const Vec3 n = unit(cross(sub(m.point(t[1]), m.point(t[0])), sub(m.point(t[2]), m.point(t[0]))));
+    for (Index v : t) vert2normals[v].push_back(n);
+  }
+  for (Index c = 0; c < static_cast<Index>(b.wall_verts().size()); ++c) {
+    const Index w = b.wall_verts()[c];
+    ClassStats& st = out[class_of(f.find(w))];
+    ++st.columns;
+    st.layers_sum += b.column_layers()[c];
+    if (b.column_layers()[c] >= layers) ++st.full;
+    if (b.column_stops()[c] != ColumnStop::Active) ++st.stops[stop_reason(b, c)];
+    if (b.column_layers()[c] < 1) continue;
+    const Vec3 step = sub(m.point(b.column_vertex(c, 1)), m.point(w));
+    double h = INFINITY;
+    for (const Vec3& n : vert2normals[w]) h = std::min(h, dot(step, n));
+    st.first_ratio.push_back(h / h0);
+  }
+}
+
+// Skew of each prism lateral edge (angle to its base normal), by the class of
+// the column the edge belongs to.
+void skew_measures(const Mesh& m, const LayerBuilder& b, const FeatureReport& f, std::vector<ClassStats>& out) {
+  std::map<Index, Class> vert2class;
+  for (Index c = 0; c < static_cast<Index>(b.wall_verts().size()); ++c) {
+    const Class k = class_of(f.find(b.wall_verts()[c]));
+    for (int l = 0; l <= b.column_layers()[c]; ++l) vert2class[b.column_vertex(c, l)] = k;
+  }
+  for (const LayerElement& e : b.elements()) {
+    if (e.is_tet || e.type != HybridType::Prism) continue;
+    const Vec3 n = unit(cross(sub(m.point(e.verts[1]), m.point(e.verts[0])), sub(m.point(e.verts[2]), m.point(e.verts[0]))));
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 edge = unit(sub(m.point(e.verts[i + 3]), m.point(e.verts[i])));
+      const auto it = vert2class.find(e.verts[i]);
+      const double deg = std::acos(std::max(-1.0, std::min(1.0, dot(edge, n)))) * 180.0 / M_PI;
+      out[it == vert2class.end() ? kSmooth : it->second].skew.push_back(deg);
+    }
+  }
+}
+
+void write_dist(JsonWriter& j, const char* key, const std::vector<double>& v) {
+  const Distribution d = Distribution::of(v);
+  j.key(key).begin_object().key("count").value(static_cast<long long>(d.count));
+  j.key("min").value(d.min).key("mean").value(d.mean).key("max").value(d.max);
+  j.key("quantiles_0_5_25_50_75_95_100").begin_array();
+  for (double q : d.quantiles) j.value(q);
+  j.end_array().end_object();
+}
+
+void write_by_feature(const std::vector<ClassStats>& cs, int layers, std::ostream& os) {
+  JsonWriter j(os);
+  j.begin_object();
+  for (int k = 0; k < kClasses; ++k) {
+    const ClassStats& s = cs[k];
+    j.key(kClassNames[k]).begin_object();
+    j.key("columns").value(static_cast<long>(s.columns));
+    j.key("full_fraction").value(s.columns ? double(s.full) / s.columns : 0.0);
+    j.key("mean_layers").value(s.columns ? s.layers_sum / s.columns : 0.0);
+    j.key("layers_requested").value(layers);
+    write_dist(j, "first_height_over_requested", s.first_ratio);
+    write_dist(j, "column_skew_deg", s.skew);
+    j.key("stops").begin_object();
+    for (const auto& [why, n] : s.stops) j.key(why).value(static_cast<long>(n));
+    j.end_object().end_object();
+  }
+  j.end_object();
+}
+
+std::string fmt(double x, const char* f = "%.3g") {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, f, x);
+  return buf;
+}
+
+// Ridge classes merged: every column that is not smooth.
+ClassStats feature_columns(const std::vector<ClassStats>& cs) {
+  ClassStats r;
+  for (int k = kConvex; k < kClasses; ++k) {
+    r.columns += cs[k].columns;
+    r.full += cs[k].full;
+    r.first_ratio.insert(r.first_ratio.end(), cs[k].first_ratio.begin(), cs[k].first_ratio.end());
+    r.skew.insert(r.skew.end(), cs[k].skew.begin(), cs[k].skew.end());
+    for (const auto& [why, n] : cs[k].stops) r.stops[why] += n;
+  }
+  return r;
+}
+
+// One tab-separated line: case, wall faces, coverage (full %, mean layers)
+// per tag, first height ratio at feature columns (min / median), skew of
+// smooth and feature columns (95 % / max), min dihedral, columns stopped
+// (reasons), valid, features (convex / concave lines / corners / saddles),
+// seconds.
+void print_summary(const Args& a, Index wall_faces, const LayerReport& r, const FeatureReport& f,
+                   const std::vector<ClassStats>& cs, std::size_t columns, double seconds) {
+  std::string cov;
+  for (const auto& [tag, c] : r.coverage)
+    cov += (cov.empty() ? "" : " ") + std::to_string(tag) + ":" + fmt(100 * c.full_fraction, "%.1f") + "%/" +
+           fmt(c.mean_layers, "%.1f");
+  const ClassStats fc = feature_columns(cs);
+  const Distribution fr = Distribution::of(fc.first_ratio);
+  const Distribution sk_s = Distribution::of(cs[kSmooth].skew), sk_f = Distribution::of(fc.skew);
+  Index stopped = 0;
+  std::string why;
+  for (const auto& [w, n] : r.column_stops) {
+    stopped += n;
+    why += (why.empty() ? "" : ", ") + w + " " + std::to_string(n);
+  }
+  std::cout << a.name << '\t' << wall_faces << '\t' << cov << '\t'
+            << (fr.count ? fmt(fr.min) + " / " + fmt(fr.quantiles[3]) : "-") << '\t'
+            << (sk_s.count ? fmt(sk_s.quantiles[5], "%.1f") + " / " + fmt(sk_s.max, "%.1f") : "-") << '\t'
+            << (sk_f.count ? fmt(sk_f.quantiles[5], "%.1f") + " / " + fmt(sk_f.max, "%.1f") : "-") << '\t'
+            << fmt(r.min_dihedral_deg.min, "%.2f") << '\t' << stopped << " of " << columns
+            << (why.empty() ? "" : " (" + why + ")") << '\t'
+            << (r.valid ? "yes" : "NO (" + std::to_string(r.problems) + ")") << '\t'
+            << f.count_lines(RidgeKind::Convex) << "/" << f.count_lines(RidgeKind::Concave) << "/" << f.count_corners()
+            << "/" << f.count_saddles() << '\t' << fmt(seconds, "%.2f") << "\n";
+}
+
+int run(const Args& a) {
+  Mesh m = io::read_mesh(a.mesh);
+  const InterfaceSurface s = wall_interface(m, a.wall);
+  const FeatureReport f = detect_features(m, s);
+  {
+    std::ofstream os(a.out + "/" + a.name + ".features.json");
+    write_features_json(m, f, os);
+  }
+  LayerOptions o;
+  o.layers = a.layers;
+  o.growth = a.growth;
+  o.first_height = a.first_height;
+  o.wall_tags = a.wall;
+  o.slide_tags = a.slide;
+  const auto t0 = std::chrono::steady_clock::now();
+  {
+    LayerBuilder b(m, o);
+    b.run();
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const LayerReport r = make_layer_report(m, b, o);
+    {
+      std::ofstream os(a.out + "/" + a.name + ".layers.json");
+      write_layer_report_json(r, os);
+    }
+    std::vector<ClassStats> cs(kClasses);
+    column_measures(m, b, s, f, a.first_height, a.layers, cs);
+    skew_measures(m, b, f, cs);
+    {
+      std::ofstream os(a.out + "/" + a.name + ".by_feature.json");
+      write_by_feature(cs, a.layers, os);
+    }
+    print_summary(a, static_cast<Index>(s.faces.size()), r, f, cs, b.wall_verts().size(), seconds);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args a;
+  try {
+    a = parse(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  }
+  try {
+    return run(a);
+  } catch (const std::exception& e) {
+    std::cout << a.name << "\tTHREW: " << e.what() << "\n";
+    return 3;
+  }
+}
