@@ -211,8 +211,7 @@ void LayerBuilder::freeze_new_tets(Index c, Index q) {
       if (new_top_[col] != kInvalid) p.verts[p.n++] = new_top_[col];
     }
   }
-  m_.ball(q, ball_);
-  for (Index t : ball_) {
+  for (Index t : inserter_.last_new_tets()) {
     const Index* tv = m_.tet(t);
     for (int s = 0; s < nsets; ++s) {
       const PrismSet& p = sets[s];

@@ -177,7 +177,7 @@ Status Reinserter::surface_part(Index p, const Vec3& target, const MoveConstrain
     for (FaceLink f : comp.faces)
       if (!visible(f, target)) blocked.push_back(f);
   }
-  if (!blocked.empty() && !tolerate_blocked_) return Status::ConstrainedFace;
+  if (!blocked.empty()) return Status::ConstrainedFace;
 
   std::vector<Index> fan_keys;  // (min, max) of every new triangle's base edge
   Status failure = Status::Applied;

@@ -88,6 +88,8 @@ class Reinserter {
 
   const ReinsertStats& stats() const { return stats_; }
   Index last_cavity_size() const { return last_cavity_; }
+  // The tets created by the last applied call (its new ball).
+  const std::vector<Index>& last_new_tets() const { return new_tets_; }
   const ReinsertOptions& options() const { return options_; }
 
  private:
@@ -114,8 +116,6 @@ class Reinserter {
   Status insert_impl(const Vec3& point, Index seed, const FrozenSet* frozen, Index* new_vertex);
   Status try_steiner(Index p, const Vec3& target, const MoveConstraint& c, const FrozenSet* frozen,
                      const std::vector<FaceLink>& blocking);
-  bool steiner_tets(Index p, const Vec3& target, const Vec3& s, const std::vector<FaceLink>& blocked);
-  void commit_steiner(Index p, const Vec3& target, const Vec3& s);
   bool visible(FaceLink f, const Vec3& point) const;
   bool good_triangle(Index a, Index b, Index c, const Vec3& target) const;
   void finish(Status s);
@@ -150,8 +150,11 @@ class Reinserter {
   std::vector<FaceLink> internal_, boundary_;
   std::vector<SurfaceComponent> comps_;
   Index last_cavity_ = 0;
-  bool tolerate_blocked_ = false;  // Steiner planning: grow past blocked kept faces
-  std::vector<std::array<Index, 5>> steiner_new_;  // Steiner commit: verts (apex last) ... see steiner.cpp
+  std::vector<Index> new_tets_;
+  std::vector<std::uint32_t> vmark_;  // per-vertex generation marks (plan)
+  std::uint32_t vgen_ = 0;
+  std::uint32_t next_vertex_generation();
+
 };
 
 // Tet containing point (exact orientation walk from seed, then a linear

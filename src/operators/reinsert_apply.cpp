@@ -61,20 +61,18 @@ Status Reinserter::make_plan(Index p, const Vec3& target, const MoveConstraint& 
   if (single != fan_edges) return Status::Topology;
 
   // Vertices of the cavity on no cone face disappear; features must not.
-  auto& keep = scratch_.keep;
-  keep.clear();
-  for (FaceLink f : plan_.cone) {
-    auto v = m_.face_verts(link_tet(f), link_face(f));
-    keep.insert(keep.end(), v.begin(), v.end());
-  }
-  std::sort(keep.begin(), keep.end());
+  const std::uint32_t gen = next_vertex_generation();
+  for (FaceLink f : plan_.cone)
+    for (Index v : m_.face_verts(link_tet(f), link_face(f))) vmark_[v] = gen;
   for (Index t : cavity_.tets())
     for (int i = 0; i < 4; ++i) {
-      Index v = m_.tet(t)[i];
-      if (v != p && !std::binary_search(keep.begin(), keep.end(), v)) plan_.dead.push_back(v);
+      const Index v = m_.tet(t)[i];
+      if (v != p && vmark_[v] != gen) {
+        vmark_[v] = gen;  // once
+        plan_.dead.push_back(v);
+      }
     }
   std::sort(plan_.dead.begin(), plan_.dead.end());
-  plan_.dead.erase(std::unique(plan_.dead.begin(), plan_.dead.end()), plan_.dead.end());
   for (Index v : plan_.dead) {
     VertexClass k = m_.vert2class[v];
     if (k == VertexClass::Ridge || k == VertexClass::Corner) return Status::Topology;
@@ -105,6 +103,7 @@ void Reinserter::commit(Index p, const Vec3& target) {
   last_cavity_ = cavity_.size();
   stats_.add_cavity(last_cavity_);
   for (Index t : cavity_.tets()) m_.remove_tet(t);
+  new_tets_.clear();
   if (p == kInvalid)
     p = m_.add_vertex(target);
   else
@@ -115,6 +114,7 @@ void Reinserter::commit(Index p, const Vec3& target) {
   for (ConeFace& cf : cone) {
     cf.verts[cf.slot] = p;
     const Index nt = m_.add_tet(cf.verts[0], cf.verts[1], cf.verts[2], cf.verts[3], cf.tag);
+    new_tets_.push_back(nt);
     if (link_is_tet(cf.outside))
       m_.set_adjacency(nt, cf.slot, link_tet(cf.outside), link_face(cf.outside));
     else if (link_is_tri(cf.outside))
@@ -146,6 +146,15 @@ void Reinserter::commit(Index p, const Vec3& target) {
   for (Index k : slide_tris) m_.remove_tri(k);
   for (Index v : plan_.dead) m_.kill_vertex(v);
   stats_.removed_vertices += static_cast<std::int64_t>(plan_.dead.size());
+}
+
+std::uint32_t Reinserter::next_vertex_generation() {
+  if (vmark_.size() < static_cast<std::size_t>(m_.num_verts())) vmark_.resize(m_.num_verts() + 1024, 0);
+  if (++vgen_ == 0) {
+    std::fill(vmark_.begin(), vmark_.end(), 0);
+    vgen_ = 1;
+  }
+  return vgen_;
 }
 
 Status Reinserter::insert(const Vec3& point, Index seed, const FrozenSet* frozen, Index* new_vertex) {
