@@ -29,17 +29,23 @@ Status Reinserter::try_steiner(Index p, const Vec3& target, const MoveConstraint
   const Vec3 from = m_.point(p);
   const Index seed = link_tet(blocking.front());
   std::unique_ptr<Mesh> backup;
-  for (double alpha : {0.5, 0.25, 0.75, 0.1, 0.9}) {
+  for (double alpha : {0.5, 0.25, 0.75, 1.5, 2.0}) {
     Vec3 s;
     for (int d = 0; d < 3; ++d) s[d] = from[d] + alpha * (target[d] - from[d]);
     if (!std::all_of(blocking.begin(), blocking.end(), [&](FaceLink f) { return visible(f, s); })) continue;
     if (!backup) backup = std::make_unique<Mesh>(m_);
     const ReinsertStats stats_backup = stats_;
-    if (insert_impl(s, seed, frozen, nullptr) != Status::Applied) continue;  // declined: unchanged
-    if (move_once(p, target, c, frozen, nullptr) == Status::Applied) {
+    const Status inserted = insert_impl(s, seed, frozen, nullptr);
+    if (inserted != Status::Applied) {  // declined: the mesh is unchanged
+      log::debug("steiner: alpha ", alpha, ": inserting the Steiner point ends ", to_string(inserted));
+      continue;
+    }
+    const Status retry = move_once(p, target, c, frozen, nullptr);
+    if (retry == Status::Applied) {
       ++stats_.steiner_points;
       return Status::Applied;
     }
+    log::debug("steiner: alpha ", alpha, ": the move after the Steiner point ends ", to_string(retry));
     m_ = *backup;
     stats_ = stats_backup;
   }
