@@ -8,6 +8,7 @@
 namespace lamina {
 
 void LayerBuilder::collect_elements(LayerStats& st) {
+  first_element_of_layer_ = static_cast<Index>(elements_.size());
   for (Index f = 0; f < static_cast<Index>(face2cols_.size()); ++f) {
     const auto& tets = face_tets_[f];
     if (tets.empty()) continue;

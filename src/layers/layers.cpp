@@ -295,6 +295,7 @@ bool LayerBuilder::next_layer() {
     }
   collect_elements(st);
   smooth_layer(st);
+  if (opt_.swap_diagonals) swap_diagonals(st);
   st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   log::info("layer ", layer_ + 1, "/", opt_.layers, ": inserted ", st.inserted, " of ", st.attempted, " points, ",
             st.prisms, " prisms, ", st.pyramids, " pyramids, ", st.tets, " tets, ", st.seconds, " s");

@@ -34,6 +34,7 @@ struct LayerOptions {
   double max_stretch = 3.0;        // cap on |x| (the step at folds)
   int max_sweeps = 10;             // re-sweeps over points not inserted yet
   int smoothing_passes = 2;        // layer optimisation: direction smoothing passes (0: none)
+  bool swap_diagonals = true;      // layer optimisation: quad diagonal swaps
   double smoothing_weight = 0.5;   // blend of a column's own step with its neighbours' mean
   // Options of the constrained inserter. New boundary triangles on sliding
   // planes are as thin as the layer (angles ~ h / edge), so no minimum angle
@@ -59,6 +60,7 @@ struct LayerStats {
   Index prisms = 0, pyramids = 0, tets = 0;  // elements of this layer by kind
   int sweeps = 0;
   Index smoothed = 0;     // layer points moved by the optimisation
+  Index swaps = 0;        // quad diagonals swapped by the optimisation
   double seconds = 0;
   StatusCounts declines;  // last status of each column that stopped here
 };
@@ -109,6 +111,7 @@ class LayerBuilder {
   void freeze_new_tets(Index w, Index q);
   void collect_elements(LayerStats& st);
   void smooth_layer(LayerStats& st);
+  void swap_diagonals(LayerStats& st);
   bool keeps_height(Index c, Index bottom, const Vec3& x, double h) const;
   void project_to_slides(Index c, Vec3& x) const;
   std::vector<Index> order_columns(const std::vector<Index>& todo, const std::vector<Vec3>& targets) const;
@@ -135,6 +138,7 @@ class LayerBuilder {
   std::vector<Index> new_top_;         // column -> vertex inserted in the current layer
   std::vector<Index> ball_, seed_;     // walk buffers
   int layer_ = 0;
+  Index first_element_of_layer_ = 0;  // elements_ index where the current layer starts
 };
 
 // y+ based first height (documented in layers.cpp): flat-plate skin friction

@@ -14,16 +14,26 @@ constexpr int kPrismPerm[6][6] = {{0, 1, 2, 3, 4, 5}, {1, 2, 0, 4, 5, 3}, {2, 0,
 
 int argmin(const Index* v, int n) { return static_cast<int>(std::min_element(v, v + n) - v); }
 
-// The 3 tets of a prism; every quad face is cut from its smallest vertex.
-void split_prism(const Index* in, Index out[3][4]) {
+}  // namespace
+
+void prism_split(const Index* in, int rotation, bool diag15, Index out[3][4]) {
   Index v[6];
-  const int* p = kPrismPerm[argmin(in, 6)];
+  const int* p = kPrismPerm[rotation];
   for (int i = 0; i < 6; ++i) v[i] = in[p[i]];
-  // v[0] is the smallest: quads (0,1,4,3) and (2,0,3,5) are cut from it.
-  bool diag15 = std::min(v[1], v[5]) < std::min(v[2], v[4]);
+  // v[0] carries the diagonals of quads (0,1,4,3) and (2,0,3,5).
   const Index a[3][4] = {{v[0], v[1], v[2], v[5]}, {v[0], v[1], v[5], v[4]}, {v[0], v[4], v[5], v[3]}};
   const Index b[3][4] = {{v[0], v[1], v[2], v[4]}, {v[0], v[4], v[2], v[5]}, {v[0], v[4], v[5], v[3]}};
   for (int t = 0; t < 3; ++t) std::copy_n(diag15 ? a[t] : b[t], 4, out[t]);
+}
+
+namespace {
+
+// The 3 tets of a prism; every quad face is cut from its smallest vertex.
+void split_prism(const Index* in, Index out[3][4]) {
+  const int r = argmin(in, 6);
+  Index v[6];
+  for (int i = 0; i < 6; ++i) v[i] = in[kPrismPerm[r][i]];
+  prism_split(in, r, std::min(v[1], v[5]) < std::min(v[2], v[4]), out);
 }
 
 void split_pyramid(const Index* v, Index out[2][4]) {

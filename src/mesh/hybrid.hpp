@@ -16,6 +16,11 @@ namespace lamina {
 // m.hybrids. Returns the record index. Adjacency is not updated.
 Index add_hybrid(Mesh& m, HybridType type, const Index* verts, Index tag, Index layer = -1);
 
+// One of the six ways to cut a prism (Gmsh order) into 3 tets: `rotation`
+// (0..5) is the orientation-preserving symmetry that brings the vertex
+// carrying two diagonals to position 0, `diag15` picks the third diagonal.
+void prism_split(const Index* verts, int rotation, bool diag15, Index out[3][4]);
+
 // Records an element whose parts already exist (e.g. a prism K1,K2,K3 built
 // by layer insertion). Throws Error if the parts do not exactly cover the
 // element's vertices.

@@ -11,6 +11,7 @@
 #include "mesh/check.hpp"
 #include "mesh/generate.hpp"
 #include "mesh/hybrid.hpp"
+#include "mesh/quality.hpp"
 
 using namespace lamina;
 
@@ -140,4 +141,39 @@ TEST(Layers, YPlusEstimate) {
   EXPECT_GT(first_height_from_yplus(1, 1e6, 1), 1e-6);
   EXPECT_LT(first_height_from_yplus(1, 1e6, 1), 1e-4);
   EXPECT_THROW(first_height_from_yplus(-1, 1e6, 1), Error);
+}
+
+TEST(Layers, DiagonalSwapsKeepPrismsValidAndImproveQuality) {
+  // A sphere wall: neighbouring prisms' diagonals follow the insertion order;
+  // swaps must leave every prism intact, K exact and the mesh valid.
+  SphereCaseOptions so;
+  so.n = 10;
+  Mesh with = generate_sphere_in_box(so), without = with;
+  LayerOptions o;
+  o.layers = 2;
+  o.first_height = 2e-3;
+  o.growth = 1.2;
+  o.wall_tags = {7};
+  o.swap_diagonals = false;
+  LayerBuilder plain(without, o);
+  plain.run();
+  o.swap_diagonals = true;
+  LayerBuilder swapped(with, o);
+  swapped.run();
+  expect_valid(with);
+  Index swaps = 0;
+  for (const auto& s : swapped.stats()) swaps += s.swaps;
+  EXPECT_GT(swaps, 0);
+  EXPECT_EQ(swapped.frozen().count(), plain.frozen().count());
+  swapped.record_hybrids();
+  for (Index h = 0; h < static_cast<Index>(with.hybrids.size()); ++h) ASSERT_TRUE(hybrid_intact(with, h));
+  EXPECT_EQ(with.hybrids.size(), swapped.elements().size());
+  // The worst tet of the layers is no worse with swaps.
+  auto worst = [](const Mesh& m, const FrozenSet& k) {
+    double w = 1;
+    for (Index t = 0; t < m.num_tet_slots(); ++t)
+      if (k.contains(t) && m.tet_alive(t)) w = std::min(w, tet_quality(m, t).mean_ratio);
+    return w;
+  };
+  EXPECT_GE(worst(with, swapped.frozen()), worst(without, plain.frozen()) * (1 - 1e-9));
 }
