@@ -149,7 +149,8 @@ void write_layer_report_json(const LayerReport& r, std::ostream& os) {
     j.key("layer").value(s.layer + 1).key("height").value(s.height);
     j.key("attempted").value(s.attempted).key("inserted").value(s.inserted);
     j.key("prisms").value(s.prisms).key("pyramids").value(s.pyramids).key("tets").value(s.tets);
-    j.key("sweeps").value(s.sweeps).key("seconds").value(s.seconds);
+    j.key("sweeps").value(s.sweeps).key("smoothed").value(s.smoothed).key("swaps").value(s.swaps);
+    j.key("seconds").value(s.seconds);
     j.key("prisms_per_second").value(s.seconds > 0 ? s.prisms / s.seconds : 0.0);
     j.end_object();
   }
