@@ -60,6 +60,8 @@ struct Context {
   int size = 1;
 };
 
+// Creates a directory (fine if it exists); Error when it cannot.
+void make_directory(const std::string& dir);
 // Reads .msh/.mesh/.meshb through io::read_mesh, .h5 through plex.
 Mesh read_any(const std::string& path);
 // Writes by extension; .vtu gets quality cell data plus extra_vtu_data

@@ -41,15 +41,6 @@ const char* kWedgeUsage =
     "  --amplitude A      profile amplitude a (default 0.3, 0 < a < 1)\n"
     "  -h, --help         this help\n";
 
-void make_directory(const std::string& dir) {
-  if (::mkdir(dir.c_str(), 0777) == 0 || errno == EEXIST) {
-    struct stat st {};
-    if (::stat(dir.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) return;
-    throw_error(dir, ": exists and is not a directory");
-  }
-  throw_error(dir, ": cannot create directory: ", std::strerror(errno));
-}
-
 }  // namespace
 
 int cmd_demo_wedge(const Context& ctx, const std::vector<std::string>& argv) {

@@ -1,4 +1,8 @@
 // Reading and writing meshes by extension for the CLI (.h5 through plex).
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cstring>
 #include <algorithm>
 
 #include "base/error.hpp"
@@ -48,6 +52,15 @@ std::vector<io::CellArray> quality_arrays(const Mesh& m) {
 }
 
 }  // namespace
+
+void make_directory(const std::string& dir) {
+  if (::mkdir(dir.c_str(), 0777) == 0 || errno == EEXIST) {
+    struct stat st {};
+    if (::stat(dir.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) return;
+    throw_error(dir, ": exists and is not a directory");
+  }
+  throw_error(dir, ": cannot create directory: ", std::strerror(errno));
+}
 
 Mesh read_any(const std::string& path) {
   log::debug("reading ", path);

@@ -28,6 +28,7 @@
 #include "layers/features.hpp"
 #include "layers/layers.hpp"
 #include "layers/report.hpp"
+#include "mesh/vec3.hpp"
 
 using namespace lamina;
 
@@ -81,15 +82,6 @@ Class class_of(const FeatureVertex* f) {
   return kSmooth;
 }
 
-Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-Vec3 unit(const Vec3& a) {
-  const double l = std::sqrt(dot(a, a));
-  return l > 0 ? Vec3{a[0] / l, a[1] / l, a[2] / l} : a;
-}
 
 struct ClassStats {
   Index columns = 0, full = 0;

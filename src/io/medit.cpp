@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "mesh/hybrid.hpp"
+#include "mesh/vec3.hpp"
 
 namespace lamina::io {
 namespace medit_detail {
@@ -41,11 +42,6 @@ std::string location(const MeditData& d, std::int64_t where) {
   return os.str();
 }
 
-Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 // Vertex order. medit (libMeshb) prisms are bottom triangle 0,1,2 and top
 // 3,4,5 with i+3 above i; pyramids are quad base 0,1,2,3 and apex 4: the same

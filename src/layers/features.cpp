@@ -7,17 +7,12 @@
 #include "base/error.hpp"
 #include "base/json.hpp"
 #include "layers/normals.hpp"
+#include "mesh/vec3.hpp"
 
 namespace lamina {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
 
 // One directed edge of a face: (lo, hi) sorted, plus whether the face runs lo->hi.
 struct HalfEdge {

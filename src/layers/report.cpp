@@ -6,19 +6,11 @@
 #include "base/json.hpp"
 #include "mesh/check.hpp"
 #include "mesh/quality.hpp"
+#include "mesh/vec3.hpp"
 
 namespace lamina {
 namespace {
 
-Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-Vec3 unit(const Vec3& a) {
-  const double l = std::sqrt(dot(a, a));
-  return l > 0 ? Vec3{a[0] / l, a[1] / l, a[2] / l} : a;
-}
 // Inward unit normal of wall triangle k (wall triangles point out of the domain).
 Vec3 inward(const Mesh& m, Index k) {
   const Vec3 a = m.point(m.tri(k)[0]), b = m.point(m.tri(k)[1]), c = m.point(m.tri(k)[2]);

@@ -5,15 +5,11 @@
 #include <cmath>
 
 #include "base/error.hpp"
+#include "mesh/vec3.hpp"
 
 namespace lamina {
 namespace {
 
-Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
 
 Vec3 tri_normal(const Mesh& m, Index k) {
   const Index* t = m.tri(k);

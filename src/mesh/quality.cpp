@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "mesh/predicates.hpp"
+#include "mesh/vec3.hpp"
 
 namespace lamina {
 namespace {
@@ -13,11 +14,6 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-Vec3 sub(const Vec3& p, const Vec3& q) { return {p[0] - q[0], p[1] - q[1], p[2] - q[2]}; }
-double dot(const Vec3& p, const Vec3& q) { return p[0] * q[0] + p[1] * q[1] + p[2] * q[2]; }
-Vec3 cross(const Vec3& p, const Vec3& q) {
-  return {p[1] * q[2] - p[2] * q[1], p[2] * q[0] - p[0] * q[2], p[0] * q[1] - p[1] * q[0]};
-}
 
 // Smallest and largest dihedral angles (degrees) from the 4 outward face
 // normals (area-weighted). The dihedral angle at the edge shared by faces k
