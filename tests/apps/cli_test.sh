@@ -261,6 +261,46 @@ demo)
   expect_grep '^debug: ' verbose.out
   expect_no_grep '^debug: ' demo.out
   expect_grep '^wrote out/sphere.msh' demo.out
+  # The default job's layers: valid, full coverage, hybrid output that checks.
+  expect_grep '^layers: 8 layers, full coverage on 100%' demo.out
+  test -s out/layers.json || fail "out/layers.json not written"
+  expect_exit 0 check-layers.out "$lamina" check out/layers.msh
+  expect_exit 0 info-layers.out "$lamina" info out/layers.msh
+  expect_grep 'prisms [1-9]' info-layers.out
+  ;;
+layers)
+  expect_exit 0 gen.out "$lamina" generate sphere --n 8 -o s.msh
+  expect_exit 0 layers.out "$lamina" layers s.msh --wall sphere --layers 3 --first-height 1e-3 --growth 1.3 \
+    --hybrid -o l.msh --report r.json
+  expect_grep '^layer 1/3: inserted ([0-9]+) of \1 points' layers.out
+  expect_grep '^layer 3/3' layers.out
+  expect_grep 'wall 7: .* full layers on 100%' layers.out
+  expect_exit 0 check.out "$lamina" check l.msh
+  python3 - r.json <<'PY' || fail "layer report r.json is not what it should be"
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["valid"] is True, r["valid"]
+assert len(r["per_layer"]) == 3
+assert all(l["prisms"] > 0 and l["inserted"] == l["attempted"] for l in r["per_layer"])
+assert r["coverage"]["7"]["full_fraction"] == 1.0
+q = r["first_height_reached_over_requested"]
+assert abs(q["min"] - 1) < 1e-9 and abs(q["max"] - 1) < 1e-9, q
+PY
+  # Simplicial output and the y+ route.
+  expect_exit 0 yplus.out "$lamina" layers s.msh --wall 7 --layers 2 --yplus 1 --reynolds 1e6 --ref-length 1 -o t.vtu
+  expect_grep 'first height 2\.35[0-9]*e-05' yplus.out  # cf = 0.026 Re^(-1/7): 2.353e-5
+  grep -q 'Name="layer"' t.vtu || fail "t.vtu has no layer cell data"
+  # Bad usage: exit 2 with a message naming the problem.
+  expect_exit 2 bad1.out "$lamina" layers s.msh --wall sphere --layers 0 --first-height 1e-3 -o x.msh
+  expect_grep 'layers' bad1.out
+  expect_exit 2 bad2.out "$lamina" layers s.msh --wall wing --layers 2 --first-height 1e-3 -o x.msh
+  expect_grep "no surface named 'wing'" bad2.out
+  expect_exit 2 bad3.out "$lamina" layers s.msh --wall sphere --layers 2 -o x.msh
+  expect_grep 'first-height' bad3.out
+  expect_exit 2 bad4.out "$lamina" layers s.msh --wall sphere --layers 2 --first-height nan -o x.msh
+  expect_exit 2 bad5.out "$lamina" layers missing.msh --wall sphere --layers 2 --first-height 1e-3 -o x.msh
+  expect_grep 'missing.msh' bad5.out
+  test -e x.msh && fail "x.msh written by a failed run"
   ;;
 *)
   echo "unknown case $case_name"
