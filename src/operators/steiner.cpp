@@ -29,7 +29,7 @@ Status Reinserter::try_steiner(Index p, const Vec3& target, const MoveConstraint
   const Vec3 from = m_.point(p);
   const Index seed = link_tet(blocking.front());
   std::unique_ptr<Mesh> backup;
-  for (double alpha : {0.5, 0.25, 0.75, 1.5, 2.0}) {
+  for (double alpha : {0.5, 0.25, 0.75, 1.5}) {
     Vec3 s;
     for (int d = 0; d < 3; ++d) s[d] = from[d] + alpha * (target[d] - from[d]);
     if (!std::all_of(blocking.begin(), blocking.end(), [&](FaceLink f) { return visible(f, s); })) continue;
