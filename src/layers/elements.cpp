@@ -7,6 +7,8 @@
 
 namespace lamina {
 
+// What stands on wall face f in this layer, from its columns' bottoms and
+// new tops (equal tops: merged columns).
 void LayerBuilder::collect_elements(LayerStats& st) {
   first_element_of_layer_ = static_cast<Index>(elements_.size());
   for (Index f = 0; f < static_cast<Index>(face2cols_.size()); ++f) {
@@ -14,39 +16,58 @@ void LayerBuilder::collect_elements(LayerStats& st) {
     if (tets.empty()) continue;
     const auto& cols = face2cols_[f];
     Index bottom[3], top[3];
-    int extruded[3], ne = 0, still = -1;
+    int ne = 0;
     for (int i = 0; i < 3; ++i) {
       const Index c = cols[i];
       const bool up = new_top_[c] != kInvalid;
       top[i] = up ? new_top_[c] : kInvalid;
       bottom[i] = up ? columns_[c][columns_[c].size() - 2] : columns_[c].back();
-      if (up) extruded[ne++] = i;
-      else still = i;
+      ne += up;
     }
+    // Distinct new vertices of the element.
+    Index distinct[3];
+    int nd = 0;
+    for (int i = 0; i < 3; ++i)
+      if (top[i] != kInvalid && std::find(distinct, distinct + nd, top[i]) == distinct + nd) distinct[nd++] = top[i];
     LayerElement e;
     e.wall_tri = wall_tris_[f];
     e.layer = layer_;
-    const std::size_t expect = ne == 3 ? 3 : (ne == 2 ? 2 : 1);
-    e.complete = tets.size() == expect;
     std::copy_n(tets.begin(), std::min<std::size_t>(3, tets.size()), e.tets.begin());
-    if (ne == 3) {
+    if (ne == 3 && nd == 3) {
       // Wall triangles point out of the domain: reverse them for the prism base.
-      const Index b[3] = {bottom[0], bottom[2], bottom[1]}, t[3] = {top[0], top[2], top[1]};
       e.type = HybridType::Prism;
-      e.verts = {b[0], b[1], b[2], t[0], t[1], t[2]};
+      e.verts = {bottom[0], bottom[2], bottom[1], top[0], top[2], top[1]};
+      e.complete = tets.size() == 3;
       ++st.prisms;
-    } else if (ne == 2) {
-      const int i = extruded[0], j = extruded[1];
-      std::array<Index, 4> base = {bottom[i], bottom[j], top[j], top[i]};
-      const Index apex = bottom[still];
+    } else if (nd == 2) {
+      // A pyramid: two columns extruded apart, the third still (apex: that
+      // bottom), or three extruded with two merged (apex: the merged point).
+      std::array<Index, 4> base;
+      Index apex;
+      if (ne == 2) {
+        int i = -1, j = -1, k = -1;
+        for (int x = 0; x < 3; ++x) (top[x] == kInvalid ? k : (i < 0 ? i : j)) = x;
+        base = {bottom[i], bottom[j], top[j], top[i]};
+        apex = bottom[k];
+      } else {
+        int i = -1, j = -1, k = -1;  // i, j merged
+        for (int x = 0; x < 3 && i < 0; ++x)
+          for (int y = x + 1; y < 3; ++y)
+            if (top[x] == top[y]) i = x, j = y;
+        k = 3 - i - j;
+        base = {bottom[i], bottom[j], top[k], bottom[k]};
+        apex = top[i];
+      }
       if (orient3d_value(m_.point(base[0]), m_.point(base[1]), m_.point(base[2]), m_.point(apex)) < 0)
         std::reverse(base.begin(), base.end());
       e.type = HybridType::Pyramid;
       e.verts = {base[0], base[1], base[2], base[3], apex, kInvalid};
+      e.complete = tets.size() == 2;
       ++st.pyramids;
     } else {
       e.is_tet = true;
       if (!tets.empty()) std::copy_n(m_.tet(tets[0]), 4, e.verts.begin());
+      e.complete = tets.size() == 1;
       ++st.tets;
     }
     elements_.push_back(e);

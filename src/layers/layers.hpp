@@ -35,6 +35,7 @@ struct LayerOptions {
   int max_sweeps = 10;             // re-sweeps over points not inserted yet
   int smoothing_passes = 2;        // layer optimisation: direction smoothing passes (0: none)
   bool swap_diagonals = true;      // layer optimisation: quad diagonal swaps
+  bool merge_normals = false;      // fictive extrusion: merge normals where predicted elements invert
   double smoothing_weight = 0.5;   // blend of a column's own step with its neighbours' mean
   // Options of the constrained inserter. New boundary triangles on sliding
   // planes are as thin as the layer (angles ~ h / edge), so no minimum angle
@@ -61,6 +62,7 @@ struct LayerStats {
   int sweeps = 0;
   Index smoothed = 0;     // layer points moved by the optimisation
   Index swaps = 0;        // quad diagonals swapped by the optimisation
+  Index merged = 0;       // points inserted along merged normals (each for 2+ columns)
   double seconds = 0;
   StatusCounts declines;  // last status of each column that stopped here
 };
@@ -112,6 +114,8 @@ class LayerBuilder {
   void collect_elements(LayerStats& st);
   void smooth_layer(LayerStats& st);
   void swap_diagonals(LayerStats& st);
+  std::vector<std::vector<Index>> merge_groups(const std::vector<Index>& todo, std::vector<Vec3>& targets);
+  bool insert_group(const std::vector<Index>& group, const Vec3& q);
   bool keeps_height(Index c, Index bottom, const Vec3& x, double h) const;
   void project_to_slides(Index c, Vec3& x) const;
   std::vector<Index> order_columns(const std::vector<Index>& todo, const std::vector<Vec3>& targets) const;

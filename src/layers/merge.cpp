@@ -1,0 +1,154 @@
+// Fictive extrusion and merged normals (Algorithm 2, step 3).
+//
+// Before a layer is inserted, the element every wall face would get is
+// predicted from the columns' tops and targets (a prism cut into three tets
+// by the smallest-vertex rule). Where a predicted tet is not positive (the
+// normals cross, typically at closed ridges), the two columns of that face
+// whose targets are closest are merged: they get one common target (the mean
+// of theirs) and one inserted point, so that face gives a pyramid (two
+// columns merged) or a tet (three). Merging repeats until no predicted
+// element is inverted. A merged point is inserted with the cavity seeded by
+// the union of the balls of the merged tops minus K.
+#include <algorithm>
+#include <numeric>
+
+#include "layers/layers.hpp"
+#include "mesh/hybrid.hpp"
+#include "mesh/predicates.hpp"
+#include "mesh/vec3.hpp"
+
+namespace lamina {
+namespace {
+
+struct UnionFind {
+  std::vector<Index> parent;
+  explicit UnionFind(Index n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  Index find(Index x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  void unite(Index a, Index b) { parent[find(a)] = find(b); }
+};
+
+// Positive orientation of every tet of the predicted element of a face with
+// bottoms b and tops q (tops may coincide where columns are merged).
+bool predicted_valid(const Vec3 b[3], const Vec3 q[3], const bool moves[3]) {
+  // Wall order points out of the domain: the prism is (b0, b2, b1 / q0, q2, q1).
+  const Vec3 v[6] = {b[0], b[2], b[1], q[0], q[2], q[1]};
+  const bool up[6] = {false, false, false, moves[0], moves[2], moves[1]};
+  Index ids[6] = {0, 1, 2, 3, 4, 5};
+  Index t[3][4];
+  prism_split(ids, 0, true, t);
+  for (auto& tet : t) {
+    bool degenerate = false;
+    for (int i = 0; i < 4 && !degenerate; ++i)
+      for (int j = i + 1; j < 4 && !degenerate; ++j) degenerate = v[tet[i]] == v[tet[j]];
+    if (degenerate) continue;  // a collapsed tet of a merged face
+    bool any_top = false;
+    for (Index k : tet) any_top |= k >= 3 && up[k];
+    if (!any_top) continue;
+    if (orient3d_value(v[tet[0]], v[tet[1]], v[tet[2]], v[tet[3]]) <= 0) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::vector<std::vector<Index>> LayerBuilder::merge_groups(const std::vector<Index>& todo, std::vector<Vec3>& targets) {
+  const Index nc = static_cast<Index>(columns_.size());
+  std::vector<char> moving(nc, 0);
+  for (Index c : todo) moving[c] = 1;
+  UnionFind groups(nc);
+  std::vector<Vec3> target = targets;
+  bool changed = true;
+  for (int round = 0; changed && round < 8; ++round) {
+    changed = false;
+    for (Index f = 0; f < static_cast<Index>(face2cols_.size()); ++f) {
+      const auto& cols = face2cols_[f];
+      Vec3 b[3], q[3];
+      bool moves[3];
+      for (int i = 0; i < 3; ++i) {
+        b[i] = m_.point(columns_[cols[i]].back());
+        // Columns on sliding planes keep their own points (no merge).
+        moves[i] = moving[cols[i]] && col_slide_[cols[i]][0] == kInvalid;
+        q[i] = moves[i] ? target[groups.find(cols[i])] : b[i];
+      }
+      if (!(moves[0] || moves[1] || moves[2]) || predicted_valid(b, q, moves)) continue;
+      // Merge the closest pair of moving, not yet merged columns of the face.
+      int bi = -1, bj = -1;
+      double best = INFINITY;
+      for (int i = 0; i < 3; ++i)
+        for (int j = i + 1; j < 3; ++j) {
+          if (!moves[i] || !moves[j] || groups.find(cols[i]) == groups.find(cols[j])) continue;
+          const double d = norm(sub(q[i], q[j]));
+          if (d < best) best = d, bi = i, bj = j;
+        }
+      if (bi < 0) continue;
+      const Index ri = groups.find(cols[bi]), rj = groups.find(cols[bj]);
+      groups.unite(ri, rj);
+      const Index r = groups.find(ri);
+      target[r] = scale(add(target[ri], target[rj]), 0.5);
+      changed = true;
+    }
+  }
+  std::vector<std::vector<Index>> out;
+  std::vector<Index> root2group(nc, kInvalid);
+  for (Index c : todo) {
+    const Index r = groups.find(c);
+    if (root2group[r] == kInvalid) {
+      root2group[r] = static_cast<Index>(out.size());
+      out.emplace_back();
+    }
+    out[root2group[r]].push_back(c);
+  }
+  std::vector<std::vector<Index>> merged;
+  for (auto& g : out) {
+    if (g.size() < 2) continue;
+    const Vec3 t = target[groups.find(g[0])];
+    for (Index c : g) targets[c] = t;
+    merged.push_back(std::move(g));
+  }
+  return merged;
+}
+
+// One point for a group of merged columns: cavity = union of their top
+// balls minus K.
+bool LayerBuilder::insert_group(const std::vector<Index>& group, const Vec3& q) {
+  seed_.clear();
+  for (Index c : group) {
+    m_.ball(columns_[c].back(), ball_);
+    for (Index t : ball_)
+      if (!frozen_.contains(t) && std::find(seed_.begin(), seed_.end(), t) == seed_.end()) seed_.push_back(t);
+  }
+  Index nv = kInvalid;
+  const Status s = inserter_.insert_seeded(seed_, q, MoveConstraint::interior(), &frozen_, &nv);
+  for (Index c : group) column_status_[c] = s;
+  if (s != Status::Applied) return false;
+  for (Index c : group) new_top_[c] = nv;
+  // K: new tets inside the (collapsed) prism of a face of the group.
+  for (Index t : inserter_.last_new_tets()) {
+    const Index* tv = m_.tet(t);
+    bool done = false;
+    for (Index c : group) {
+      for (Index k = wall2faces_start_[c]; k < wall2faces_start_[c + 1] && !done; ++k) {
+        const Index f = wall2faces_[k];
+        Index set[6];
+        int n = 0;
+        for (Index col : face2cols_[f]) {
+          set[n++] = columns_[col].back();
+          if (new_top_[col] != kInvalid) set[n++] = new_top_[col];
+        }
+        bool inside = true;
+        for (int i = 0; i < 4 && inside; ++i) inside = std::find(set, set + n, tv[i]) != set + n;
+        if (!inside) continue;
+        frozen_.insert(t);
+        face_tets_[f].push_back(t);
+        done = true;
+      }
+      if (done) break;
+    }
+  }
+  return true;
+}
+
+}  // namespace lamina
