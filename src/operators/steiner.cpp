@@ -20,10 +20,12 @@ namespace lamina {
 Status Reinserter::try_steiner(Index p, const Vec3& target, const MoveConstraint& c, const FrozenSet* frozen,
                                const std::vector<FaceLink>& blocking) {
   if (blocking.empty()) return Status::SteinerFailed;
-  // A target outside the mesh can never be seen by the kept boundary (the
-  // walk from P decides quickly; a linear scan only when it leaves the domain).
-  if (locate_point(m_, target, m_.vert2tet[p], true) == kInvalid) {
-    log::debug("steiner: target outside the mesh");
+  // A target outside the mesh can never be seen by the kept boundary. The
+  // walk from P decides in O(distance); where it leaves a non-convex domain
+  // the target may still be inside, but a linear scan would cost O(mesh)
+  // per declined move, so the Steiner attempt is skipped then too.
+  if (locate_point(m_, target, m_.vert2tet[p], false) == kInvalid) {
+    log::debug("steiner: the walk from P to the target leaves the mesh");
     return Status::SteinerFailed;
   }
   const Vec3 from = m_.point(p);
