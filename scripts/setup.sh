@@ -16,8 +16,9 @@ packages=(
   petsc-dev libopenmpi-dev openmpi-bin libhdf5-openmpi-dev
   libeigen3-dev libgtest-dev libbenchmark-dev
   gmsh python3 python3-h5py
-  libgmp-dev libcgal-dev
+  libgmp-dev libmpfr-dev libboost-dev libcgal-dev
   libocct-foundation-dev libocct-modeling-data-dev libocct-modeling-algorithms-dev libocct-data-exchange-dev
+  libtbb-dev
   clang libclang-rt-14-dev
 )
 
