@@ -178,12 +178,12 @@ void print_lowest_first_heights(const Mesh& m, const LayerBuilder& b, double h0,
   std::vector<double> ratio(nc, 1e300);
   for (Index k : b.wall_tris()) {
     const Vec3 a = m.point(m.tri(k)[0]), p = m.point(m.tri(k)[1]), q = m.point(m.tri(k)[2]);
-    const Vec3 n = geom::unit(geom::cross(geom::sub(q, a), geom::sub(p, a)));
+    const Vec3 n = unit(cross(sub(q, a), sub(p, a)));
     for (int i = 0; i < 3; ++i) {
       const Index c = vert2col[m.tri(k)[i]];
       if (b.column_layers()[c] < 1) continue;
-      const Vec3 step = geom::sub(m.point(b.column_vertex(c, 1)), m.point(b.column_vertex(c, 0)));
-      ratio[c] = std::min(ratio[c], geom::dot(step, n) / h0);
+      const Vec3 step = sub(m.point(b.column_vertex(c, 1)), m.point(b.column_vertex(c, 0)));
+      ratio[c] = std::min(ratio[c], dot(step, n) / h0);
     }
   }
   std::vector<Index> order;

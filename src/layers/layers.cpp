@@ -138,15 +138,20 @@ void LayerBuilder::collect_wall() {
 
 // The step x of column c for the current layer (see normals.hpp).
 Vec3 LayerBuilder::step(Index c, int /*layer*/, bool* ok) {
-  std::vector<Vec3> normals;
+  // The incident face normals: on the stack for the usual valences.
+  const Index nf = wall2faces_start_[c + 1] - wall2faces_start_[c];
+  Vec3 local[32];
+  std::vector<Vec3> heap(nf > 32 ? nf : 0);
+  Vec3* normals = nf > 32 ? heap.data() : local;
+  int count = 0;
   for (Index k = wall2faces_start_[c]; k < wall2faces_start_[c + 1]; ++k) {
     const auto& cols = face2cols_[wall2faces_[k]];
     // Wall triangles point out of the domain: the interface normal is the opposite.
     Vec3 n = unit_normal(m_.point(columns_[cols[0]].back()), m_.point(columns_[cols[2]].back()),
                          m_.point(columns_[cols[1]].back()));
-    if (n != Vec3{0, 0, 0}) normals.push_back(n);
+    if (n != Vec3{0, 0, 0}) normals[count++] = n;
   }
-  MostNormal mn = most_normal(normals.data(), static_cast<int>(normals.size()));
+  MostNormal mn = most_normal(normals, count);
   *ok = mn.ok;
   if (!mn.ok) return {0, 0, 0};
   Vec3 x = mn.x;
@@ -193,35 +198,54 @@ bool LayerBuilder::insert_column(Index c, const Vec3& q) {
 
 // New tets of q lying inside the prism (or pyramid, tet) of a wall face of
 // column c join K (the paper's K1, K2, K3).
-void LayerBuilder::freeze_new_tets(Index c, Index q) {
-  // The vertex sets of the prisms around the column, built once.
-  struct PrismSet {
-    Index face;
-    Index verts[6];
-    int n;
+void LayerBuilder::freeze_new_tets(Index c, Index /*q*/) {
+  // The vertex sets of the prisms around the column, as one bit per prism
+  // on each vertex (a tet lies in the first prism whose bit all its
+  // vertices carry).
+  Index faces[64];
+  Index uverts[64 * 6 + 2];
+  std::uint64_t umask[64 * 6 + 2];
+  int nsets = 0, nu = 0;
+  std::uint64_t bloom = 0;  // bit v % 64 of every set vertex: most misses stop here
+  auto slot = [&](Index v) {
+    if (!(bloom >> (v & 63) & 1)) return -1;
+    for (int k = 0; k < nu; ++k)
+      if (uverts[k] == v) return k;
+    return -1;
   };
-  PrismSet sets[64];
-  int nsets = 0;
+  for (Index v : {columns_[c].back(), new_top_[c]}) {  // in every set: looked up first
+    uverts[nu] = v;
+    umask[nu++] = 0;
+    bloom |= std::uint64_t{1} << (v & 63);
+  }
   for (Index k = wall2faces_start_[c]; k < wall2faces_start_[c + 1] && nsets < 64; ++k) {
-    PrismSet& p = sets[nsets++];
-    p.face = wall2faces_[k];
-    p.n = 0;
-    for (Index col : face2cols_[p.face]) {
-      p.verts[p.n++] = columns_[col].back();
-      if (new_top_[col] != kInvalid) p.verts[p.n++] = new_top_[col];
-    }
+    const int s = nsets++;
+    faces[s] = wall2faces_[k];
+    for (Index col : face2cols_[faces[s]])
+      for (Index v : {columns_[col].back(), new_top_[col]}) {
+        if (v == kInvalid) continue;
+        int u = slot(v);
+        if (u < 0) {
+          u = nu++;
+          uverts[u] = v;
+          umask[u] = 0;
+          bloom |= std::uint64_t{1} << (v & 63);
+        }
+        umask[u] |= std::uint64_t{1} << s;
+      }
   }
   for (Index t : inserter_.last_new_tets()) {
     const Index* tv = m_.tet(t);
-    for (int s = 0; s < nsets; ++s) {
-      const PrismSet& p = sets[s];
-      bool inside = true;
-      for (int i = 0; i < 4 && inside; ++i) inside = std::find(p.verts, p.verts + p.n, tv[i]) != p.verts + p.n;
-      if (!inside) continue;
-      frozen_.insert(t);
-      face_tets_[p.face].push_back(t);
-      break;
+    std::uint64_t in = ~std::uint64_t{0};
+    for (int i = 0; i < 4 && in; ++i) {
+      const int u = slot(tv[i]);
+      in &= u < 0 ? 0 : umask[u];
     }
+    if (!in) continue;
+    frozen_.insert(t);
+    auto& tets = face_tets_[faces[__builtin_ctzll(in)]];
+    if (tets.capacity() == 0) tets.reserve(3);  // a prism's three tets: one allocation
+    tets.push_back(t);
   }
 }
 

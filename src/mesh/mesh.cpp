@@ -102,7 +102,8 @@ void Mesh::build_vert2tet() {
 }
 
 std::uint32_t Mesh::next_generation() const {
-  if (mark_.size() < tet2verts.size() / 4) mark_.resize(tet2verts.size() / 4, 0);
+  const std::size_t slots = tet2verts.size() / 4;
+  if (mark_.size() < slots) mark_.resize(std::max(slots, mark_.size() + mark_.size() / 2), 0);  // amortised growth
   if (++generation_ == 0) {
     std::fill(mark_.begin(), mark_.end(), 0);
     generation_ = 1;
@@ -119,19 +120,21 @@ void Mesh::ball(Index v, std::vector<Index>& out) const {
   out.clear();
   Index t0 = vert2tet[v];
   if (t0 == kInvalid) return;
-  std::uint32_t gen = next_generation();
-  mark(t0, gen);
+  const std::uint32_t gen = next_generation();  // mark_ covers every tet slot now
+  std::uint32_t* mk = mark_.data();
+  mk[t0] = gen;
   out.push_back(t0);
   for (std::size_t k = 0; k < out.size(); ++k) {
-    Index t = out[k];
-    int lv = local_vertex(t, v);
+    const Index t = out[k];
+    const int lv = local_vertex(t, v);
+    const FaceLink* links = &tet2tets[4 * t];
     for (int i = 0; i < 4; ++i) {
       if (i == lv) continue;  // the faces containing v are those not opposite it
-      FaceLink l = tet2tets[4 * t + i];
+      const FaceLink l = links[i];
       if (!link_is_tet(l)) continue;
-      Index n = link_tet(l);
-      if (marked(n, gen)) continue;
-      mark(n, gen);
+      const Index n = link_tet(l);
+      if (mk[n] == gen) continue;
+      mk[n] = gen;
       out.push_back(n);
     }
   }

@@ -179,7 +179,7 @@ class Mesh {
   void shell(Index a, Index b, std::vector<Index>& out) const;
   std::vector<Index> shell(Index a, Index b) const;
 
-  // A fresh generation for marking tets in walks (mark_ has num_tet_slots entries).
+  // A fresh generation for marking tets in walks (mark_ then covers every tet slot).
   std::uint32_t next_generation() const;
   bool marked(Index t, std::uint32_t gen) const { return t < static_cast<Index>(mark_.size()) && mark_[t] == gen; }
   void mark(Index t, std::uint32_t gen) const;

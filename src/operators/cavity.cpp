@@ -7,7 +7,8 @@ namespace lamina {
 
 void Cavity::reset(const Mesh& m) {
   tets_.clear();
-  if (mark_.size() < static_cast<std::size_t>(m.num_tet_slots())) mark_.resize(m.num_tet_slots(), 0);
+  const std::size_t slots = static_cast<std::size_t>(m.num_tet_slots());
+  if (mark_.size() < slots) mark_.resize(std::max(slots, mark_.size() + mark_.size() / 2), 0);  // amortised
   if (++gen_ == 0) {
     std::fill(mark_.begin(), mark_.end(), 0);
     gen_ = 1;
@@ -42,23 +43,25 @@ bool Cavity::connected(const Mesh& m) const {
     std::fill(seen_.begin(), seen_.end(), 0);
     seen_gen_ = 1;
   }
-  std::size_t count = 1;
-  stack_.assign(1, tets_[0]);
-  seen_[tets_[0]] = seen_gen_;
-  while (!stack_.empty()) {
-    const Index t = stack_.back();
-    stack_.pop_back();
+  // Breadth-first over faces inside the cavity (stack_ is the queue).
+  std::uint32_t* seen = seen_.data();
+  const std::uint32_t* in = mark_.data();
+  const Index limit = static_cast<Index>(mark_.size());
+  stack_.clear();
+  stack_.push_back(tets_[0]);
+  seen[tets_[0]] = seen_gen_;
+  for (std::size_t k = 0; k < stack_.size(); ++k) {
+    const FaceLink* links = &m.tet2tets[4 * static_cast<std::size_t>(stack_[k])];
     for (int i = 0; i < 4; ++i) {
-      const FaceLink l = m.mirror(t, i);
-      if (!link_is_tet(l) || !contains(link_tet(l))) continue;
+      const FaceLink l = links[i];
+      if (!link_is_tet(l)) continue;
       const Index n = link_tet(l);
-      if (seen_[n] == seen_gen_) continue;
-      seen_[n] = seen_gen_;
-      ++count;
+      if (n >= limit || in[n] != gen_ || seen[n] == seen_gen_) continue;
+      seen[n] = seen_gen_;
       stack_.push_back(n);
     }
   }
-  return count == tets_.size();
+  return stack_.size() == tets_.size();
 }
 
 namespace {

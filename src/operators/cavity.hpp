@@ -7,6 +7,7 @@
 // shell) can be used while a cavity is being grown.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -39,6 +40,54 @@ class Cavity {
   mutable std::vector<std::uint32_t> seen_;  // connected(): its own marks
   mutable std::uint32_t seen_gen_ = 0;
   mutable std::vector<Index> stack_;
+};
+
+// A small open-addressing map from an edge (a, b), a < b, to an int, for
+// the operators' per-call edge pairing (cavities are small: tens of tets).
+// reset() is O(1) amortised (generation stamps); the table doubles when
+// needed, so any size works.
+class EdgeTable {
+ public:
+  // Empties the table for up to `expected` keys.
+  void reset(std::size_t expected) {
+    std::size_t cap = 64;
+    while (cap < 2 * expected) cap *= 2;
+    if (slots_.size() < cap) {
+      slots_.assign(cap, Slot{});
+      gen_ = 0;
+    }
+    mask_ = slots_.size() - 1;
+    if (++gen_ == 0) {
+      for (Slot& s : slots_) s.gen = 0;
+      gen_ = 1;
+    }
+  }
+  // The value of key (a, b), inserted as `fresh` (and *inserted set) if absent.
+  int& get(Index a, Index b, int fresh, bool* inserted) {
+    std::size_t h = (static_cast<std::uint32_t>(a) * 0x9E3779B1u) ^ (static_cast<std::uint32_t>(b) * 0x85EBCA77u);
+    for (h = (h ^ (h >> 15)) & mask_;; h = (h + 1) & mask_) {
+      Slot& s = slots_[h];
+      if (s.gen != gen_) {
+        s = {a, b, fresh, gen_};
+        *inserted = true;
+        return s.value;
+      }
+      if (s.a == a && s.b == b) {
+        *inserted = false;
+        return s.value;
+      }
+    }
+  }
+
+ private:
+  struct Slot {
+    Index a = 0, b = 0;
+    int value = 0;
+    std::uint32_t gen = 0;
+  };
+  std::vector<Slot> slots_;
+  std::size_t mask_ = 0;
+  std::uint32_t gen_ = 0;
 };
 
 // A connected set of the cavity's boundary triangles (connected through

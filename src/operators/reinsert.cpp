@@ -2,6 +2,7 @@
 #include "operators/reinsert.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "base/log.hpp"
@@ -134,15 +135,28 @@ Status Reinserter::enlarge(Index p, const Vec3& target, const MoveConstraint& c,
 
 // Volume part: add the tet behind every internal face P_new does not see.
 Status Reinserter::grow_volume(Index p, const Vec3& target, const FrozenSet* frozen, std::size_t& next) {
+  // A pass over the whole cavity that adds nothing has seen exactly the
+  // external faces: record them for surface_part (same order as
+  // Cavity::external_faces).
+  faces_ready_ = next == 0;
+  internal_.clear();
+  boundary_.clear();
   for (; next < cavity_.tets().size(); ++next) {
     const Index t = cavity_.tets()[next];
     for (int i = 0; i < 4; ++i) {
       const FaceLink l = m_.mirror(t, i);
-      if (link_is_tri(l)) continue;  // surface part
+      if (link_is_tri(l)) {  // surface part
+        boundary_.push_back(link_tet_face(t, i));
+        continue;
+      }
       if (link_is_tet(l) && cavity_.contains(link_tet(l))) continue;
-      if (p != kInvalid && m_.tet(t)[i] != p && m_.local_vertex(t, p) >= 0) continue;  // face holds P
-      if (visible(link_tet_face(t, i), target)) continue;
+      if ((p != kInvalid && m_.tet(t)[i] != p && m_.local_vertex(t, p) >= 0) ||  // face holds P
+          visible(link_tet_face(t, i), target)) {
+        internal_.push_back(link_tet_face(t, i));
+        continue;
+      }
       if (!link_is_tet(l)) return Status::Topology;  // open face: not a closed mesh
+      faces_ready_ = false;
       const Index n = link_tet(l);
       if (frozen && frozen->contains(n)) {
         if (log::enabled(LogLevel::Debug)) {
@@ -158,12 +172,66 @@ Status Reinserter::grow_volume(Index p, const Vec3& target, const FrozenSet* fro
   return Status::Applied;
 }
 
+// comps_ = surface_components(m_, boundary_, p), without its sorts and
+// allocations for the usual few boundary triangles (same components, same
+// order: by first face, faces in boundary order).
+void Reinserter::find_components(Index p) {
+  comps_.clear();
+  const int n = static_cast<int>(boundary_.size());
+  if (n == 0) return;
+  if (n > 32) {
+    comps_ = surface_components(m_, boundary_, p);
+    return;
+  }
+  std::array<Index, 3> v[32];
+  Index tag[32];
+  int parent[32];
+  for (int f = 0; f < n; ++f) {
+    const Index t = link_tet(boundary_[f]);
+    const int i = link_face(boundary_[f]);
+    v[f] = m_.face_verts(t, i);
+    tag[f] = m_.tri2tag[link_tri_index(m_.mirror(t, i))];
+    parent[f] = f;
+  }
+  auto find = [&](int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  auto has = [&](int f, Index a, Index b) {
+    const auto& w = v[f];
+    return (w[0] == a || w[1] == a || w[2] == a) && (w[0] == b || w[1] == b || w[2] == b);
+  };
+  // As surface_components: faces consecutive (in face order) among the
+  // users of an edge are joined when their tags agree.
+  for (int f = 0; f < n; ++f)
+    for (int e = 0; e < 3; ++e) {
+      const Index a = v[f][e], b = v[f][(e + 1) % 3];
+      int g = f + 1;
+      while (g < n && !has(g, a, b)) ++g;
+      if (g < n && tag[f] == tag[g]) parent[find(f)] = find(g);
+    }
+  int root2comp[32];
+  for (int f = 0; f < n; ++f) root2comp[f] = -1;
+  for (int f = 0; f < n; ++f) {
+    const int r = find(f);
+    if (root2comp[r] < 0) {
+      root2comp[r] = static_cast<int>(comps_.size());
+      comps_.emplace_back();
+      comps_.back().tag = tag[f];
+    }
+    SurfaceComponent& c = comps_[root2comp[r]];
+    c.faces.push_back(boundary_[f]);
+    if (p != kInvalid && (v[f][0] == p || v[f][1] == p || v[f][2] == p)) c.contains_vertex = true;
+  }
+}
+
 // Surface part: type the boundary components, test the kept ones for
 // visibility and the sliding ones' new triangles; enlarge by shells.
 Status Reinserter::surface_part(Index p, const Vec3& target, const MoveConstraint& c, const FrozenSet* frozen,
                                 std::vector<FaceLink>* blocking, bool& changed) {
-  cavity_.external_faces(m_, internal_, boundary_);
-  comps_ = surface_components(m_, boundary_, p);
+  if (!faces_ready_) cavity_.external_faces(m_, internal_, boundary_);
+  faces_ready_ = false;  // surface_part may grow the cavity
+  find_components(p);
   std::vector<FaceLink> local;
   std::vector<FaceLink>& blocked = blocking ? *blocking : local;
   blocked.clear();

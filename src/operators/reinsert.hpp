@@ -110,6 +110,7 @@ class Reinserter {
   Status grow_volume(Index p, const Vec3& target, const FrozenSet* frozen, std::size_t& next);
   Status surface_part(Index p, const Vec3& target, const MoveConstraint& c, const FrozenSet* frozen,
                       std::vector<FaceLink>* blocking, bool& changed);
+  void find_components(Index p);
   Status make_plan(Index p, const Vec3& target, const MoveConstraint& c);
   bool splits_edge(Index a, Index b, const Vec3& q) const;
   void commit(Index p, const Vec3& target);
@@ -137,7 +138,7 @@ class Reinserter {
     std::vector<EdgeKey> cone_edges, fan_edges, single;
     std::vector<Index> keep, slide_tris;
     std::vector<ConeFace> cone;
-    std::vector<Side> sides;
+    std::vector<Side> open_sides;  // commit: unpaired sides (fan triangles)
   };
 
   Mesh& m_;
@@ -145,9 +146,11 @@ class Reinserter {
   Scratch scratch_;
   ReinsertStats stats_;
   Cavity cavity_;
+  EdgeTable edges_;  // make_plan / commit: edge counts and side pairing
   Plan plan_;
   std::vector<Index> walk_;
   std::vector<FaceLink> internal_, boundary_;
+  bool faces_ready_ = false;  // internal_/boundary_ hold the cavity's external faces (grow_volume)
   std::vector<SurfaceComponent> comps_;
   Index last_cavity_ = 0;
   std::vector<Index> new_tets_;

@@ -13,6 +13,14 @@ namespace {
 using EdgeKey = Reinserter::EdgeKey;
 EdgeKey edge_key(Index a, Index b) { return {std::min(a, b), std::max(a, b)}; }
 
+// kOtherSlots[s][j]: the two local vertices other than s and j (s != j).
+constexpr int kOtherSlots[4][4][2] = {
+    {{-1, -1}, {2, 3}, {1, 3}, {1, 2}},
+    {{2, 3}, {-1, -1}, {0, 3}, {0, 2}},
+    {{1, 3}, {0, 3}, {-1, -1}, {0, 1}},
+    {{1, 2}, {0, 2}, {0, 1}, {-1, -1}},
+};
+
 }  // namespace
 
 // Checks that the cone over the kept faces closes exactly onto the fans and
@@ -22,11 +30,12 @@ Status Reinserter::make_plan(Index p, const Vec3& target, const MoveConstraint& 
   plan_.slide.clear();
   plan_.fan.clear();
   plan_.dead.clear();
-  for (FaceLink f : internal_) {
-    auto v = m_.face_verts(link_tet(f), link_face(f));
-    if (p != kInvalid && (v[0] == p || v[1] == p || v[2] == p)) return Status::Topology;
-    plan_.cone.push_back(f);
-  }
+  if (p != kInvalid)
+    for (FaceLink f : internal_) {
+      auto v = m_.face_verts(link_tet(f), link_face(f));
+      if (v[0] == p || v[1] == p || v[2] == p) return Status::Topology;
+    }
+  plan_.cone.assign(internal_.begin(), internal_.end());
   for (const auto& comp : comps_) {
     auto& dst = comp.slides ? plan_.slide : plan_.cone;
     dst.insert(dst.end(), comp.faces.begin(), comp.faces.end());
@@ -44,26 +53,39 @@ Status Reinserter::make_plan(Index p, const Vec3& target, const MoveConstraint& 
   cone_edges.clear();
   fan_edges.clear();
   single.clear();
+  // Count the uses of every cone edge (hash table: no sort of the whole list).
+  // (and mark the cone's vertices: the cavity's others disappear, below)
+  const std::uint32_t gen = next_vertex_generation();
+  edges_.reset(3 * plan_.cone.size());
+  std::size_t once = 0;  // edges used once so far
   for (FaceLink f : plan_.cone) {
     auto v = m_.face_verts(link_tet(f), link_face(f));
-    for (int e = 0; e < 3; ++e) cone_edges.push_back(edge_key(v[e], v[(e + 1) % 3]));
+    for (int e = 0; e < 3; ++e) {
+      vmark_[v[e]] = gen;
+      const EdgeKey k = edge_key(v[e], v[(e + 1) % 3]);
+      bool fresh = false;
+      int& count = edges_.get(k.first, k.second, 0, &fresh);
+      if (++count > 2) return Status::Topology;
+      count == 1 ? ++once : --once;
+    }
   }
-  for (std::size_t e = 0; e < plan_.fan.size(); e += 3) fan_edges.push_back(edge_key(plan_.fan[e], plan_.fan[e + 1]));
-  std::sort(cone_edges.begin(), cone_edges.end());
-  std::sort(fan_edges.begin(), fan_edges.end());
-  for (std::size_t k = 0; k < cone_edges.size();) {
-    std::size_t e = k + 1;
-    while (e < cone_edges.size() && cone_edges[e] == cone_edges[k]) ++e;
-    if (e - k > 2) return Status::Topology;
-    if (e - k == 1) single.push_back(cone_edges[k]);
-    k = e;
+  if (once != plan_.fan.size() / 3) return Status::Topology;
+  if (once > 0) {
+    for (std::size_t e = 0; e < plan_.fan.size(); e += 3) fan_edges.push_back(edge_key(plan_.fan[e], plan_.fan[e + 1]));
+    for (FaceLink f : plan_.cone) {
+      auto v = m_.face_verts(link_tet(f), link_face(f));
+      for (int e = 0; e < 3; ++e) cone_edges.push_back(edge_key(v[e], v[(e + 1) % 3]));
+    }
+    for (const EdgeKey& k : cone_edges) {
+      bool fresh = false;
+      if (edges_.get(k.first, k.second, 0, &fresh) == 1) single.push_back(k);
+    }
+    std::sort(single.begin(), single.end());
+    std::sort(fan_edges.begin(), fan_edges.end());
+    if (single != fan_edges) return Status::Topology;
   }
-  if (single != fan_edges) return Status::Topology;
 
   // Vertices of the cavity on no cone face disappear; features must not.
-  const std::uint32_t gen = next_vertex_generation();
-  for (FaceLink f : plan_.cone)
-    for (Index v : m_.face_verts(link_tet(f), link_face(f))) vmark_[v] = gen;
   for (Index t : cavity_.tets())
     for (int i = 0; i < 4; ++i) {
       const Index v = m_.tet(t)[i];
@@ -109,8 +131,11 @@ void Reinserter::commit(Index p, const Vec3& target) {
   else
     m_.set_point(p, target);
 
-  auto& sides = scratch_.sides;
-  sides.clear();
+  // Pair the new tets' side faces (P, a, b) by edge (a, b) as they are
+  // made (each edge is used once or twice: make_plan); the unpaired ones
+  // get fan triangles, created in edge order.
+  edges_.reset(3 * cone.size());
+  std::size_t singles = 0;
   for (ConeFace& cf : cone) {
     cf.verts[cf.slot] = p;
     const Index nt = m_.add_tet(cf.verts[0], cf.verts[1], cf.verts[2], cf.verts[3], cf.tag);
@@ -121,26 +146,38 @@ void Reinserter::commit(Index p, const Vec3& target) {
       m_.link_boundary(nt, cf.slot, link_tri_index(cf.outside));
     for (int j = 0; j < 4; ++j) {
       if (j == cf.slot) continue;
-      auto v = m_.face_verts(nt, j);
-      Index a = kInvalid, b = kInvalid;
-      for (Index x : v)
-        if (x != p) (a == kInvalid ? a : b) = x;
-      sides.push_back({edge_key(a, b), nt, j});
+      // Face j holds P and the two vertices at the other local slots.
+      const int* o = kOtherSlots[cf.slot][j];
+      const EdgeKey key = edge_key(cf.verts[o[0]], cf.verts[o[1]]);
+      bool fresh = false;
+      const int first = edges_.get(key.first, key.second, static_cast<int>(link_tet_face(nt, j)), &fresh);
+      if (fresh) {
+        ++singles;
+        continue;
+      }
+      m_.set_adjacency(link_tet(first), link_face(first), nt, j);
+      --singles;
     }
   }
-  std::sort(sides.begin(), sides.end());
-  for (std::size_t k = 0; k < sides.size();) {
-    if (k + 1 < sides.size() && sides[k + 1].key == sides[k].key) {
-      m_.set_adjacency(sides[k].tet, sides[k].face, sides[k + 1].tet, sides[k + 1].face);
-      k += 2;
-      continue;
+  if (singles > 0) {
+    auto& open = scratch_.open_sides;
+    open.clear();
+    for (std::size_t k = 0; k < cone.size(); ++k) {
+      const Index nt = new_tets_[k];
+      for (int j = 0; j < 4; ++j) {
+        if (j == cone[k].slot || m_.mirror(nt, j) != kNoLink) continue;
+        const int* o = kOtherSlots[cone[k].slot][j];
+        open.push_back({edge_key(cone[k].verts[o[0]], cone[k].verts[o[1]]), nt, j});
+      }
     }
-    Index tag = 0;
-    for (std::size_t e = 0; e < plan_.fan.size(); e += 3)
-      if (edge_key(plan_.fan[e], plan_.fan[e + 1]) == sides[k].key) tag = plan_.fan[e + 2];
-    auto v = m_.face_verts(sides[k].tet, sides[k].face);
-    m_.link_boundary(sides[k].tet, sides[k].face, m_.add_tri(v[0], v[1], v[2], tag));
-    ++k;
+    std::sort(open.begin(), open.end());
+    for (const Side& sd : open) {
+      Index tag = 0;
+      for (std::size_t e = 0; e < plan_.fan.size(); e += 3)
+        if (edge_key(plan_.fan[e], plan_.fan[e + 1]) == sd.key) tag = plan_.fan[e + 2];
+      auto v = m_.face_verts(sd.tet, sd.face);
+      m_.link_boundary(sd.tet, sd.face, m_.add_tri(v[0], v[1], v[2], tag));
+    }
   }
   std::sort(slide_tris.rbegin(), slide_tris.rend());
   for (Index k : slide_tris) m_.remove_tri(k);
