@@ -139,17 +139,25 @@ void LayerBuilder::collect_wall() {
 // The step x of column c for the current layer (see normals.hpp).
 Vec3 LayerBuilder::step(Index c, int /*layer*/, bool* ok) {
   // The incident face normals: on the stack for the usual valences.
-  const Index nf = wall2faces_start_[c + 1] - wall2faces_start_[c];
+  // Merged columns share their top: the faces of all of them count.
+  const Index self[1] = {c};
+  const Index* cols_begin = mates_[c].empty() ? self : mates_[c].data();
+  const Index ncols = mates_[c].empty() ? 1 : static_cast<Index>(mates_[c].size());
+  Index nf = 0;
+  for (Index i = 0; i < ncols; ++i) nf += wall2faces_start_[cols_begin[i] + 1] - wall2faces_start_[cols_begin[i]];
   Vec3 local[32];
   std::vector<Vec3> heap(nf > 32 ? nf : 0);
   Vec3* normals = nf > 32 ? heap.data() : local;
   int count = 0;
-  for (Index k = wall2faces_start_[c]; k < wall2faces_start_[c + 1]; ++k) {
-    const auto& cols = face2cols_[wall2faces_[k]];
-    // Wall triangles point out of the domain: the interface normal is the opposite.
-    Vec3 n = unit_normal(m_.point(columns_[cols[0]].back()), m_.point(columns_[cols[2]].back()),
-                         m_.point(columns_[cols[1]].back()));
-    if (n != Vec3{0, 0, 0}) normals[count++] = n;
+  for (Index i = 0; i < ncols; ++i) {
+    const Index col = cols_begin[i];
+    for (Index k = wall2faces_start_[col]; k < wall2faces_start_[col + 1]; ++k) {
+      const auto& cols = face2cols_[wall2faces_[k]];
+      // Wall triangles point out of the domain: the interface normal is the opposite.
+      Vec3 n = unit_normal(m_.point(columns_[cols[0]].back()), m_.point(columns_[cols[2]].back()),
+                           m_.point(columns_[cols[1]].back()));
+      if (n != Vec3{0, 0, 0}) normals[count++] = n;
+    }
   }
   MostNormal mn = most_normal(normals, count);
   *ok = mn.ok;
@@ -281,6 +289,7 @@ bool LayerBuilder::next_layer() {
   face_tets_.assign(face2cols_.size(), {});
   std::vector<Vec3> targets(nc, Vec3{0, 0, 0});
   std::vector<Index> todo;
+  find_mates();
   for (Index c = 0; c < nc; ++c) {
     if (column_stop_[c] != ColumnStop::Active) continue;
     if (below + st.height > opt_.max_thickness) {
@@ -298,7 +307,23 @@ bool LayerBuilder::next_layer() {
     todo.push_back(c);
   }
   st.attempted = static_cast<Index>(todo.size());
-  std::vector<Index> remaining = order_columns(todo, targets);
+  // Columns sharing a top (merged before) and, with merge_normals, columns
+  // whose predicted elements invert go in as one point each, first
+  // (Algorithm 2's order: merged normals, then mono-normals).
+  const std::vector<std::vector<Index>> groups = merge_groups(todo, targets);
+  std::vector<char> grouped(nc, 0);
+  std::vector<const std::vector<Index>*> failed_groups;
+  for (const auto& g : groups) {
+    for (Index c : g) grouped[c] = 1;
+    if (insert_group(g, targets[g[0]]))
+      ++st.merged;
+    else
+      failed_groups.push_back(&g);
+  }
+  std::vector<Index> singles;
+  for (Index c : todo)
+    if (!grouped[c]) singles.push_back(c);
+  std::vector<Index> remaining = order_columns(singles, targets);
   for (st.sweeps = 0; st.sweeps < opt_.max_sweeps && !remaining.empty(); ++st.sweeps) {
     std::vector<Index> failed;
     for (Index c : remaining)
@@ -306,6 +331,14 @@ bool LayerBuilder::next_layer() {
     const bool progress = failed.size() < remaining.size();
     remaining.swap(failed);
     if (!progress) break;
+  }
+  log::debug("layer ", layer_ + 1, ": ", groups.size(), " merged groups, ", failed_groups.size(), " failed first");
+  for (const auto* g : failed_groups) {
+    if (insert_group(*g, targets[(*g)[0]])) {
+      ++st.merged;
+      continue;
+    }
+    remaining.insert(remaining.end(), g->begin(), g->end());
   }
   for (Index c : remaining) {
     column_stop_[c] = ColumnStop::Insertion;
@@ -394,6 +427,24 @@ void LayerBuilder::project_to_slides(Index c, Vec3& x) const {
     const Vec3& s = slide_normal_[c][0];
     const double xs = dot(x, s);
     for (int d = 0; d < 3; ++d) x[d] -= xs * s[d];
+  }
+}
+
+// Active columns that share their top vertex (merged in an earlier layer).
+void LayerBuilder::find_mates() {
+  const Index nc = static_cast<Index>(columns_.size());
+  mates_.assign(nc, {});
+  std::vector<std::pair<Index, Index>> top2col;
+  for (Index c = 0; c < nc; ++c)
+    if (column_stop_[c] == ColumnStop::Active) top2col.emplace_back(columns_[c].back(), c);
+  std::sort(top2col.begin(), top2col.end());
+  for (std::size_t k = 0; k < top2col.size();) {
+    std::size_t e = k + 1;
+    while (e < top2col.size() && top2col[e].first == top2col[k].first) ++e;
+    if (e - k > 1)
+      for (std::size_t i = k; i < e; ++i)
+        for (std::size_t j = k; j < e; ++j) mates_[top2col[i].second].push_back(top2col[j].second);
+    k = e;
   }
 }
 

@@ -35,7 +35,7 @@ struct LayerOptions {
   int max_sweeps = 10;             // re-sweeps over points not inserted yet
   int smoothing_passes = 2;        // layer optimisation: direction smoothing passes (0: none)
   bool swap_diagonals = true;      // layer optimisation: quad diagonal swaps
-  bool merge_normals = false;      // fictive extrusion: merge normals where predicted elements invert
+  bool merge_normals = true;       // fictive extrusion: merge normals where predicted elements invert
   double smoothing_weight = 0.5;   // blend of a column's own step with its neighbours' mean
   // Options of the constrained inserter. New boundary triangles on sliding
   // planes are as thin as the layer (angles ~ h / edge), so no minimum angle
@@ -116,6 +116,7 @@ class LayerBuilder {
   void swap_diagonals(LayerStats& st);
   std::vector<std::vector<Index>> merge_groups(const std::vector<Index>& todo, std::vector<Vec3>& targets);
   bool insert_group(const std::vector<Index>& group, const Vec3& q);
+  void find_mates();
   bool keeps_height(Index c, Index bottom, const Vec3& x, double h) const;
   void project_to_slides(Index c, Vec3& x) const;
   std::vector<Index> order_columns(const std::vector<Index>& todo, const std::vector<Vec3>& targets) const;
@@ -141,6 +142,7 @@ class LayerBuilder {
   std::vector<LayerElement> elements_;
   std::vector<Index> new_top_;         // column -> vertex inserted in the current layer
   std::vector<Index> ball_, seed_;     // walk buffers
+  std::vector<std::vector<Index>> mates_;  // column -> all active columns sharing its top (incl. itself), or empty
   int layer_ = 0;
   Index first_element_of_layer_ = 0;  // elements_ index where the current layer starts
 };

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <numeric>
 
+#include "base/log.hpp"
 #include "layers/layers.hpp"
 #include "mesh/hybrid.hpp"
 #include "mesh/predicates.hpp"
@@ -60,7 +61,31 @@ std::vector<std::vector<Index>> LayerBuilder::merge_groups(const std::vector<Ind
   for (Index c : todo) moving[c] = 1;
   UnionFind groups(nc);
   std::vector<Vec3> target = targets;
-  bool changed = true;
+  // Columns merged in an earlier layer share their top: they stay one.
+  {
+    std::vector<std::pair<Index, Index>> top2col;
+    for (Index c : todo) top2col.emplace_back(columns_[c].back(), c);
+    std::sort(top2col.begin(), top2col.end());
+    int shared = 0;
+    for (std::size_t k = 1; k < top2col.size(); ++k)
+      if (top2col[k].first == top2col[k - 1].first) {
+        groups.unite(top2col[k].second, top2col[k - 1].second);
+        ++shared;
+      }
+    log::debug("merge: ", shared, " columns share a top with another");
+    std::vector<Vec3> sum(nc, Vec3{0, 0, 0});
+    std::vector<int> count(nc, 0);
+    for (Index c : todo) {
+      const Index r = groups.find(c);
+      sum[r] = add(sum[r], targets[c]);
+      ++count[r];
+    }
+    for (Index c : todo) {
+      const Index r = groups.find(c);
+      if (count[r] > 1) target[r] = scale(sum[r], 1.0 / count[r]);
+    }
+  }
+  bool changed = opt_.merge_normals;
   for (int round = 0; changed && round < 8; ++round) {
     changed = false;
     for (Index f = 0; f < static_cast<Index>(face2cols_.size()); ++f) {
@@ -73,6 +98,8 @@ std::vector<std::vector<Index>> LayerBuilder::merge_groups(const std::vector<Ind
         moves[i] = moving[cols[i]] && col_slide_[cols[i]][0] == kInvalid;
         q[i] = moves[i] ? target[groups.find(cols[i])] : b[i];
       }
+      // A face whose bottom collapsed (columns merged before) has no element.
+      if (b[0] == b[1] || b[1] == b[2] || b[2] == b[0]) continue;
       if (!(moves[0] || moves[1] || moves[2]) || predicted_valid(b, q, moves)) continue;
       // Merge the closest pair of moving, not yet merged columns of the face.
       int bi = -1, bj = -1;
