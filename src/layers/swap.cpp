@@ -10,12 +10,13 @@
 // its links are untouched.
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <map>
 
 #include "layers/layers.hpp"
 #include "mesh/hybrid.hpp"
 #include "mesh/predicates.hpp"
-#include "mesh/quality.hpp"
+#include "mesh/vec3.hpp"
 
 namespace lamina {
 namespace {
@@ -38,26 +39,51 @@ std::array<bool, 3> diagonals(const std::array<Index, 6>& v, const Split& s) {
   return d;
 }
 
+// The (rotation, diag15) of prism_split giving each diagonal signature, for
+// the identity labelling; -1 where the signature is cyclic (Schonhardt).
+struct SplitTable {
+  int code[8];
+  SplitTable() {
+    std::fill(code, code + 8, -1);
+    const std::array<Index, 6> ids{0, 1, 2, 3, 4, 5};
+    for (int r = 0; r < 6; ++r)
+      for (int d15 = 0; d15 < 2; ++d15) {
+        Index t[3][4];
+        prism_split(ids.data(), r, d15 != 0, t);
+        Split sp;
+        for (int k = 0; k < 3; ++k) std::copy_n(t[k], 4, sp[k].begin());
+        const auto d = diagonals(ids, sp);
+        code[d[0] | d[1] << 1 | d[2] << 2] = 2 * r + d15;
+      }
+  }
+};
+
 // The split of prism v with the given diagonals, if one exists.
 bool split_with(const std::array<Index, 6>& v, const std::array<bool, 3>& want, Split* out) {
-  for (int r = 0; r < 6; ++r)
-    for (bool d15 : {true, false}) {
-      Index t[3][4];
-      prism_split(v.data(), r, d15, t);
-      Split s;
-      for (int k = 0; k < 3; ++k) std::copy_n(t[k], 4, s[k].begin());
-      if (diagonals(v, s) == want) {
-        *out = s;
-        return true;
-      }
-    }
-  return false;
+  static const SplitTable table;
+  const int code = table.code[want[0] | want[1] << 1 | want[2] << 2];
+  if (code < 0) return false;
+  Index t[3][4];
+  prism_split(v.data(), code / 2, code % 2 != 0, t);
+  for (int k = 0; k < 3; ++k) std::copy_n(t[k], 4, (*out)[k].begin());
+  return true;
+}
+
+// Mean ratio cubed, up to a constant: V^2 / (sum of squared edges)^3 (no
+// cube root, no angles); the same order as the mean ratio for positive tets.
+double shape(const Mesh& m, const Tet& t) {
+  const Vec3 p[4] = {m.point(t[0]), m.point(t[1]), m.point(t[2]), m.point(t[3])};
+  const double v = dot(sub(p[1], p[0]), cross(sub(p[2], p[0]), sub(p[3], p[0])));
+  double l2 = 0;
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j) l2 += dot(sub(p[j], p[i]), sub(p[j], p[i]));
+  return v > 0 ? v * v / (l2 * l2 * l2) : -1;
 }
 
 double worst_ratio(const Mesh& m, const Split& a, const Split& b) {
-  double w = 1;
+  double w = INFINITY;
   for (const Split* s : {&a, &b})
-    for (const Tet& t : *s) w = std::min(w, tet_quality(m.point(t[0]), m.point(t[1]), m.point(t[2]), m.point(t[3])).mean_ratio);
+    for (const Tet& t : *s) w = std::min(w, shape(m, t));
   return w;
 }
 
@@ -155,6 +181,16 @@ void LayerBuilder::swap_diagonals(LayerStats& st) {
       return -1;
     };
     const int q1 = quad_of(e1), q2 = quad_of(e2);
+    // Only a shorter diagonal is worth a try (the paper's criterion for the
+    // insertion order); its quality is checked below.
+    {
+      const Index a = e1.verts[q1], b = e1.verts[(q1 + 1) % 3];
+      const Index ta = e1.verts[q1 + 3], tb = e1.verts[(q1 + 1) % 3 + 3];
+      const bool a_tb = d1[q1];  // the current diagonal joins a and tb
+      const double now = norm(sub(m_.point(a_tb ? a : b), m_.point(a_tb ? tb : ta)));
+      const double other = norm(sub(m_.point(a_tb ? b : a), m_.point(a_tb ? ta : tb)));
+      if (!(other < now)) continue;
+    }
     d1[q1] = !d1[q1];
     d2[q2] = !d2[q2];
     Split n1, n2;
