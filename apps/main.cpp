@@ -20,7 +20,7 @@ namespace {
 const char* kBuiltinUsage =
          "usage: lamina [-v|--verbose] [--quiet] COMMAND [options]\n"
          "\n"
-         "Boundary-layer meshing inside tetrahedral meshes (foundation tools).\n"
+         "Boundary layers and point reinsertion inside tetrahedral meshes.\n"
          "\n"
          "commands:\n"
          "  info MESH [--json]        counts, tags, bounding box, validity, quality\n"
@@ -28,7 +28,7 @@ const char* kBuiltinUsage =
          "  convert IN OUT [--binary] convert by extension (.msh .mesh .meshb .vtu .h5)\n"
          "  generate box|sphere ...   built-in meshes (see lamina generate --help)\n"
          "  demo -o DIR [--n N]       the default job: sphere-in-box case, checked,\n"
-         "                            reported and written as .msh and .vtu\n"
+         "                            reported, written, then 8 boundary layers on it\n"
          "\n"
          "global options:\n"
          "  -v, --verbose   debug messages\n"
