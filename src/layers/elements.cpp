@@ -57,6 +57,7 @@ void LayerBuilder::collect_elements(LayerStats& st) {
         k = 3 - i - j;
         base = {bottom[i], bottom[j], top[k], bottom[k]};
         apex = top[i];
+        e.merged = true;
       }
       if (orient3d_value(m_.point(base[0]), m_.point(base[1]), m_.point(base[2]), m_.point(apex)) < 0)
         std::reverse(base.begin(), base.end());
@@ -74,12 +75,16 @@ void LayerBuilder::collect_elements(LayerStats& st) {
   }
 }
 
-void LayerBuilder::record_hybrids() const {
+void LayerBuilder::record_hybrids() {
+  conform_hybrids();
   for (const LayerElement& e : elements_) {
     if (e.is_tet || !e.complete) continue;
     bool alive = true;
     for (int p = 0; p < hybrid_num_parts(e.type); ++p) alive = alive && m_.tet_alive(e.tets[p]);
-    if (!alive) continue;
+    // Only elements whose tets are the split every reader makes of them: a
+    // prism written as one element is cut again on reading (smallest-vertex
+    // rule), and another cut would not conform with its neighbours' tets.
+    if (!alive || !split_matches(m_, e.type, e.verts.data(), e.tets.data())) continue;
     record_hybrid(m_, e.type, e.verts.data(), e.tets.data(), m_.tet2tag[e.tets[0]], e.layer);
   }
 }

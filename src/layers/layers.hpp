@@ -77,6 +77,7 @@ struct LayerElement {
   std::array<Index, 6> verts{};  // Gmsh order (prism: bottom 0-2, top 3-5; pyramid: base 0-3, apex 4)
   std::array<Index, 3> tets{kInvalid, kInvalid, kInvalid};
   bool complete = false;  // the frozen tets found are exactly the expected 3 / 2 / 1
+  bool merged = false;    // stands on merged columns (its pyramid base is bent: written as tets)
 };
 
 class LayerBuilder {
@@ -102,8 +103,12 @@ class LayerBuilder {
   Index column_vertex(Index w, int k) const { return columns_[w][k]; }
   const std::vector<Index>& wall_tris() const { return wall_tris_; }
   // Records the layer elements as HybridElement (prisms, pyramids) in the
-  // mesh, tagged with their layer.
-  void record_hybrids() const;
+  // mesh, tagged with their layer: first every element that can is re-cut
+  // to the smallest-vertex rule readers use (conform_hybrids), so writing and
+  // reading it back gives the same tets; the others stay tets.
+  void record_hybrids();
+  // Returns how many elements were re-cut.
+  Index conform_hybrids();
   double layer_height(int k) const;
 
  private:

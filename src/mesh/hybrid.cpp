@@ -85,6 +85,40 @@ bool parts_cover(const Mesh& m, const HybridElement& h) {
 
 }  // namespace
 
+int canonical_split(HybridType type, const Index* verts, Index out[3][4]) {
+  if (type == HybridType::Prism) {
+    split_prism(verts, out);
+    return 3;
+  }
+  if (type == HybridType::Pyramid) {
+    Index p[2][4];
+    split_pyramid(verts, p);
+    std::copy_n(&p[0][0], 8, &out[0][0]);
+    return 2;
+  }
+  return 0;
+}
+
+bool split_matches(const Mesh& m, HybridType type, const Index* verts, const Index* parts) {
+  Index t[3][4];
+  const int n = canonical_split(type, verts, t);
+  if (n == 0) return false;
+  std::vector<std::array<Index, 4>> want, have;
+  for (int k = 0; k < n; ++k) {
+    std::array<Index, 4> a{t[k][0], t[k][1], t[k][2], t[k][3]};
+    std::sort(a.begin(), a.end());
+    want.push_back(a);
+    if (parts[k] < 0 || parts[k] >= m.num_tet_slots() || !m.tet_alive(parts[k])) return false;
+    std::array<Index, 4> b;
+    std::copy_n(m.tet(parts[k]), 4, b.begin());
+    std::sort(b.begin(), b.end());
+    have.push_back(b);
+  }
+  std::sort(want.begin(), want.end());
+  std::sort(have.begin(), have.end());
+  return want == have;
+}
+
 Index add_hybrid(Mesh& m, HybridType type, const Index* verts, Index tag, Index layer) {
   HybridElement h;
   h.type = type;

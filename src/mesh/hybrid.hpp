@@ -26,6 +26,15 @@ void prism_split(const Index* verts, int rotation, bool diag15, Index out[3][4])
 // element's vertices.
 Index record_hybrid(Mesh& m, HybridType type, const Index* verts, const Index* parts, Index tag, Index layer = -1);
 
+// The tets add_hybrid (and every reader) cuts a prism (3) or pyramid (2)
+// into; returns their number (0 for a quad).
+int canonical_split(HybridType type, const Index* verts, Index out[3][4]);
+
+// True when the tets `parts` are exactly the split add_hybrid (and so every
+// reader) makes of this prism or pyramid: writing it as one element and
+// reading it back then gives the same tets.
+bool split_matches(const Mesh& m, HybridType type, const Index* verts, const Index* parts);
+
 // True when record h still matches live parts with the recorded vertices.
 bool hybrid_intact(const Mesh& m, Index h);
 // Drops records whose parts changed; returns how many were dropped.

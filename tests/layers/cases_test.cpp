@@ -178,3 +178,43 @@ TEST(LayerCases, NarrowGapStopsColumnsAndStaysValid) {
   EXPECT_LT(r.coverage.at(5).full_fraction, 1.0);
   EXPECT_GT(r.coverage.at(5).mean_layers, 1.0) << "the first layers fit";
 }
+
+TEST(LayerCases, HybridOutputWithSlidingPlanesAndMergesReadsBackValid) {
+  // Prisms on sliding planes and next to merged columns are re-cut (with
+  // their boundary triangles) to the smallest-vertex rule readers use, or
+  // left as tets: the file read back must be valid either way.
+  struct Case {
+    Mesh mesh;
+    LayerOptions options;
+  };
+  LayerOptions sym = sphere_options(3, 1e-3);
+  sym.slide_tags = {8};
+  LayerOptions ridge;
+  ridge.layers = 6;
+  ridge.first_height = 0.02;
+  ridge.growth = 1.2;
+  ridge.wall_tags = {1, 5};
+  ridge.slide_tags = {2, 3, 4, 6};
+  std::vector<Case> cases;
+  cases.push_back({half_sphere_case(12), sym});
+  cases.push_back({generate_box(10), ridge});
+  for (auto& c : cases) {
+    LayerBuilder b(c.mesh, c.options);
+    b.run();
+    b.record_hybrids();
+    expect_valid(c.mesh);
+    Index prisms = 0, complete = 0;
+    for (const auto& h : c.mesh.hybrids) prisms += h.type == HybridType::Prism;
+    for (const auto& e : b.elements()) complete += !e.is_tet && e.type == HybridType::Prism && e.complete;
+    EXPECT_GT(prisms, complete / 2) << "most prisms must survive as prisms";
+    Mesh compact = c.mesh;
+    compact.compact();
+    const std::string path = std::string(LAMINA_BINARY_DIR) + "/layers_hybrid_sliding.msh";
+    io::write_msh(compact, path);
+    Mesh back = io::read_msh(path);
+    std::remove(path.c_str());
+    back.build_adjacency();
+    expect_valid(back);
+    EXPECT_EQ(back.num_live_tets(), compact.num_live_tets());
+  }
+}

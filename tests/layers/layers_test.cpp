@@ -165,9 +165,6 @@ TEST(Layers, DiagonalSwapsKeepPrismsValidAndImproveQuality) {
   for (const auto& s : swapped.stats()) swaps += s.swaps;
   EXPECT_GT(swaps, 0);
   EXPECT_EQ(swapped.frozen().count(), plain.frozen().count());
-  swapped.record_hybrids();
-  for (Index h = 0; h < static_cast<Index>(with.hybrids.size()); ++h) ASSERT_TRUE(hybrid_intact(with, h));
-  EXPECT_EQ(with.hybrids.size(), swapped.elements().size());
   // The worst tet of the layers is no worse with swaps.
   auto worst = [](const Mesh& m, const FrozenSet& k) {
     double w = 1;
@@ -176,4 +173,10 @@ TEST(Layers, DiagonalSwapsKeepPrismsValidAndImproveQuality) {
     return w;
   };
   EXPECT_GE(worst(with, swapped.frozen()), worst(without, plain.frozen()) * (1 - 1e-9));
+  // Every element is still a prism of three tets (the swaps re-cut pairs).
+  for (const auto& e : swapped.elements()) EXPECT_TRUE(e.complete);
+  swapped.record_hybrids();
+  expect_valid(with);
+  for (Index h = 0; h < static_cast<Index>(with.hybrids.size()); ++h) ASSERT_TRUE(hybrid_intact(with, h));
+  EXPECT_EQ(with.hybrids.size(), swapped.elements().size());
 }

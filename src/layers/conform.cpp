@@ -1,0 +1,166 @@
+// Hybrid output: bring layer elements to the cut every reader makes.
+//
+// A prism or pyramid written as one element is cut again on reading, each
+// quad face from its smallest vertex (Dompierre's rule). The layer's own
+// cuts follow the insertion order and the swaps, so before writing, every
+// element that can be is re-cut to that rule: all its new tets must be
+// positive, and each quad face it shares with something that keeps its cut
+// (plain tets, boundary triangles on a sliding plane) must already follow
+// the rule. Elements that cannot stay tets in the output. The mesh the
+// reader rebuilds is then exactly this one.
+#include <algorithm>
+#include <array>
+#include <map>
+
+#include "layers/layers.hpp"
+#include "mesh/hybrid.hpp"
+#include "mesh/predicates.hpp"
+
+namespace lamina {
+namespace {
+
+using Quad = std::array<Index, 4>;
+
+int quads_of(const LayerElement& e, Quad out[3]) {
+  const auto& v = e.verts;
+  if (e.type == HybridType::Prism) {
+    out[0] = {v[0], v[1], v[4], v[3]};
+    out[1] = {v[1], v[2], v[5], v[4]};
+    out[2] = {v[2], v[0], v[3], v[5]};
+    return 3;
+  }
+  out[0] = {v[0], v[1], v[2], v[3]};
+  return 1;
+}
+
+Quad key(const Quad& q) {
+  Quad k = q;
+  std::sort(k.begin(), k.end());
+  return k;
+}
+
+// Does the quad's cut in these tets join q0-q2 (true) or q1-q3?
+bool cut_02(const Mesh& m, const LayerElement& e, const Quad& q) {
+  for (Index t : e.tets) {
+    if (t == kInvalid) continue;
+    const Index* tv = m.tet(t);
+    if (std::find(tv, tv + 4, q[0]) != tv + 4 && std::find(tv, tv + 4, q[2]) != tv + 4) return true;
+  }
+  return false;
+}
+
+bool rule_02(const Quad& q) {
+  const int k = static_cast<int>(std::min_element(q.begin(), q.end()) - q.begin());
+  return k % 2 == 0;
+}
+
+}  // namespace
+
+Index LayerBuilder::conform_hybrids() {
+  const Index ne = static_cast<Index>(elements_.size());
+  std::vector<char> keep(ne, 0);
+  std::map<Quad, std::vector<Index>> quad2elements;
+  for (Index i = 0; i < ne; ++i) {
+    const LayerElement& e = elements_[i];
+    if (e.is_tet || !e.complete || e.merged) continue;
+    bool alive = true;
+    for (int p = 0; p < hybrid_num_parts(e.type); ++p) alive = alive && m_.tet_alive(e.tets[p]);
+    Index t[3][4];
+    const int n = canonical_split(e.type, e.verts.data(), t);
+    for (int k = 0; k < n && alive; ++k)
+      alive = orient3d_sign(m_.point(t[k][0]), m_.point(t[k][1]), m_.point(t[k][2]), m_.point(t[k][3])) > 0;
+    if (!alive) continue;
+    keep[i] = 1;
+    Quad q[3];
+    for (int k = 0, nq = quads_of(e, q); k < nq; ++k) quad2elements[key(q[k])].push_back(i);
+  }
+  // Quads on the boundary (two boundary triangles) are re-cut with them.
+  auto boundary_tris = [&](const LayerElement& e, const Quad& q, Index out[2]) {
+    int n = 0;
+    for (Index t : e.tets) {
+      if (t == kInvalid) continue;
+      for (int i = 0; i < 4; ++i) {
+        const FaceLink l = m_.mirror(t, i);
+        if (!link_is_tri(l)) continue;
+        const Index* tv = m_.tri(link_tri_index(l));
+        bool in = true;
+        for (int c = 0; c < 3; ++c) in = in && std::find(q.begin(), q.end(), tv[c]) != q.end();
+        if (in && n < 2) out[n++] = link_tri_index(l);
+      }
+    }
+    return n;
+  };
+  // A quad not shared by two kept elements keeps its cut (it must follow the
+  // rule), unless it lies on the boundary.
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (Index i = 0; i < ne; ++i) {
+      if (!keep[i]) continue;
+      Quad q[3];
+      for (int k = 0, nq = quads_of(elements_[i], q); k < nq; ++k) {
+        Index kept = 0;
+        for (Index j : quad2elements[key(q[k])]) kept += keep[j];
+        Index tris[2];
+        if (kept == 2 || cut_02(m_, elements_[i], q[k]) == rule_02(q[k])) continue;
+        if (kept == 1 && boundary_tris(elements_[i], q[k], tris) == 2) continue;
+        keep[i] = 0;
+        changed = true;
+        break;
+      }
+    }
+  }
+  Index recut = 0;
+  for (Index i = 0; i < ne; ++i) {
+    LayerElement& e = elements_[i];
+    if (!keep[i] || split_matches(m_, e.type, e.verts.data(), e.tets.data())) continue;
+    Index t[3][4];
+    const int n = canonical_split(e.type, e.verts.data(), t);
+    const Index tag = m_.tet2tag[e.tets[0]];
+    // Boundary quads of the element: their triangles follow the new cut.
+    Quad q[3];
+    for (int k = 0, nq = quads_of(e, q); k < nq; ++k) {
+      Index tris[2];
+      if (boundary_tris(e, q[k], tris) != 2 || cut_02(m_, e, q[k]) == rule_02(q[k])) continue;
+      // The outward cycle of the quad, from the first triangle's orientation.
+      const Index* a = m_.tri(tris[0]);
+      const Index tri_tag = m_.tri2tag[tris[0]];
+      Index cyc[4];
+      {
+        // a has three of the quad's vertices in outward order; the missing one
+        // goes between the two a-vertices that are opposite in the quad.
+        const Index missing = *std::find_if(q[k].begin(), q[k].end(), [&](Index v) {
+          return v != a[0] && v != a[1] && v != a[2];
+        });
+        int pos = 0;
+        for (int c = 0; c < 3; ++c) {
+          cyc[pos++] = a[c];
+          const Index next = a[(c + 1) % 3];
+          // a[c] -> next is the shared diagonal when they are opposite corners of the quad.
+          const int ic = static_cast<int>(std::find(q[k].begin(), q[k].end(), a[c]) - q[k].begin());
+          const int in = static_cast<int>(std::find(q[k].begin(), q[k].end(), next) - q[k].begin());
+          if ((ic + 2) % 4 == in) cyc[pos++] = missing;
+        }
+      }
+      const int r = static_cast<int>(std::min_element(cyc, cyc + 4) - cyc);
+      const Index c0 = cyc[r], c1 = cyc[(r + 1) % 4], c2 = cyc[(r + 2) % 4], c3 = cyc[(r + 3) % 4];
+      const Index hi = std::max(tris[0], tris[1]), lo = std::min(tris[0], tris[1]);
+      m_.remove_tri(hi);
+      m_.remove_tri(lo);
+      m_.add_tri(c0, c1, c2, tri_tag);
+      m_.add_tri(c0, c2, c3, tri_tag);
+    }
+    for (int k = 0; k < n; ++k) {
+      frozen_.erase(e.tets[k]);
+      m_.remove_tet(e.tets[k]);
+    }
+    for (int k = 0; k < n; ++k) {
+      e.tets[k] = m_.add_tet(t[k][0], t[k][1], t[k][2], t[k][3], tag);
+      frozen_.insert(e.tets[k]);
+    }
+    ++recut;
+  }
+  if (recut > 0) m_.build_adjacency();
+  return recut;
+}
+
+}  // namespace lamina
