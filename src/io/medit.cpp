@@ -2,6 +2,7 @@
 // ASCII and binary readers/writers (medit_ascii.cpp, medit_binary.cpp).
 #include "io/medit.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -233,9 +234,18 @@ std::int64_t read_text_count(TextReader& t, int fields, const char* what) {
 
 // ------------------------------------------------------------------- public
 
+// Where a missing section is noticed: the end of the file.
+std::string medit_detail::end_of_file(const std::string& contents, bool binary) {
+  if (binary) return ": byte " + std::to_string(contents.size()) + " (end of file)";
+  const auto lines = std::count(contents.begin(), contents.end(), '\n');
+  return ":" + std::to_string(lines + 1) + " (end of file)";
+}
+
 Mesh parse_medit(const std::string& contents, const std::string& source, bool binary) {
   medit_detail::MeditData d =
       binary ? medit_detail::parse_binary(contents, source) : medit_detail::parse_ascii(contents, source);
+  if (d.dim == 0) throw_error(source, medit_detail::end_of_file(contents, binary), ": no Dimension keyword in the file");
+  if (!d.have_vertices) throw_error(source, medit_detail::end_of_file(contents, binary), ": no Vertices keyword in the file");
   return medit_detail::build_mesh(d);
 }
 

@@ -87,6 +87,9 @@ struct MeditData {
 
 MeditData parse_ascii(const std::string& contents, const std::string& source);
 MeditData parse_binary(const std::string& contents, const std::string& source);
+// ": LINE (end of file)" or ": byte N (end of file)", for errors about a
+// section the whole file lacks.
+std::string end_of_file(const std::string& contents, bool binary);
 // Validates indices (1..nv) and builds the mesh (no adjacency).
 Mesh build_mesh(const MeditData& d);
 

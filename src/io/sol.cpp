@@ -238,8 +238,8 @@ void write_sol_binary(const std::vector<SolField>& fields, Index n, const std::s
 
 std::vector<SolField> parse_sol(const std::string& contents, const std::string& source, bool binary) {
   SolData d = binary ? parse_sol_binary(contents, source) : parse_sol_ascii(contents, source);
-  if (d.dim == 0) throw_error(source, ": no Dimension keyword");
-  if (!d.seen) throw_error(source, ": no SolAtVertices keyword");
+  if (d.dim == 0) throw_error(source, medit_detail::end_of_file(contents, binary), ": no Dimension keyword in the file");
+  if (!d.seen) throw_error(source, medit_detail::end_of_file(contents, binary), ": no SolAtVertices keyword in the file");
   return d.fields;
 }
 

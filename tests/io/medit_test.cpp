@@ -1,6 +1,7 @@
 // medit .mesh / .meshb: real UGAWG inputs, all binary versions and both
 // endiannesses (encoded by a small writer here), round trips, bad input.
 #include "io/medit.hpp"
+#include "io/sol.hpp"
 
 #include <gtest/gtest.h>
 
@@ -349,3 +350,22 @@ TEST(MeditBad, AsciiEveryTruncationInsideABlockFails) {
 
 }  // namespace
 }  // namespace lamina::io
+
+TEST(MeditBad, MissingSectionsNameTheEndOfTheFile) {
+  auto message = [](auto&& parse) {
+    try {
+      parse();
+    } catch (const lamina::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string no_dim = message([] { lamina::io::parse_medit("MeshVersionFormatted 2\n\nEnd\n", "a.mesh", false); });
+  EXPECT_NE(no_dim.find("a.mesh:4 (end of file): no Dimension"), std::string::npos) << no_dim;
+  const std::string no_verts =
+      message([] { lamina::io::parse_medit("MeshVersionFormatted 2\nDimension 3\nEnd\n", "b.mesh", false); });
+  EXPECT_NE(no_verts.find("b.mesh:4 (end of file): no Vertices"), std::string::npos) << no_verts;
+  const std::string no_sol =
+      message([] { lamina::io::parse_sol("MeshVersionFormatted 2\nDimension 3\nEnd\n", "c.sol", false); });
+  EXPECT_NE(no_sol.find("c.sol:4 (end of file): no SolAtVertices"), std::string::npos) << no_sol;
+}
