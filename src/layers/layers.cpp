@@ -163,20 +163,9 @@ Vec3 LayerBuilder::step(Index c, int /*layer*/, bool* ok) {
   *ok = mn.ok;
   if (!mn.ok) return {0, 0, 0};
   Vec3 x = mn.x;
-  const auto& slide = col_slide_[c];
-  if (slide[1] != kInvalid) {  // along the intersection line of two planes
-    Vec3 dir = cross(slide_normal_[c][0], slide_normal_[c][1]);
-    const double l = norm(dir);
-    if (l < 1e-8) {
-      *ok = false;
-      return {0, 0, 0};
-    }
-    const double xd = dot(x, dir) / (l * l);
-    for (int d = 0; d < 3; ++d) x[d] = xd * dir[d];
-  } else if (slide[0] != kInvalid) {
-    const Vec3& s = slide_normal_[c][0];
-    const double xs = dot(x, s);
-    for (int d = 0; d < 3; ++d) x[d] -= xs * s[d];
+  if (!project_to_slides(c, x)) {
+    *ok = false;
+    return {0, 0, 0};
   }
   const double len = norm(x);
   if (len > opt_.max_stretch)
@@ -243,6 +232,7 @@ void LayerBuilder::freeze_new_tets(Index c, Index /*q*/) {
       }
   }
   for (Index t : inserter_.last_new_tets()) {
+    if (frozen_.contains(t)) continue;  // taken by another column of a merged point
     const Index* tv = m_.tet(t);
     std::uint64_t in = ~std::uint64_t{0};
     for (int i = 0; i < 4 && in; ++i) {
@@ -390,8 +380,7 @@ void LayerBuilder::smooth_layer(LayerStats& st) {
       const double xl = norm(x);
       if (!(xl > 0)) continue;
       for (auto& v : x) v *= len / xl;
-      if (!keeps_height(c, bottom, x, st.height)) continue;
-      project_to_slides(c, x);
+      if (!keeps_height(c, bottom, x, st.height) || !project_to_slides(c, x)) continue;
       Vec3 target;
       for (int i = 0; i < 3; ++i) target[i] = b[i] + x[i];
       if (relocate_vertex(m_, new_top_[c], target) == Status::Applied) ++st.smoothed;
@@ -416,18 +405,22 @@ bool LayerBuilder::keeps_height(Index c, Index bottom, const Vec3& x, double h) 
   return true;
 }
 
-void LayerBuilder::project_to_slides(Index c, Vec3& x) const {
+// Keeps a step in the column's sliding planes: along the intersection line
+// of two, in the plane of one. False when two planes are parallel.
+bool LayerBuilder::project_to_slides(Index c, Vec3& x) const {
   const auto& slide = col_slide_[c];
   if (slide[1] != kInvalid) {
     const Vec3 dir = cross(slide_normal_[c][0], slide_normal_[c][1]);
     const double l2 = dot(dir, dir);
-    const double xd = l2 > 0 ? dot(x, dir) / l2 : 0;
+    if (l2 < 1e-16) return false;
+    const double xd = dot(x, dir) / l2;
     for (int d = 0; d < 3; ++d) x[d] = xd * dir[d];
   } else if (slide[0] != kInvalid) {
     const Vec3& s = slide_normal_[c][0];
     const double xs = dot(x, s);
     for (int d = 0; d < 3; ++d) x[d] -= xs * s[d];
   }
+  return true;
 }
 
 // Active columns that share their top vertex (merged in an earlier layer).

@@ -123,7 +123,7 @@ class LayerBuilder {
   bool insert_group(const std::vector<Index>& group, const Vec3& q);
   void find_mates();
   bool keeps_height(Index c, Index bottom, const Vec3& x, double h) const;
-  void project_to_slides(Index c, Vec3& x) const;
+  bool project_to_slides(Index c, Vec3& x) const;
   std::vector<Index> order_columns(const std::vector<Index>& todo, const std::vector<Vec3>& targets) const;
 
   Mesh& m_;

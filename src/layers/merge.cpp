@@ -153,28 +153,7 @@ bool LayerBuilder::insert_group(const std::vector<Index>& group, const Vec3& q) 
   if (s != Status::Applied) return false;
   for (Index c : group) new_top_[c] = nv;
   // K: new tets inside the (collapsed) prism of a face of the group.
-  for (Index t : inserter_.last_new_tets()) {
-    const Index* tv = m_.tet(t);
-    bool done = false;
-    for (Index c : group) {
-      for (Index k = wall2faces_start_[c]; k < wall2faces_start_[c + 1] && !done; ++k) {
-        const Index f = wall2faces_[k];
-        Index set[6];
-        int n = 0;
-        for (Index col : face2cols_[f]) {
-          set[n++] = columns_[col].back();
-          if (new_top_[col] != kInvalid) set[n++] = new_top_[col];
-        }
-        bool inside = true;
-        for (int i = 0; i < 4 && inside; ++i) inside = std::find(set, set + n, tv[i]) != set + n;
-        if (!inside) continue;
-        frozen_.insert(t);
-        face_tets_[f].push_back(t);
-        done = true;
-      }
-      if (done) break;
-    }
-  }
+  for (Index c : group) freeze_new_tets(c, nv);
   return true;
 }
 
