@@ -41,20 +41,19 @@ void first_heights(const Mesh& m, const LayerBuilder& b, double h0, LayerReport&
 }
 
 void coverage(const Mesh& m, const LayerBuilder& b, int layers, LayerReport& r) {
-  std::map<Index, std::vector<int>> prisms_by_face;  // wall tri -> prism count
-  for (Index k : b.wall_tris()) prisms_by_face[k] = {0};
+  std::map<Index, int> prisms_by_face;  // wall tri -> complete prisms standing on it
+  for (Index k : b.wall_tris()) prisms_by_face[k] = 0;
   for (const LayerElement& e : b.elements())
-    if (!e.is_tet && e.type == HybridType::Prism && e.complete) ++prisms_by_face[e.wall_tri][0];
-  std::map<Index, std::pair<Index, double>> full_and_sum;
+    if (!e.is_tet && e.type == HybridType::Prism && e.complete) ++prisms_by_face[e.wall_tri];
   for (const auto& [k, count] : prisms_by_face) {
     TagCoverage& t = r.coverage[m.tri2tag[k]];
     ++t.faces;
-    full_and_sum[m.tri2tag[k]].first += count[0] >= layers;
-    full_and_sum[m.tri2tag[k]].second += count[0];
+    t.full_fraction += count >= layers;  // counts first, fractions below
+    t.mean_layers += count;
   }
   for (auto& [tag, t] : r.coverage) {
-    t.full_fraction = t.faces ? double(full_and_sum[tag].first) / t.faces : 0;
-    t.mean_layers = t.faces ? full_and_sum[tag].second / t.faces : 0;
+    t.full_fraction /= t.faces;
+    t.mean_layers /= t.faces;
   }
 }
 
