@@ -7,24 +7,16 @@
 
 #include "base/log.hpp"
 #include "mesh/predicates.hpp"
+#include "mesh/vec3.hpp"
 
 namespace lamina {
 namespace {
-
-bool finite(const Vec3& p) { return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]); }
 
 bool slides_on(const MoveConstraint& c, Index tag) {
   if (c.motion == Motion::Surface) return tag == c.tag;
   if (c.motion == Motion::Ridge) return tag == c.tag || tag == c.tag2;
   return false;
 }
-
-Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
 
 }  // namespace
 

@@ -117,6 +117,8 @@ class Reinserter {
   Status insert_impl(const Vec3& point, Index seed, const FrozenSet* frozen, Index* new_vertex);
   Status try_steiner(Index p, const Vec3& target, const MoveConstraint& c, const FrozenSet* frozen,
                      const std::vector<FaceLink>& blocking);
+  double face_volume(FaceLink f, const Vec3& x) const;
+  double steiner_alpha(const Vec3& from, const Vec3& target, const std::vector<FaceLink>& blocking) const;
   bool visible(FaceLink f, const Vec3& point) const;
   bool good_triangle(Index a, Index b, Index c, const Vec3& target) const;
   void finish(Status s);

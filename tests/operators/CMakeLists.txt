@@ -1,5 +1,5 @@
 file(GLOB LAMINA_OPERATORS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(src ${LAMINA_OPERATORS_TESTS})
   get_filename_component(name ${src} NAME_WE)
-  lamina_add_test(NAME operators_${name} SOURCES ${src} LIBS lamina_operators)
+  lamina_add_test(NAME operators_${name} SOURCES ${src} LIBS lamina_operators lamina_io)
 endforeach()
