@@ -1,16 +1,23 @@
 #!/usr/bin/env bash
-# The mono-normal layer baseline on sharp geometry (issue 5, section 5):
+# Layer strategies side by side on sharp geometry (issue 5, sections 5 and 6):
 # meshes each case of tests/data/bl_*.geo (and the ONERA M6 of
 # ../shared/cases) with gmsh, runs sharp_cases_bench (N = 20 layers, growth
-# 1.2) on it, and prints a markdown table; the JSON reports stay in the
-# output dir. Never part of ctest. See benchmarks/README.md, "Sharp geometry".
+# 1.2) on it in each mode (mono: mono-normal with normal smoothing, merged:
+# merged normals, multi: merge + multi-normals when the build has them), one
+# run at a time, and prints markdown tables (benchmarks/cases/sharp_table.py):
+# the measures per case and mode, the same by column class, and the targets
+# of issue 5 as pass / fail. The JSON reports stay in the output dir. Never
+# part of ctest. See benchmarks/README.md, "Sharp geometry"; the peers on the
+# same meshes are benchmarks/sharp_peers.sh.
 #
 #   benchmarks/sharp_cases.sh [case ...]        cases: cube step fins saddle m6 (default: all)
 #
 # env: LAMINA_BENCH_BUILD_DIR (default <repo>/build-bench, Release),
 # LAMINA_SHARP_DIR (meshes and reports, default /tmp/lamina-sharp),
 # LAMINA_BENCH_JOBS (build -j, default 2), LAMINA_M6_STEP (the STEP file),
-# LAMINA_SHARP_LAYERS (default 20), LAMINA_SHARP_GROWTH (default 1.2).
+# LAMINA_SHARP_LAYERS (default 20), LAMINA_SHARP_GROWTH (default 1.2),
+# LAMINA_SHARP_MODES (default "mono merged multi"). A mode the build lacks
+# (bench exit 4) is shown as "not available in this build", not a failure.
 #
 # First heights: h0 = wall mesh size / 500, so the 20 layers (total
 # h0 (1.2^20 - 1) / 0.2 = 187 h0) are 0.37 of the wall size on every case.
@@ -22,6 +29,7 @@ jobs=${LAMINA_BENCH_JOBS:-2}
 m6_step=${LAMINA_M6_STEP:-$repo/../shared/cases/onera-m6-sharp-te.stp}
 layers=${LAMINA_SHARP_LAYERS:-20}
 growth=${LAMINA_SHARP_GROWTH:-1.2}
+modes=${LAMINA_SHARP_MODES:-mono merged multi}
 mkdir -p "$out"
 
 cmake -S "$repo" -B "$build" -DCMAKE_BUILD_TYPE=Release -DLAMINA_BUILD_TESTS=OFF \
@@ -39,26 +47,35 @@ declare -A spec=(
 cases=("$@")
 [ ${#cases[@]} -gt 0 ] || cases=(cube step fins saddle m6)
 
-echo "machine: $(lscpu | sed -n 's/^Model name: *//p' | head -1), gmsh $(gmsh --version 2>&1 | tail -1), N=$layers, r=$growth"
+echo "machine: $(lscpu | sed -n 's/^Model name: *//p' | head -1), load $(cut -d' ' -f1-3 /proc/loadavg), gmsh $(gmsh --version 2>&1 | tail -1), N=$layers, r=$growth, modes: $modes"
 echo
-echo "| case | wall faces | coverage tag:full%/mean layers | first height / requested at feature columns (min / median) | skew smooth (95% / max) | skew features (95% / max) | min dihedral (deg) | columns stopped | valid | features convex/concave lines/corners/saddles | time (s) |"
-echo "| --- | ---: | --- | --- | --- | --- | ---: | --- | --- | --- | ---: |"
+: >"$out/summary_lines.tsv"
 for c in "${cases[@]}"; do
   IFS='|' read -r geo args wall slide h0 <<<"${spec[$c]}"
   msh="$out/$c.msh"
   # shellcheck disable=SC2086
-  gmsh -3 "$repo/tests/data/$geo" $args -o "$msh" -format msh41 >"$out/$c.gmsh.log" 2>&1 ||
-    { echo "| $c | gmsh failed, see $out/$c.gmsh.log |"; continue; }
-  set +e
-  line=$("$build/benchmarks/sharp_cases_bench" --case "$c" --mesh "$msh" --wall "$wall" ${slide:+--slide "$slide"} \
-    --layers "$layers" --growth "$growth" --first-height "$h0" --out "$out" 2>"$out/$c.bench.log")
-  rc=$?
-  set -e
-  if [ $rc -gt 128 ]; then
-    echo "| $c | CRASHED (signal $((rc - 128))), input $msh |"
+  if ! gmsh -3 "$repo/tests/data/$geo" $args -o "$msh" -format msh41 >"$out/$c.gmsh.log" 2>&1; then
+    for m in $modes; do echo "gmsh failed, see $out/$c.gmsh.log" >"$out/$c.$m.note"; done
     continue
   fi
-  echo "| ${line//$'\t'/ | } |"
+  for m in $modes; do
+    rm -f "$out/$c.$m.summary.json" "$out/$c.$m.note"
+    set +e
+    line=$("$build/benchmarks/sharp_cases_bench" --case "$c" --mode "$m" --mesh "$msh" --wall "$wall" \
+      ${slide:+--slide "$slide"} --layers "$layers" --growth "$growth" --first-height "$h0" --out "$out" \
+      2>"$out/$c.$m.bench.log")
+    rc=$?
+    set -e
+    case $rc in
+      0) ;;
+      4) echo "not available in this build" >"$out/$c.$m.note" ;;
+      3) echo "THREW: ${line#*THREW: }" >"$out/$c.$m.note" ;;
+      *) if [ $rc -gt 128 ]; then echo "CRASHED (signal $((rc - 128))), input $msh" >"$out/$c.$m.note"
+         else echo "exit $rc, see $out/$c.$m.bench.log" >"$out/$c.$m.note"; fi ;;
+    esac
+    echo "$line" >>"$out/summary_lines.tsv"
+  done
 done
+python3 "$repo/benchmarks/cases/sharp_table.py" "$out" "${cases[*]}" "$modes"
 echo
-echo "reports: $out/<case>.{features,layers,by_feature}.json"
+echo "reports: $out/<case>.<mode>.{features,layers,by_feature,summary}.json"

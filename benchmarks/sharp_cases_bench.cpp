@@ -1,17 +1,28 @@
-// The mono-normal baseline on sharp geometry (issue 5, section 5): runs the
-// current layer inserter on one case and writes, next to the layer report,
-// the feature counts of the wall and the layer measures split by the
+// Layer strategies on sharp geometry (issue 5, sections 5 and 6): runs the
+// layer inserter on one case in one mode and writes, next to the layer
+// report, the feature counts of the wall and the layer measures split by the
 // feature class of each column's wall vertex (smooth, convex ridge, concave
 // ridge, corner, saddle). Driven by benchmarks/sharp_cases.sh.
 //
 //   sharp_cases_bench --case NAME --mesh M.msh --wall 1[,..] [--slide 3[,..]]
-//       [--layers 20] [--growth 1.2] --first-height H --out DIR
+//       [--layers 20] [--growth 1.2] --first-height H --out DIR [--mode M]
 //
-// Writes DIR/NAME.features.json, DIR/NAME.layers.json (write_layer_report_json),
-// DIR/NAME.by_feature.json, and prints one tab-separated summary line
-// (see print_summary) to stdout. Exit status 0 when the run ended (valid or
-// not), 2 on bad arguments, 3 when reading, detection or insertion threw.
+// Modes: mono (merge_normals = false, direction smoothing on: mono-normal
+// with normal smoothing), merged (merge_normals = true, the default), multi
+// (merge + LayerOptions::multi_normals, when this build's LayerOptions has
+// that member; detected at compile time).
+//
+// Writes DIR/NAME.MODE.features.json, DIR/NAME.MODE.layers.json
+// (write_layer_report_json), DIR/NAME.MODE.by_feature.json,
+// DIR/NAME.MODE.summary.json (counts, CPU and wall seconds, prisms per CPU
+// second), and prints one tab-separated summary line (see print_summary) to
+// stdout. Exit status 0 when the run ended (valid or not), 2 on bad
+// arguments, 3 when reading, detection or insertion threw, 4 for
+// `--mode multi` in a build without LayerOptions::multi_normals.
+#include <algorithm>
+#include <array>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -20,6 +31,8 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "base/error.hpp"
@@ -34,8 +47,42 @@ using namespace lamina;
 
 namespace {
 
+constexpr int kExitNoMulti = 4;
+
+// LayerOptions::multi_normals exists in this build (another branch adds it).
+template <class T, class = void>
+struct HasMultiNormals : std::false_type {};
+template <class T>
+struct HasMultiNormals<T, std::void_t<decltype(std::declval<T&>().multi_normals)>> : std::true_type {};
+
+// Sets multi-normals on or off; false when LayerOptions has no such option.
+template <class T>
+bool set_multi_normals(T& o, bool on) {
+  if constexpr (HasMultiNormals<T>::value) {
+    o.multi_normals = on;
+    return true;
+  } else {
+    (void)o;
+    (void)on;
+    return false;
+  }
+}
+
+// LayerBuilder::face_columns() exists (multi-normal builds: a wall face
+// stands on the sub-columns of its sector).
+template <class B, class = void>
+struct HasFaceColumns : std::false_type {};
+template <class B>
+struct HasFaceColumns<B, std::void_t<decltype(std::declval<const B&>().face_columns())>> : std::true_type {};
+
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
 struct Args {
-  std::string name, mesh, out = ".";
+  std::string name, mesh, out = ".", mode = "merged";
   std::vector<Index> wall, slide;
   int layers = 20;
   double growth = 1.2, first_height = 0;
@@ -61,11 +108,14 @@ Args parse(int argc, char** argv) {
     else if (k == "--growth") a.growth = std::stod(v);
     else if (k == "--first-height") a.first_height = std::stod(v);
     else if (k == "--out") a.out = v;
+    else if (k == "--mode") a.mode = v;
     else throw_error("sharp_cases_bench: unknown option ", k);
   }
   if (a.name.empty() || a.mesh.empty() || a.wall.empty() || !(a.first_height > 0))
     throw_error("usage: sharp_cases_bench --case NAME --mesh M.msh --wall TAGS [--slide TAGS] [--layers N] "
-                "[--growth R] --first-height H --out DIR");
+                "[--growth R] --first-height H --out DIR [--mode mono|merged|multi]");
+  if (a.mode != "mono" && a.mode != "merged" && a.mode != "multi")
+    throw_error("sharp_cases_bench: --mode is mono, merged or multi, not ", a.mode);
   return a;
 }
 
@@ -97,15 +147,44 @@ std::string stop_reason(const LayerBuilder& b, Index c) {
   return why;
 }
 
-// Per column: layers reached, why it stopped, the first height over the
-// requested one (min over the incident wall planes, as the layer report).
-void column_measures(const Mesh& m, const LayerBuilder& b, const InterfaceSurface& s, const FeatureReport& f,
-                     double h0, int layers, std::vector<ClassStats>& out) {
+std::array<Index, 3> sorted3(std::array<Index, 3> t) {
+  std::sort(t.begin(), t.end());
+  return t;
+}
+
+// Per column: the unit normals (into the layer volume) of the wall faces it
+// stands on: with face_columns(), the faces that use the column (a
+// multi-normal sub-column: its sector); otherwise every face of its wall vertex.
+template <class B>
+std::vector<std::vector<Vec3>> column_normals(const Mesh& m, const B& b, const InterfaceSurface& s) {
+  std::map<std::array<Index, 3>, Vec3> face2normal;
   std::map<Index, std::vector<Vec3>> vert2normals;
   for (const auto& t : s.faces) {
     const Vec3 n = unit(cross(sub(m.point(t[1]), m.point(t[0])), sub(m.point(t[2]), m.point(t[0]))));
+    face2normal[sorted3(t)] = n;
     for (Index v : t) vert2normals[v].push_back(n);
   }
+  std::vector<std::vector<Vec3>> out(b.wall_verts().size());
+  if constexpr (HasFaceColumns<B>::value) {
+    const auto& f2c = b.face_columns();
+    for (std::size_t i = 0; i < f2c.size() && i < b.wall_tris().size(); ++i) {
+      const Index t = b.wall_tris()[i];
+      const std::array<Index, 3> v{m.tri2verts[3 * t], m.tri2verts[3 * t + 1], m.tri2verts[3 * t + 2]};
+      const auto it = face2normal.find(sorted3(v));
+      if (it == face2normal.end()) continue;
+      for (Index c : f2c[i]) out[c].push_back(it->second);
+    }
+  }
+  for (std::size_t c = 0; c < out.size(); ++c)
+    if (out[c].empty()) out[c] = vert2normals[b.wall_verts()[c]];
+  return out;
+}
+
+// Per column: layers reached, why it stopped, the first height over the
+// requested one (min over the planes of the wall faces it stands on).
+void column_measures(const Mesh& m, const LayerBuilder& b, const InterfaceSurface& s, const FeatureReport& f,
+                     double h0, int layers, std::vector<ClassStats>& out) {
+  const std::vector<std::vector<Vec3>> col2normals = column_normals(m, b, s);
   for (Index c = 0; c < static_cast<Index>(b.wall_verts().size()); ++c) {
     const Index w = b.wall_verts()[c];
     ClassStats& st = out[class_of(f.find(w))];
@@ -116,7 +195,7 @@ void column_measures(const Mesh& m, const LayerBuilder& b, const InterfaceSurfac
     if (b.column_layers()[c] < 1) continue;
     const Vec3 step = sub(m.point(b.column_vertex(c, 1)), m.point(w));
     double h = INFINITY;
-    for (const Vec3& n : vert2normals[w]) h = std::min(h, dot(step, n));
+    for (const Vec3& n : col2normals[c]) h = std::min(h, dot(step, n));
     st.first_ratio.push_back(h / h0);
   }
 }
@@ -130,7 +209,9 @@ void skew_measures(const Mesh& m, const LayerBuilder& b, const FeatureReport& f,
     for (int l = 0; l <= b.column_layers()[c]; ++l) vert2class[b.column_vertex(c, l)] = k;
   }
   for (const LayerElement& e : b.elements()) {
-    if (e.is_tet || e.type != HybridType::Prism) continue;
+    // Gap elements between multi-normal sub-columns (wall_tri kInvalid)
+    // have no base face: their skew is not a column's.
+    if (e.is_tet || e.type != HybridType::Prism || e.wall_tri == kInvalid) continue;
     const Vec3 n = unit(cross(sub(m.point(e.verts[1]), m.point(e.verts[0])), sub(m.point(e.verts[2]), m.point(e.verts[0]))));
     for (int i = 0; i < 3; ++i) {
       const Vec3 edge = unit(sub(m.point(e.verts[i + 3]), m.point(e.verts[i])));
@@ -150,25 +231,6 @@ void write_dist(JsonWriter& j, const char* key, const std::vector<double>& v) {
   j.end_array().end_object();
 }
 
-void write_by_feature(const std::vector<ClassStats>& cs, int layers, std::ostream& os) {
-  JsonWriter j(os);
-  j.begin_object();
-  for (int k = 0; k < kClasses; ++k) {
-    const ClassStats& s = cs[k];
-    j.key(kClassNames[k]).begin_object();
-    j.key("columns").value(static_cast<long>(s.columns));
-    j.key("full_fraction").value(s.columns ? double(s.full) / s.columns : 0.0);
-    j.key("mean_layers").value(s.columns ? s.layers_sum / s.columns : 0.0);
-    j.key("layers_requested").value(layers);
-    write_dist(j, "first_height_over_requested", s.first_ratio);
-    write_dist(j, "column_skew_deg", s.skew);
-    j.key("stops").begin_object();
-    for (const auto& [why, n] : s.stops) j.key(why).value(static_cast<long>(n));
-    j.end_object().end_object();
-  }
-  j.end_object();
-}
-
 std::string fmt(double x, const char* f = "%.3g") {
   char buf[32];
   std::snprintf(buf, sizeof buf, f, x);
@@ -181,6 +243,7 @@ ClassStats feature_columns(const std::vector<ClassStats>& cs) {
   for (int k = kConvex; k < kClasses; ++k) {
     r.columns += cs[k].columns;
     r.full += cs[k].full;
+    r.layers_sum += cs[k].layers_sum;
     r.first_ratio.insert(r.first_ratio.end(), cs[k].first_ratio.begin(), cs[k].first_ratio.end());
     r.skew.insert(r.skew.end(), cs[k].skew.begin(), cs[k].skew.end());
     for (const auto& [why, n] : cs[k].stops) r.stops[why] += n;
@@ -188,7 +251,40 @@ ClassStats feature_columns(const std::vector<ClassStats>& cs) {
   return r;
 }
 
-// One tab-separated line: case, wall faces, coverage (full %, mean layers)
+void write_class(JsonWriter& j, const char* name, const ClassStats& s, int layers) {
+  j.key(name).begin_object();
+  j.key("columns").value(static_cast<long>(s.columns));
+  j.key("full_fraction").value(s.columns ? double(s.full) / s.columns : 0.0);
+  j.key("mean_layers").value(s.columns ? s.layers_sum / s.columns : 0.0);
+  j.key("layers_requested").value(layers);
+  write_dist(j, "first_height_over_requested", s.first_ratio);
+  write_dist(j, "column_skew_deg", s.skew);
+  j.key("stops").begin_object();
+  for (const auto& [why, n] : s.stops) j.key(why).value(static_cast<long>(n));
+  j.end_object().end_object();
+}
+
+// Each class, then "features" (every class but smooth) and "all".
+void write_by_feature(const std::vector<ClassStats>& cs, int layers, std::ostream& os) {
+  JsonWriter j(os);
+  j.begin_object();
+  for (int k = 0; k < kClasses; ++k) write_class(j, kClassNames[k], cs[k], layers);
+  const ClassStats fc = feature_columns(cs);
+  write_class(j, "features", fc, layers);
+  ClassStats all = fc;
+  const ClassStats& sm = cs[kSmooth];
+  all.columns += sm.columns;
+  all.full += sm.full;
+  all.layers_sum += sm.layers_sum;
+  all.first_ratio.insert(all.first_ratio.end(), sm.first_ratio.begin(), sm.first_ratio.end());
+  all.skew.insert(all.skew.end(), sm.skew.begin(), sm.skew.end());
+  for (const auto& [why, n] : sm.stops) all.stops[why] += n;
+  write_class(j, "all", all, layers);
+  j.end_object();
+  os << "\n";
+}
+
+// One tab-separated line: case, mode, wall faces, coverage (full %, mean layers)
 // per tag, first height ratio at feature columns (min / median), skew of
 // smooth and feature columns (95 % / max), min dihedral, columns stopped
 // (reasons), valid, features (convex / concave lines / corners / saddles),
@@ -208,7 +304,7 @@ void print_summary(const Args& a, Index wall_faces, const LayerReport& r, const 
     stopped += n;
     why += (why.empty() ? "" : ", ") + w + " " + std::to_string(n);
   }
-  std::cout << a.name << '\t' << wall_faces << '\t' << cov << '\t'
+  std::cout << a.name << '\t' << a.mode << '\t' << wall_faces << '\t' << cov << '\t'
             << (fr.count ? fmt(fr.min) + " / " + fmt(fr.quantiles[3]) : "-") << '\t'
             << (sk_s.count ? fmt(sk_s.quantiles[5], "%.1f") + " / " + fmt(sk_s.max, "%.1f") : "-") << '\t'
             << (sk_f.count ? fmt(sk_f.quantiles[5], "%.1f") + " / " + fmt(sk_f.max, "%.1f") : "-") << '\t'
@@ -219,39 +315,121 @@ void print_summary(const Args& a, Index wall_faces, const LayerReport& r, const 
             << "/" << f.count_saddles() << '\t' << fmt(seconds, "%.2f") << "\n";
 }
 
-int run(const Args& a) {
-  Mesh m = io::read_mesh(a.mesh);
-  const InterfaceSurface s = wall_interface(m, a.wall);
-  const FeatureReport f = detect_features(m, s);
-  {
-    std::ofstream os(a.out + "/" + a.name + ".features.json");
-    write_features_json(m, f, os);
+// LayerBuilder::num_split_columns() exists (multi-normal builds).
+template <class B, class = void>
+struct HasSplitCount : std::false_type {};
+template <class B>
+struct HasSplitCount<B, std::void_t<decltype(std::declval<const B&>().num_split_columns())>> : std::true_type {};
+
+// Columns created by multi-normal splits; -1 when the build cannot tell.
+template <class B>
+long split_columns(const B& b) {
+  if constexpr (HasSplitCount<B>::value) return static_cast<long>(b.num_split_columns());
+  else return (void)b, -1L;
+}
+
+struct Counts {
+  Index prisms = 0, pyramids = 0, tets = 0, merged = 0;
+  long split_columns = -1;
+};
+
+Counts count_elements(const LayerBuilder& b) {
+  Counts c;
+  for (const LayerElement& e : b.elements()) {
+    if (e.is_tet) ++c.tets;
+    else if (e.type == HybridType::Prism) ++c.prisms;
+    else ++c.pyramids;
+    if (e.merged) ++c.merged;
   }
+  c.split_columns = split_columns(b);
+  return c;
+}
+
+// The figures the tables of sharp_cases.sh need beside the layer report.
+void write_summary(const Args& a, Index wall_faces, const LayerReport& r, const FeatureReport& f, const Counts& n,
+                   std::size_t columns, double seconds, double cpu, std::ostream& os) {
+  JsonWriter j(os);
+  j.begin_object().key("case").value(a.name).key("mode").value(a.mode);
+  j.key("layers_requested").value(a.layers).key("first_height").value(a.first_height);
+  j.key("wall_faces").value(static_cast<long>(wall_faces)).key("columns").value(static_cast<long>(columns));
+  j.key("coverage").begin_object();
+  for (const auto& [tag, c] : r.coverage)
+    j.key(std::to_string(tag)).begin_object().key("faces").value(static_cast<long>(c.faces))
+        .key("full_fraction").value(c.full_fraction).key("mean_layers").value(c.mean_layers).end_object();
+  j.end_object();
+  j.key("first_height_all_min").value(r.first_height_ratio.min).key("first_height_all_max").value(r.first_height_ratio.max);
+  j.key("min_dihedral_deg").value(r.min_dihedral_deg.min);
+  j.key("min_dihedral_q5").value(r.min_dihedral_deg.quantiles.empty() ? 0.0 : r.min_dihedral_deg.quantiles[1]);
+  j.key("stops").begin_object();
+  for (const auto& [why, k] : r.column_stops) j.key(why).value(static_cast<long>(k));
+  j.end_object();
+  j.key("valid").value(r.valid).key("problems").value(static_cast<long>(r.problems));
+  j.key("prisms").value(static_cast<long>(n.prisms)).key("pyramids").value(static_cast<long>(n.pyramids));
+  j.key("tets").value(static_cast<long>(n.tets)).key("merged_elements").value(static_cast<long>(n.merged));
+  j.key("split_columns").value(n.split_columns);
+  j.key("seconds").value(seconds).key("cpu_seconds").value(cpu);
+  j.key("prisms_per_cpu_second").value(cpu > 0 ? n.prisms / cpu : 0.0);
+  j.key("features").begin_object().key("convex_lines").value(static_cast<long>(f.count_lines(RidgeKind::Convex)));
+  j.key("concave_lines").value(static_cast<long>(f.count_lines(RidgeKind::Concave)));
+  j.key("corners").value(static_cast<long>(f.count_corners())).key("saddles").value(static_cast<long>(f.count_saddles()));
+  j.end_object().end_object();
+  os << "\n";
+}
+
+bool set_mode(const Args& a, LayerOptions& o) {
+  if (a.mode == "mono") {
+    o.merge_normals = false;
+    if (o.smoothing_passes < 1) o.smoothing_passes = 2;
+  } else {
+    o.merge_normals = true;
+  }
+  const bool has_multi = set_multi_normals(o, a.mode == "multi");
+  return a.mode != "multi" || has_multi;
+}
+
+int run(const Args& a) {
   LayerOptions o;
   o.layers = a.layers;
   o.growth = a.growth;
   o.first_height = a.first_height;
   o.wall_tags = a.wall;
   o.slide_tags = a.slide;
-  const auto t0 = std::chrono::steady_clock::now();
-  {
-    LayerBuilder b(m, o);
-    b.run();
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const LayerReport r = make_layer_report(m, b, o);
-    {
-      std::ofstream os(a.out + "/" + a.name + ".layers.json");
-      write_layer_report_json(r, os);
-    }
-    std::vector<ClassStats> cs(kClasses);
-    column_measures(m, b, s, f, a.first_height, a.layers, cs);
-    skew_measures(m, b, f, cs);
-    {
-      std::ofstream os(a.out + "/" + a.name + ".by_feature.json");
-      write_by_feature(cs, a.layers, os);
-    }
-    print_summary(a, static_cast<Index>(s.faces.size()), r, f, cs, b.wall_verts().size(), seconds);
+  if (!set_mode(a, o)) {
+    std::cout << a.name << '\t' << a.mode << "\tmulti: not available in this build\n";
+    return kExitNoMulti;
   }
+  const std::string base = a.out + "/" + a.name + "." + a.mode;
+  Mesh m = io::read_mesh(a.mesh);
+  const InterfaceSurface s = wall_interface(m, a.wall);
+  const FeatureReport f = detect_features(m, s);
+  {
+    std::ofstream os(base + ".features.json");
+    write_features_json(m, f, os);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const double c0 = cpu_seconds();
+  LayerBuilder b(m, o);
+  b.run();
+  const double cpu = cpu_seconds() - c0;
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const LayerReport r = make_layer_report(m, b, o);
+  {
+    std::ofstream os(base + ".layers.json");
+    write_layer_report_json(r, os);
+  }
+  std::vector<ClassStats> cs(kClasses);
+  column_measures(m, b, s, f, a.first_height, a.layers, cs);
+  skew_measures(m, b, f, cs);
+  {
+    std::ofstream os(base + ".by_feature.json");
+    write_by_feature(cs, a.layers, os);
+  }
+  {
+    std::ofstream os(base + ".summary.json");
+    write_summary(a, static_cast<Index>(s.faces.size()), r, f, count_elements(b), b.wall_verts().size(), seconds,
+                  cpu, os);
+  }
+  print_summary(a, static_cast<Index>(s.faces.size()), r, f, cs, b.wall_verts().size(), seconds);
   return 0;
 }
 

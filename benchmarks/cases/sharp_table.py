@@ -1,0 +1,130 @@
+#!/usr/bin/env python3
+"""Markdown tables of benchmarks/sharp_cases.sh from the JSON files of
+sharp_cases_bench (DIR/CASE.MODE.{summary,by_feature}.json), with the targets
+of issue 5 checked per case and mode.
+
+  sharp_table.py DIR "cube step ..." "mono merged multi"
+
+A case/mode without a summary (multi not in this build, a crash, a throw) is
+shown with the note DIR/CASE.MODE.note holds (one line), if any.
+
+Targets (issue 5): coverage >= 99 % of wall faces (cube, step), >= 97 % (m6);
+first-cell height within 5 % of requested at every column that has a layer;
+skew <= 45 deg at ridges and corners, <= 10 deg on smooth parts (max, with a
+0.05 deg tolerance for round-off: the bisector of two faces is 45.0000x);
+every element valid.
+"""
+import json
+import os
+import sys
+
+COVERAGE_TARGET = {"cube": 0.99, "step": 0.99, "m6": 0.97}
+SKEW_TOL = 0.05
+CLASSES = [("smooth", "smooth"), ("convex_ridge", "convex ridge"), ("concave_ridge", "concave ridge"),
+           ("flat_ridge", "flat ridge"), ("corner", "corner"), ("saddle", "saddle")]
+
+
+def q(d, i):  # quantile i of 0,5,25,50,75,95,100 %
+    return d["quantiles_0_5_25_50_75_95_100"][i]
+
+
+def g(x, f="%.3g"):
+    return f % x
+
+
+def first_heights(d):
+    return "-" if d["count"] == 0 else f"{g(d['min'])} / {g(q(d, 1))} / {g(q(d, 3))}"
+
+
+def skews(d):
+    return "-" if d["count"] == 0 else f"{q(d, 3):.1f} / {q(d, 5):.1f} / {d['max']:.1f}"
+
+
+def stops(st):
+    n = sum(st.values())
+    return "0" if n == 0 else f"{n} (" + ", ".join(f"{k} {v}" for k, v in sorted(st.items())) + ")"
+
+
+def load(dirname, case, mode):
+    base = os.path.join(dirname, f"{case}.{mode}")
+    try:
+        with open(base + ".summary.json") as f:
+            s = json.load(f)
+        with open(base + ".by_feature.json") as f:
+            b = json.load(f)
+        return s, b, None
+    except OSError:
+        note = "no result"
+        if os.path.exists(base + ".note"):
+            with open(base + ".note") as f:
+                note = f.read().strip() or note
+        return None, None, note
+
+
+def verdict(ok, text):
+    return ("pass" if ok else "**FAIL**") + f" ({text})"
+
+
+def targets(case, s, b):
+    cov = s["coverage"]
+    faces = sum(c["faces"] for c in cov.values())
+    full = sum(c["faces"] * c["full_fraction"] for c in cov.values()) / max(faces, 1)
+    t = COVERAGE_TARGET.get(case)
+    c_cell = "n/a (%.1f %%)" % (100 * full) if t is None else verdict(full >= t, "%.1f %% vs %g %%" % (100 * full, 100 * t))
+    fa = b["all"]["first_height_over_requested"]
+    if fa["count"]:
+        h_ok = fa["min"] >= 0.95 and fa["max"] <= 1.05
+        h_cell = verdict(h_ok, f"{g(fa['min'])}-{g(fa['max'])}")
+    else:
+        h_cell = "n/a"
+    sk_f = b["features"]["column_skew_deg"]
+    sk_s = b["smooth"]["column_skew_deg"]
+    f_cell = verdict(sk_f["max"] <= 45 + SKEW_TOL, f"max {sk_f['max']:.1f}") if sk_f["count"] else "n/a"
+    s_cell = verdict(sk_s["max"] <= 10 + SKEW_TOL, f"max {sk_s['max']:.1f}") if sk_s["count"] else "n/a"
+    v_cell = verdict(s["valid"], "valid" if s["valid"] else f"{s['problems']} problems")
+    return [c_cell, h_cell, f_cell, s_cell, v_cell]
+
+
+def main():
+    dirname, cases, modes = sys.argv[1], sys.argv[2].split(), sys.argv[3].split()
+    rows = [(c, m) + load(dirname, c, m) for c in cases for m in modes]
+
+    print("| case | mode | wall faces | coverage tag: full % / mean layers | first height / requested at ridges + corners (min / 5 % / median) | min dihedral of layer tets (min / 5 %, deg) | skew smooth (median / 95 % / max) | skew ridges + corners (median / 95 % / max) | columns stopped | valid | prisms | prisms per CPU s | CPU s (wall s) |")
+    print("| --- | --- | ---: | --- | --- | --- | --- | --- | --- | --- | ---: | ---: | ---: |")
+    for c, m, s, b, note in rows:
+        if s is None:
+            print(f"| {c} | {m} | {note} |")
+            continue
+        cov = " ".join(f"{t}: {100 * v['full_fraction']:.1f} % / {v['mean_layers']:.1f}" for t, v in s["coverage"].items())
+        print(f"| {c} | {m} | {s['wall_faces']} | {cov} | {first_heights(b['features']['first_height_over_requested'])} "
+              f"| {s['min_dihedral_deg']:.2f} / {s['min_dihedral_q5']:.2f} | {skews(b['smooth']['column_skew_deg'])} "
+              f"| {skews(b['features']['column_skew_deg'])} | {stops(s['stops'])} of {s['columns']} "
+              f"| {'yes' if s['valid'] else 'NO (%d)' % s['problems']} | {s['prisms']} "
+              f"| {s['prisms_per_cpu_second'] / 1e3:.0f}k | {s['cpu_seconds']:.2f} ({s['seconds']:.2f}) |")
+
+    print("\nBy column class:\n")
+    print("| case | mode | column class | columns | full N layers | first height / requested (min / 5 % / median) | skew deg (median / 95 % / max) | stops |")
+    print("| --- | --- | --- | ---: | ---: | --- | --- | --- |")
+    for c, m, s, b, note in rows:
+        if s is None:
+            continue
+        for key, name in CLASSES:
+            k = b[key]
+            if k["columns"] == 0:
+                continue
+            st = "-" if not k["stops"] else ", ".join(f"{w} {n}" for w, n in sorted(k["stops"].items()))
+            print(f"| {c} | {m} | {name} | {k['columns']} | {100 * k['full_fraction']:.1f} % "
+                  f"| {first_heights(k['first_height_over_requested'])} | {skews(k['column_skew_deg'])} | {st} |")
+
+    print("\nTargets of issue 5:\n")
+    print("| case | mode | coverage (cube, step >= 99 %, m6 >= 97 %) | first height within 5 % (all columns: min-max) | skew <= 45 deg at ridges / corners | skew <= 10 deg smooth | every element valid |")
+    print("| --- | --- | --- | --- | --- | --- | --- |")
+    for c, m, s, b, note in rows:
+        if s is None:
+            print(f"| {c} | {m} | {note} | | | | |")
+            continue
+        print(f"| {c} | {m} | " + " | ".join(targets(c, s, b)) + " |")
+
+
+if __name__ == "__main__":
+    main()
