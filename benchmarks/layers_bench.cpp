@@ -22,6 +22,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -59,8 +60,11 @@ double cpu_now() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-// Runs gmsh; returns its wall time, throws when it fails.
-double run_gmsh(const std::string& args, const std::string& log_path) {
+// Runs gmsh; returns its wall time, throws when it fails. With
+// LAMINA_BENCH_REUSE=1 and the output file `out` already there, gmsh is
+// skipped (repeated timing or callgrind runs on the same input).
+double run_gmsh(const std::string& args, const std::string& log_path, const std::string& out) {
+  if (env_or("LAMINA_BENCH_REUSE", "0") == "1" && fs::exists(out)) return 0;
   const std::string cmd = env_or("LAMINA_GMSH", "/usr/bin/gmsh") + " " + args + " > " + log_path + " 2>&1";
   const double t0 = wall_now();
   if (std::system(cmd.c_str()) != 0) throw Error("gmsh failed: " + cmd + " (see " + log_path + ")");
@@ -116,7 +120,7 @@ Case sphere_case(const std::string& cases, const std::string& dir, double hs, in
   const std::string out = dir + "/lamina_layers_sphere.msh";
   c.mesh_seconds = run_gmsh("-3 " + cases + "/sphere_box.geo -setnumber hs " + std::to_string(hs) + " -o " + out +
                                 " -format msh41 -bin",
-                            dir + "/lamina_layers_sphere_gmsh.log");
+                            dir + "/lamina_layers_sphere_gmsh.log", out);
   c.mesh = io::read_msh(out);
   c.mesh.build_adjacency();
   c.ref_length = 1.0;  // diameter
@@ -134,7 +138,7 @@ Case m6_case(const std::string& cases, const std::string& dir, double hw, int la
   const std::string out = dir + "/lamina_layers_m6.msh";
   c.mesh_seconds = run_gmsh("-3 " + cases + "/m6_volume.geo -setstring cad " + step + " -setnumber hw " +
                                 std::to_string(hw) + " -o " + out + " -format msh41 -bin",
-                            dir + "/lamina_layers_m6_gmsh.log");
+                            dir + "/lamina_layers_m6_gmsh.log", out);
   c.mesh = io::read_msh(out);
   c.mesh.build_adjacency();
   c.options = bench_options(layers, 1.0);
@@ -197,6 +201,25 @@ void print_lowest_first_heights(const Mesh& m, const LayerBuilder& b, double h0,
   }
 }
 
+// FNV-1a over the live tets (vertices, tag) in slot order and the vertex
+// coordinates: equal digests before and after an optimisation mean the same
+// mesh, bit for bit.
+std::uint64_t mesh_digest(const Mesh& m) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](const void* data, std::size_t n) {
+    const unsigned char* b = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
+  };
+  for (Index t = 0; t < m.num_tet_slots(); ++t)
+    if (m.tet_alive(t)) {
+      mix(m.tet(t), 4 * sizeof(Index));
+      mix(&m.tet2tag[t], sizeof(Index));
+    }
+  mix(m.vert2coords.data(), m.vert2coords.size() * sizeof(double));
+  mix(m.tri2verts.data(), m.tri2verts.size() * sizeof(Index));
+  return h;
+}
+
 void print_distribution(const char* what, const Distribution& d) {
   std::printf("  %-34s n %7lld  min %.4g  mean %.4g  max %.4g\n", what, static_cast<long long>(d.count), d.min,
               d.mean, d.max);
@@ -251,6 +274,8 @@ bool run_case(Case& c, const std::string& dir) {
   print_lowest_first_heights(m, b, c.options.first_height, 5);
   for (const auto& [why, n] : r.column_stops) std::printf("  stopped columns: %s: %d\n", why.c_str(), static_cast<int>(n));
   std::printf("  valid: %s (%zu problems)\n", r.valid ? "yes" : "NO", r.problems);
+  std::printf("  mesh digest: %016llx (%d tets, %d vertices)\n", static_cast<unsigned long long>(mesh_digest(m)),
+              static_cast<int>(m.num_live_tets()), static_cast<int>(m.num_verts()));
   const std::string json = dir + "/lamina_layers_" + c.name + "_report.json";
   std::ofstream os(json);
   write_layer_report_json(r, os);

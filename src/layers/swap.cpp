@@ -11,7 +11,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <map>
+#include <limits>
+#include <vector>
 
 #include "layers/layers.hpp"
 #include "mesh/hybrid.hpp"
@@ -25,9 +26,11 @@ using Tet = std::array<Index, 4>;
 using Split = std::array<Tet, 3>;
 using Triple = std::array<Index, 3>;
 
+bool has(const Tet& t, Index v) { return t[0] == v || t[1] == v || t[2] == v || t[3] == v; }
+
 bool has_edge(const Split& s, Index a, Index b) {
   for (const Tet& t : s)
-    if (std::find(t.begin(), t.end(), a) != t.end() && std::find(t.begin(), t.end(), b) != t.end()) return true;
+    if (has(t, a) && has(t, b)) return true;
   return false;
 }
 
@@ -94,33 +97,48 @@ bool all_positive(const Mesh& m, const Split& s) {
 }
 
 Triple key(Index a, Index b, Index c) {
-  Triple k{a, b, c};
-  std::sort(k.begin(), k.end());
-  return k;
+  if (a > b) std::swap(a, b);
+  if (b > c) std::swap(b, c);
+  if (a > b) std::swap(a, b);
+  return {a, b, c};
 }
 
 }  // namespace
 
 // Replaces the tets of two prisms by new splits, relinking their faces.
+// The pair has 6 tets: its external faces (at most 24) and the new tets'
+// internal faces are matched in small flat tables (first match wins, as
+// the faces of a valid pair are distinct).
 static void replace_pair(Mesh& m, FrozenSet& frozen, LayerElement& e1, LayerElement& e2, const Split& s1,
                          const Split& s2) {
-  std::map<Triple, FaceLink> outside;
-  std::vector<Index> old;
+  Index old[6];
+  int nold = 0;
   for (LayerElement* e : {&e1, &e2})
-    for (Index t : e->tets) old.push_back(t);
+    for (Index t : e->tets) old[nold++] = t;
   const Index tag = m.tet2tag[old[0]];
+  Triple out_key[24];
+  FaceLink out_link[24];
+  int nout = 0;
   for (Index t : old)
     for (int i = 0; i < 4; ++i) {
       const FaceLink l = m.mirror(t, i);
-      if (link_is_tet(l) && std::find(old.begin(), old.end(), link_tet(l)) != old.end()) continue;
+      if (link_is_tet(l) && std::find(old, old + nold, link_tet(l)) != old + nold) continue;
       auto f = m.face_verts(t, i);
-      outside[key(f[0], f[1], f[2])] = l;
+      const Triple k = key(f[0], f[1], f[2]);
+      int at = 0;
+      while (at < nout && out_key[at] != k) ++at;
+      if (at == nout) out_key[nout++] = k;
+      out_link[at] = l;  // the last one, as a map assignment
     }
   for (Index t : old) {
     frozen.erase(t);
     m.remove_tet(t);
   }
-  std::map<Triple, std::pair<Index, int>> open;
+  Triple open_key[24];
+  Index open_tet[24];
+  int open_face[24];
+  bool open_used[24];
+  int nopen = 0;
   auto place = [&](const Split& s, LayerElement& e) {
     for (int k = 0; k < 3; ++k) {
       const Index nt = m.add_tet(s[k][0], s[k][1], s[k][2], s[k][3], tag);
@@ -129,20 +147,23 @@ static void replace_pair(Mesh& m, FrozenSet& frozen, LayerElement& e1, LayerElem
       for (int j = 0; j < 4; ++j) {
         auto f = m.face_verts(nt, j);
         const Triple kf = key(f[0], f[1], f[2]);
-        auto out = outside.find(kf);
-        if (out != outside.end()) {
-          if (link_is_tet(out->second))
-            m.set_adjacency(nt, j, link_tet(out->second), link_face(out->second));
-          else if (link_is_tri(out->second))
-            m.link_boundary(nt, j, link_tri_index(out->second));
+        int o = 0;
+        while (o < nout && out_key[o] != kf) ++o;
+        if (o < nout) {
+          if (link_is_tet(out_link[o]))
+            m.set_adjacency(nt, j, link_tet(out_link[o]), link_face(out_link[o]));
+          else if (link_is_tri(out_link[o]))
+            m.link_boundary(nt, j, link_tri_index(out_link[o]));
           continue;
         }
-        auto it = open.find(kf);
-        if (it == open.end()) {
-          open.emplace(kf, std::make_pair(nt, j));
+        int it = 0;
+        while (it < nopen && (open_used[it] || open_key[it] != kf)) ++it;
+        if (it == nopen) {
+          open_key[nopen] = kf, open_tet[nopen] = nt, open_face[nopen] = j, open_used[nopen] = false;
+          ++nopen;
         } else {
-          m.set_adjacency(nt, j, it->second.first, it->second.second);
-          open.erase(it);
+          m.set_adjacency(nt, j, open_tet[it], open_face[it]);
+          open_used[it] = true;
         }
       }
     }
@@ -151,55 +172,99 @@ static void replace_pair(Mesh& m, FrozenSet& frozen, LayerElement& e1, LayerElem
   place(s2, e2);
 }
 
-void LayerBuilder::swap_diagonals(LayerStats& st) {
-  // Complete prisms of this layer by their bottom edges.
-  std::map<std::pair<Index, Index>, std::vector<Index>> edge2elements;
-  for (Index k = first_element_of_layer_; k < static_cast<Index>(elements_.size()); ++k) {
-    const LayerElement& e = elements_[k];
-    if (e.is_tet || e.type != HybridType::Prism || !e.complete) continue;
+// The pair of prisms e1 < e2 sharing bottom edge (lo, hi): swap their
+// common quad's diagonal when it gets shorter and the pair's worst tet better.
+static bool try_swap(Mesh& m, FrozenSet& frozen, LayerElement& e1, LayerElement& e2, Index lo, Index hi) {
+  Split s1, s2;
+  for (int k = 0; k < 3; ++k) {
+    std::copy_n(m.tet(e1.tets[k]), 4, s1[k].begin());
+    std::copy_n(m.tet(e2.tets[k]), 4, s2[k].begin());
+  }
+  // The shared quad's index in each prism; flip its diagonal in both.
+  auto quad_of = [&](const LayerElement& e) {
     for (int i = 0; i < 3; ++i) {
       const Index a = e.verts[i], b = e.verts[(i + 1) % 3];
-      edge2elements[{std::min(a, b), std::max(a, b)}].push_back(k);
+      if (std::min(a, b) == lo && std::max(a, b) == hi) return i;
     }
+    return -1;
+  };
+  const int q1 = quad_of(e1), q2 = quad_of(e2);
+  // Only a shorter diagonal is worth a try (the paper's criterion for the
+  // insertion order); its quality is checked below.
+  {
+    const Index a = e1.verts[q1], b = e1.verts[(q1 + 1) % 3];
+    const Index ta = e1.verts[q1 + 3], tb = e1.verts[(q1 + 1) % 3 + 3];
+    const bool a_tb = has_edge(s1, a, tb);  // the current diagonal joins a and tb
+    const double now = norm(sub(m.point(a_tb ? a : b), m.point(a_tb ? tb : ta)));
+    const double other = norm(sub(m.point(a_tb ? b : a), m.point(a_tb ? ta : tb)));
+    if (!(other < now)) return false;
   }
-  for (const auto& [edge, pair] : edge2elements) {
-    if (pair.size() != 2) continue;
-    LayerElement& e1 = elements_[pair[0]];
-    LayerElement& e2 = elements_[pair[1]];
-    Split s1, s2;
-    for (int k = 0; k < 3; ++k) {
-      std::copy_n(m_.tet(e1.tets[k]), 4, s1[k].begin());
-      std::copy_n(m_.tet(e2.tets[k]), 4, s2[k].begin());
-    }
-    auto d1 = diagonals(e1.verts, s1), d2 = diagonals(e2.verts, s2);
-    // The shared quad's index in each prism; flip its diagonal in both.
-    auto quad_of = [&](const LayerElement& e) {
+  auto d1 = diagonals(e1.verts, s1), d2 = diagonals(e2.verts, s2);
+  d1[q1] = !d1[q1];
+  d2[q2] = !d2[q2];
+  Split n1, n2;
+  if (!split_with(e1.verts, d1, &n1) || !split_with(e2.verts, d2, &n2)) return false;
+  if (!all_positive(m, n1) || !all_positive(m, n2)) return false;
+  if (worst_ratio(m, n1, n2) <= worst_ratio(m, s1, s2) * (1 + 1e-6)) return false;
+  replace_pair(m, frozen, e1, e2, n1, n2);
+  return true;
+}
+
+void LayerBuilder::swap_diagonals(LayerStats& st) {
+  // Complete prisms of this layer by their bottom edges (min, max), in
+  // increasing edge order, elements in increasing index within an edge:
+  // a counting sort on the smaller vertex, then a stable insertion sort of
+  // each (small) bucket on the larger one.
+  struct Use {
+    Index hi, element;
+  };
+  std::vector<Use> uses;
+  std::vector<Index> start;
+  Index lo_v = std::numeric_limits<Index>::max(), hi_v = -1;
+  const Index ne = static_cast<Index>(elements_.size());
+  auto prism = [&](Index k) {
+    const LayerElement& e = elements_[k];
+    return !e.is_tet && e.type == HybridType::Prism && e.complete;
+  };
+  for (Index k = first_element_of_layer_; k < ne; ++k)
+    if (prism(k))
       for (int i = 0; i < 3; ++i) {
-        const Index a = e.verts[i], b = e.verts[(i + 1) % 3];
-        if (std::min(a, b) == edge.first && std::max(a, b) == edge.second) return i;
+        const Index v = std::min(elements_[k].verts[i], elements_[k].verts[(i + 1) % 3]);
+        lo_v = std::min(lo_v, v);
+        hi_v = std::max(hi_v, v);
       }
-      return -1;
-    };
-    const int q1 = quad_of(e1), q2 = quad_of(e2);
-    // Only a shorter diagonal is worth a try (the paper's criterion for the
-    // insertion order); its quality is checked below.
-    {
-      const Index a = e1.verts[q1], b = e1.verts[(q1 + 1) % 3];
-      const Index ta = e1.verts[q1 + 3], tb = e1.verts[(q1 + 1) % 3 + 3];
-      const bool a_tb = d1[q1];  // the current diagonal joins a and tb
-      const double now = norm(sub(m_.point(a_tb ? a : b), m_.point(a_tb ? tb : ta)));
-      const double other = norm(sub(m_.point(a_tb ? b : a), m_.point(a_tb ? ta : tb)));
-      if (!(other < now)) continue;
-    }
-    d1[q1] = !d1[q1];
-    d2[q2] = !d2[q2];
-    Split n1, n2;
-    if (!split_with(e1.verts, d1, &n1) || !split_with(e2.verts, d2, &n2)) continue;
-    if (!all_positive(m_, n1) || !all_positive(m_, n2)) continue;
-    if (worst_ratio(m_, n1, n2) <= worst_ratio(m_, s1, s2) * (1 + 1e-6)) continue;
-    replace_pair(m_, frozen_, e1, e2, n1, n2);
-    ++st.swaps;
+  if (hi_v < 0) return;
+  start.assign(static_cast<std::size_t>(hi_v - lo_v) + 2, 0);
+  for (Index k = first_element_of_layer_; k < ne; ++k)
+    if (prism(k))
+      for (int i = 0; i < 3; ++i) ++start[std::min(elements_[k].verts[i], elements_[k].verts[(i + 1) % 3]) - lo_v + 1];
+  for (std::size_t v = 1; v < start.size(); ++v) start[v] += start[v - 1];
+  uses.resize(start.back());
+  {
+    std::vector<Index> fill(start.begin(), start.end() - 1);
+    for (Index k = first_element_of_layer_; k < ne; ++k)
+      if (prism(k))
+        for (int i = 0; i < 3; ++i) {
+          const Index a = elements_[k].verts[i], b = elements_[k].verts[(i + 1) % 3];
+          uses[fill[std::min(a, b) - lo_v]++] = {std::max(a, b), k};
+        }
   }
+  for (std::size_t v = 0; v + 1 < start.size(); ++v)
+    for (Index x = start[v] + 1; x < start[v + 1]; ++x) {
+      const Use u = uses[x];
+      Index y = x;
+      for (; y > start[v] && uses[y - 1].hi > u.hi; --y) uses[y] = uses[y - 1];
+      uses[y] = u;
+    }
+  for (std::size_t v = 0; v + 1 < start.size(); ++v)
+    for (Index x = start[v]; x < start[v + 1];) {
+      Index y = x + 1;
+      while (y < start[v + 1] && uses[y].hi == uses[x].hi) ++y;
+      if (y - x == 2 && try_swap(m_, frozen_, elements_[uses[x].element], elements_[uses[x + 1].element],
+                                 static_cast<Index>(v) + lo_v, uses[x].hi))
+        ++st.swaps;
+      x = y;
+    }
 }
 
 }  // namespace lamina

@@ -98,6 +98,7 @@ class Reinserter {
     std::vector<FaceLink> slide;  // faces on type (iii) triangles, removed
     std::vector<Index> fan;       // stride 3: a, b, tag of each new triangle (a, b, P)
     std::vector<Index> dead;      // vertices that disappear
+    std::vector<int> pairs;       // stride 2: the two sides (4 k + j) of the new tets sharing an edge
   };
 
   Status move_once(Index p, const Vec3& target, const MoveConstraint& c, const FrozenSet* frozen,

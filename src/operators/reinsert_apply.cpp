@@ -53,22 +53,42 @@ Status Reinserter::make_plan(Index p, const Vec3& target, const MoveConstraint& 
   cone_edges.clear();
   fan_edges.clear();
   single.clear();
-  // Count the uses of every cone edge (hash table: no sort of the whole list).
-  // (and mark the cone's vertices: the cavity's others disappear, below)
+  // Count the uses of every cone edge (hash table: no sort of the whole list)
+  // and mark the cone's vertices (the cavity's others disappear, below).
+  // An edge's entry holds the side (4 k + j: cone face k, local face j of
+  // its new tet, the face with P opposite slot j) of its first user, -1 once
+  // a second user paired with it (plan_.pairs, for commit).
   const std::uint32_t gen = next_vertex_generation();
   edges_.reset(3 * plan_.cone.size());
-  std::size_t once = 0;  // edges used once so far
-  for (FaceLink f : plan_.cone) {
-    auto v = m_.face_verts(link_tet(f), link_face(f));
+  plan_.pairs.resize(3 * plan_.cone.size());  // at most every side paired
+  int* pairs = plan_.pairs.data();
+  std::size_t npairs = 0;  // entries written (2 per pair)
+  std::size_t once = 0;    // edges used once so far
+  std::uint32_t* vmark = vmark_.data();
+  for (std::size_t k = 0; k < plan_.cone.size(); ++k) {
+    const FaceLink f = plan_.cone[k];
+    const int s = link_face(f);
+    const Index* tv = m_.tet(link_tet(f));
+    const int* fv = kFaceVerts[s];
+    const Index v[3] = {tv[fv[0]], tv[fv[1]], tv[fv[2]]};
     for (int e = 0; e < 3; ++e) {
-      vmark_[v[e]] = gen;
-      const EdgeKey k = edge_key(v[e], v[(e + 1) % 3]);
+      const Index a = v[e], b = v[e == 2 ? 0 : e + 1];
+      vmark[a] = gen;
+      const int side = static_cast<int>(4 * k) + fv[e == 0 ? 2 : e - 1];
       bool fresh = false;
-      int& count = edges_.get(k.first, k.second, 0, &fresh);
-      if (++count > 2) return Status::Topology;
-      count == 1 ? ++once : --once;
+      int& first = edges_.get(a < b ? a : b, a < b ? b : a, side, &fresh);
+      if (fresh) {
+        ++once;
+        continue;
+      }
+      if (first < 0) return Status::Topology;  // a third user
+      pairs[npairs++] = first;
+      pairs[npairs++] = side;
+      first = -1;
+      --once;
     }
   }
+  plan_.pairs.resize(npairs);
   if (once != plan_.fan.size() / 3) return Status::Topology;
   if (once > 0) {
     for (std::size_t e = 0; e < plan_.fan.size(); e += 3) fan_edges.push_back(edge_key(plan_.fan[e], plan_.fan[e + 1]));
@@ -78,7 +98,7 @@ Status Reinserter::make_plan(Index p, const Vec3& target, const MoveConstraint& 
     }
     for (const EdgeKey& k : cone_edges) {
       bool fresh = false;
-      if (edges_.get(k.first, k.second, 0, &fresh) == 1) single.push_back(k);
+      if (edges_.get(k.first, k.second, 0, &fresh) >= 0) single.push_back(k);
     }
     std::sort(single.begin(), single.end());
     std::sort(fan_edges.begin(), fan_edges.end());
@@ -131,11 +151,9 @@ void Reinserter::commit(Index p, const Vec3& target) {
   else
     m_.set_point(p, target);
 
-  // Pair the new tets' side faces (P, a, b) by edge (a, b) as they are
-  // made (each edge is used once or twice: make_plan); the unpaired ones
-  // get fan triangles, created in edge order.
-  edges_.reset(3 * cone.size());
-  std::size_t singles = 0;
+  // The new tets' side faces (P, a, b) sharing an edge (a, b) were paired
+  // by make_plan (plan_.pairs); the unpaired ones get fan triangles,
+  // created in edge order.
   for (ConeFace& cf : cone) {
     cf.verts[cf.slot] = p;
     const Index nt = m_.add_tet(cf.verts[0], cf.verts[1], cf.verts[2], cf.verts[3], cf.tag);
@@ -144,21 +162,12 @@ void Reinserter::commit(Index p, const Vec3& target) {
       m_.set_adjacency(nt, cf.slot, link_tet(cf.outside), link_face(cf.outside));
     else if (link_is_tri(cf.outside))
       m_.link_boundary(nt, cf.slot, link_tri_index(cf.outside));
-    for (int j = 0; j < 4; ++j) {
-      if (j == cf.slot) continue;
-      // Face j holds P and the two vertices at the other local slots.
-      const int* o = kOtherSlots[cf.slot][j];
-      const EdgeKey key = edge_key(cf.verts[o[0]], cf.verts[o[1]]);
-      bool fresh = false;
-      const int first = edges_.get(key.first, key.second, static_cast<int>(link_tet_face(nt, j)), &fresh);
-      if (fresh) {
-        ++singles;
-        continue;
-      }
-      m_.set_adjacency(link_tet(first), link_face(first), nt, j);
-      --singles;
-    }
   }
+  for (std::size_t k = 0; k < plan_.pairs.size(); k += 2) {
+    const int x = plan_.pairs[k], y = plan_.pairs[k + 1];
+    m_.set_adjacency(new_tets_[x >> 2], x & 3, new_tets_[y >> 2], y & 3);
+  }
+  const std::size_t singles = 3 * cone.size() - plan_.pairs.size();
   if (singles > 0) {
     auto& open = scratch_.open_sides;
     open.clear();
