@@ -20,16 +20,18 @@ bool slides_on(const MoveConstraint& c, Index tag) {
 
 }  // namespace
 
-// A new point on a ridge (two sliding surfaces) that lies inside the ridge
-// edge (a, b) splits it: that edge gets no fan triangle.
-bool Reinserter::splits_edge(Index a, Index b, const Vec3& q) const {
+// A new point on a ridge (two sliding surfaces) collinear with a boundary
+// edge (a, b) of a sliding component lies on the ridge line: inside the edge
+// it splits it, beyond it the ridge vertex between them is swallowed (a layer
+// column passing a mesh vertex of the ridge). Either way that edge gets no
+// (degenerate) fan triangle.
+bool Reinserter::on_ridge_line(Index a, Index b, const Vec3& q) const {
   const Vec3 pa = m_.point(a), ab = sub(m_.point(b), pa), aq = sub(q, pa);
   const double l2 = dot(ab, ab);
   if (!(l2 > 0)) return false;
   const double t = dot(aq, ab) / l2;
-  if (!(t > 0 && t < 1)) return false;
   const Vec3 off{aq[0] - t * ab[0], aq[1] - t * ab[1], aq[2] - t * ab[2]};
-  return dot(off, off) <= 1e-18 * l2;
+  return dot(off, off) <= 1e-18 * std::max(l2, dot(aq, aq));
 }
 
 void ReinsertStats::add_cavity(Index tets) {
@@ -247,7 +249,7 @@ Status Reinserter::surface_part(Index p, const Vec3& target, const MoveConstrain
     for (std::size_t e = 0; e < edges.size(); e += 3) {
       const Index a = edges[e], b = edges[e + 1], o = edges[e + 2];
       if (p != kInvalid && (a == p || b == p)) continue;
-      if (p == kInvalid && c.motion == Motion::Ridge && splits_edge(a, b, target)) continue;
+      if (p == kInvalid && c.motion == Motion::Ridge && on_ridge_line(a, b, target)) continue;
       fan_keys.insert(fan_keys.end(), {std::min(a, b), std::max(a, b)});
       if (good_triangle(a, b, o, target)) continue;
       m_.shell(a, b, walk_);

@@ -113,7 +113,7 @@ class Reinserter {
                       std::vector<FaceLink>* blocking, bool& changed);
   void find_components(Index p);
   Status make_plan(Index p, const Vec3& target, const MoveConstraint& c);
-  bool splits_edge(Index a, Index b, const Vec3& q) const;
+  bool on_ridge_line(Index a, Index b, const Vec3& q) const;
   void commit(Index p, const Vec3& target);
   Status insert_impl(const Vec3& point, Index seed, const FrozenSet* frozen, Index* new_vertex);
   Status try_steiner(Index p, const Vec3& target, const MoveConstraint& c, const FrozenSet* frozen,
@@ -140,6 +140,7 @@ class Reinserter {
   struct Scratch {
     std::vector<EdgeKey> cone_edges, fan_edges, single;
     std::vector<Index> keep, slide_tris;
+    std::vector<Index> ridge_line;  // make_plan: vertices of ridge edges a new ridge point lies on
     std::vector<ConeFace> cone;
     std::vector<Side> open_sides;  // commit: unpaired sides (fan triangles)
   };

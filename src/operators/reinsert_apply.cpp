@@ -36,16 +36,23 @@ Status Reinserter::make_plan(Index p, const Vec3& target, const MoveConstraint& 
       if (v[0] == p || v[1] == p || v[2] == p) return Status::Topology;
     }
   plan_.cone.assign(internal_.begin(), internal_.end());
+  auto& ridge_line = scratch_.ridge_line;
+  ridge_line.clear();
   for (const auto& comp : comps_) {
     auto& dst = comp.slides ? plan_.slide : plan_.cone;
     dst.insert(dst.end(), comp.faces.begin(), comp.faces.end());
     if (!comp.slides) continue;
     const std::vector<Index> edges = component_boundary_edges(m_, comp);
-    for (std::size_t e = 0; e < edges.size(); e += 3)
-      if (p == kInvalid ? !(c.motion == Motion::Ridge && splits_edge(edges[e], edges[e + 1], target))
-                        : (edges[e] != p && edges[e + 1] != p))
-        plan_.fan.insert(plan_.fan.end(), {edges[e], edges[e + 1], comp.tag});
+    for (std::size_t e = 0; e < edges.size(); e += 3) {
+      const Index a = edges[e], b = edges[e + 1];
+      if (p == kInvalid && c.motion == Motion::Ridge && on_ridge_line(a, b, target)) {
+        ridge_line.insert(ridge_line.end(), {a, b});
+        continue;
+      }
+      if (p == kInvalid || (a != p && b != p)) plan_.fan.insert(plan_.fan.end(), {a, b, comp.tag});
+    }
   }
+  std::sort(ridge_line.begin(), ridge_line.end());
   // Edges of the cone base used once must be exactly the fan edges.
   auto& cone_edges = scratch_.cone_edges;
   auto& fan_edges = scratch_.fan_edges;
@@ -117,7 +124,11 @@ Status Reinserter::make_plan(Index p, const Vec3& target, const MoveConstraint& 
   std::sort(plan_.dead.begin(), plan_.dead.end());
   for (Index v : plan_.dead) {
     VertexClass k = m_.vert2class[v];
-    if (k == VertexClass::Ridge || k == VertexClass::Corner) return Status::Topology;
+    // Features must not disappear, except a ridge vertex on the line of a
+    // new ridge point (the ridge stays the same line without it).
+    if (k == VertexClass::Corner) return Status::Topology;
+    if (k == VertexClass::Ridge && !std::binary_search(ridge_line.begin(), ridge_line.end(), v))
+      return Status::Topology;
   }
   if (!plan_.dead.empty() && !m_.edge2verts.empty()) {
     for (Index v : m_.edge2verts)
