@@ -27,6 +27,11 @@ bool solve3(const Vec3& a, const Vec3& b, const Vec3& c, Vec3* x) {
 
 }  // namespace
 
+// A feasible candidate of one or two active constraints is the optimum
+// (its multipliers are positive: x = n_i, or x = (n_i + n_j) / (1 + n_i . n_j),
+// so it satisfies the KKT conditions of this convex problem), and so are
+// the first ones found; three active constraints are tried only when no
+// single or pair candidate is feasible, keeping the smallest feasible one.
 MostNormal most_normal(const Vec3* n, int count) {
   MostNormal best;
   double best_norm2 = INFINITY;
@@ -37,20 +42,21 @@ MostNormal most_normal(const Vec3* n, int count) {
       best.x = x;
     }
   };
-  for (int i = 0; i < count; ++i) consider(n[i]);
-  for (int i = 0; i < count; ++i)
-    for (int j = i + 1; j < count; ++j) {
+  for (int i = 0; i < count && !std::isfinite(best_norm2); ++i) consider(n[i]);
+  for (int i = 0; i < count && !std::isfinite(best_norm2); ++i)
+    for (int j = i + 1; j < count && !std::isfinite(best_norm2); ++j) {
       const double c = dot(n[i], n[j]);
       if (c <= -1.0 + 1e-12) continue;
       const double s = 1.0 / (1.0 + c);
       consider({s * (n[i][0] + n[j][0]), s * (n[i][1] + n[j][1]), s * (n[i][2] + n[j][2])});
     }
-  for (int i = 0; i < count; ++i)
-    for (int j = i + 1; j < count; ++j)
-      for (int k = j + 1; k < count; ++k) {
-        Vec3 x;
-        if (solve3(n[i], n[j], n[k], &x)) consider(x);
-      }
+  if (!std::isfinite(best_norm2))
+    for (int i = 0; i < count; ++i)
+      for (int j = i + 1; j < count; ++j)
+        for (int k = j + 1; k < count; ++k) {
+          Vec3 x;
+          if (solve3(n[i], n[j], n[k], &x)) consider(x);
+        }
   if (!std::isfinite(best_norm2)) return best;
   best.ok = true;
   const double len = std::sqrt(best_norm2);
