@@ -157,6 +157,7 @@ Index LayerBuilder::conform_hybrids() {
       e.tets[k] = m_.add_tet(t[k][0], t[k][1], t[k][2], t[k][3], tag);
       frozen_.insert(e.tets[k]);
     }
+    if (!e.gap_tets.empty()) e.gap_tets.assign(e.tets.begin(), e.tets.begin() + n);
     ++recut;
   }
   if (recut > 0) m_.build_adjacency();

@@ -1,4 +1,4 @@
-// The layer loop (Algorithm 2, mono-normal): see layers.hpp.
+// The layer loop (Algorithm 2): see layers.hpp.
 #include "layers/layers.hpp"
 
 #include <algorithm>
@@ -29,6 +29,29 @@ Vec3 unit_normal(const Vec3& a, const Vec3& b, const Vec3& c) {
   return l > 0 ? Vec3{n[0] / l, n[1] / l, n[2] / l} : Vec3{0, 0, 0};
 }
 
+// Fallback of most_normal for nearly parallel normals (its active-set
+// enumeration can miss the optimum when three normals differ by rounding
+// only): the mean direction, scaled so that every n_i . x >= 1. Not ok when
+// some normal does not see the mean (then no direction sees them all, or
+// the spread is too wide for this estimate).
+MostNormal mean_normal_step(const Vec3* n, int count) {
+  MostNormal r;
+  Vec3 mean{0, 0, 0};
+  for (int i = 0; i < count; ++i)
+    for (int d = 0; d < 3; ++d) mean[d] += n[i][d];
+  const double len = norm(mean);
+  if (!(len > 0)) return r;
+  for (auto& v : mean) v /= len;
+  double low = INFINITY;
+  for (int i = 0; i < count; ++i) low = std::min(low, dot(mean, n[i]));
+  if (!(low > 0.5)) return r;
+  r.ok = true;
+  r.n = mean;
+  r.visibility = low;
+  for (int d = 0; d < 3; ++d) r.x[d] = mean[d] / low;
+  return r;
+}
+
 bool has(const std::vector<Index>& v, Index x) { return std::find(v.begin(), v.end(), x) != v.end(); }
 
 void check_options(const LayerOptions& o) {
@@ -41,6 +64,8 @@ void check_options(const LayerOptions& o) {
   if (!(o.max_stretch >= 1) || !std::isfinite(o.max_stretch))
     throw_error("layers: max stretch must be >= 1 and finite, got ", o.max_stretch);
   if (o.wall_tags.empty()) throw_error("layers: no wall surface given");
+  if (!(o.feature_angle_deg > 0 && o.feature_angle_deg < 180))
+    throw_error("layers: feature angle must be in (0, 180) degrees, got ", o.feature_angle_deg);
   for (Index t : o.wall_tags)
     if (has(o.slide_tags, t)) throw_error("layers: surface ", t, " is both a wall and a sliding surface");
 }
@@ -69,6 +94,7 @@ double first_height_from_yplus(double yplus, double reynolds, double ref_length)
 LayerBuilder::LayerBuilder(Mesh& m, LayerOptions options) : m_(m), opt_(std::move(options)), inserter_(m, opt_.insert) {
   check_options(opt_);
   collect_wall();
+  split_multi_columns();
 }
 
 double LayerBuilder::layer_height(int k) const { return opt_.first_height * std::pow(opt_.growth, k); }
@@ -160,6 +186,7 @@ Vec3 LayerBuilder::step(Index c, int /*layer*/, bool* ok) {
     }
   }
   MostNormal mn = most_normal(normals, count);
+  if (!mn.ok) mn = mean_normal_step(normals, count);
   *ok = mn.ok;
   if (!mn.ok) return {0, 0, 0};
   Vec3 x = mn.x;
@@ -175,16 +202,28 @@ Vec3 LayerBuilder::step(Index c, int /*layer*/, bool* ok) {
 
 bool LayerBuilder::insert_column(Index c, const Vec3& q) {
   const Index v = columns_[c].back();
-  m_.ball(v, ball_);
-  seed_.clear();
-  for (Index t : ball_)
-    if (!frozen_.contains(t)) seed_.push_back(t);
   const auto& slide = col_slide_[c];
   const MoveConstraint mc = slide[1] != kInvalid   ? MoveConstraint::ridge(slide[0], slide[1])
                             : slide[0] != kInvalid ? MoveConstraint::surface(slide[0])
                                                    : MoveConstraint::interior();
   Index nv = kInvalid;
-  const Status s = inserter_.insert_seeded(seed_, q, mc, &frozen_, &nv);
+  Status s = Status::InvalidInput;
+  if (shares_bottom(c) && !last_sibling(c)) {
+    // A sub-column whose siblings are not all extruded yet: the
+    // multi-normal cavity (multi.cpp). The last one closes the gaps with
+    // the ball minus K (the other sectors' faces are in K by then).
+    for (bool close_gaps : {true, false}) {
+      multi_seed(c, close_gaps);
+      if (!seed_.empty()) s = inserter_.insert_seeded(seed_, q, mc, &frozen_, &nv);
+      if (s == Status::Applied) break;
+    }
+  } else {
+    m_.ball(v, ball_);
+    seed_.clear();
+    for (Index t : ball_)
+      if (!frozen_.contains(t)) seed_.push_back(t);
+    s = inserter_.insert_seeded(seed_, q, mc, &frozen_, &nv);
+  }
   column_status_[c] = s;
   if (s != Status::Applied) return false;
   if (static_cast<Index>(vert2wall_.size()) < m_.num_verts()) vert2wall_.resize(m_.num_verts(), kInvalid);
@@ -200,8 +239,8 @@ void LayerBuilder::freeze_new_tets(Index c, Index /*q*/) {
   // on each vertex (a tet lies in the first prism whose bit all its
   // vertices carry).
   Index faces[64];
-  Index uverts[64 * 6 + 2];
-  std::uint64_t umask[64 * 6 + 2];
+  Index uverts[64 * 16 + 2];
+  std::uint64_t umask[64 * 16 + 2];
   int nsets = 0, nu = 0;
   std::uint64_t bloom = 0;  // bit v % 64 of every set vertex: most misses stop here
   auto slot = [&](Index v) {
@@ -215,11 +254,17 @@ void LayerBuilder::freeze_new_tets(Index c, Index /*q*/) {
     umask[nu++] = 0;
     bloom |= std::uint64_t{1} << (v & 63);
   }
-  for (Index k = wall2faces_start_[c]; k < wall2faces_start_[c + 1] && nsets < 64; ++k) {
+  // Wall faces of c, then its gap cells (ids offset by the face count).
+  const Index nfaces = static_cast<Index>(face2cols_.size());
+  const Index ngaps = col2gaps_start_[c + 1] - col2gaps_start_[c];
+  for (Index k = wall2faces_start_[c]; k < wall2faces_start_[c + 1] + ngaps && nsets < 64; ++k) {
     const int s = nsets++;
-    faces[s] = wall2faces_[k];
-    for (Index col : face2cols_[faces[s]])
-      for (Index v : {columns_[col].back(), new_top_[col]}) {
+    const bool gap = k >= wall2faces_start_[c + 1];
+    faces[s] = gap ? nfaces + col2gaps_[col2gaps_start_[c] + k - wall2faces_start_[c + 1]] : wall2faces_[k];
+    const Index* cb = gap ? gaps_[faces[s] - nfaces].cols.data() : face2cols_[faces[s]].data();
+    const Index* ce = gap ? cb + gaps_[faces[s] - nfaces].cols.size() : cb + 3;
+    for (const Index* col = cb; col != ce; ++col)
+      for (Index v : {columns_[*col].back(), new_top_[*col]}) {
         if (v == kInvalid) continue;
         int u = slot(v);
         if (u < 0) {
@@ -241,7 +286,8 @@ void LayerBuilder::freeze_new_tets(Index c, Index /*q*/) {
     }
     if (!in) continue;
     frozen_.insert(t);
-    auto& tets = face_tets_[faces[__builtin_ctzll(in)]];
+    const Index id = faces[__builtin_ctzll(in)];
+    auto& tets = id < nfaces ? face_tets_[id] : gap_tets_[id - nfaces];
     if (tets.capacity() == 0) tets.reserve(3);  // a prism's three tets: one allocation
     tets.push_back(t);
   }
@@ -277,6 +323,7 @@ bool LayerBuilder::next_layer() {
   const Index nc = static_cast<Index>(columns_.size());
   new_top_.assign(nc, kInvalid);
   face_tets_.assign(face2cols_.size(), {});
+  gap_tets_.assign(gaps_.size(), {});
   std::vector<Vec3> targets(nc, Vec3{0, 0, 0});
   std::vector<Index> todo;
   find_mates();
@@ -313,7 +360,11 @@ bool LayerBuilder::next_layer() {
   std::vector<Index> singles;
   for (Index c : todo)
     if (!grouped[c]) singles.push_back(c);
-  std::vector<Index> remaining = order_columns(singles, targets);
+  // Multi-normals (sub-columns sharing their bottom) before mono-normals.
+  std::vector<Index> remaining = order_multi_first(order_columns(singles, targets));
+  std::vector<Index> multi_cols;
+  for (Index c : remaining)
+    if (shares_bottom(c)) multi_cols.push_back(c);
   for (st.sweeps = 0; st.sweeps < opt_.max_sweeps && !remaining.empty(); ++st.sweeps) {
     std::vector<Index> failed;
     for (Index c : remaining)
@@ -340,12 +391,16 @@ bool LayerBuilder::next_layer() {
       ++column_layers_[c];
       ++st.inserted;
     }
+  for (Index c : multi_cols) st.multi += columns_[c].size() > 1 && columns_[c].back() == new_top_[c];
   collect_elements(st);
   smooth_layer(st);
-  if (opt_.swap_diagonals) swap_diagonals(st);
+  if (opt_.swap_diagonals) swap_diagonals_beside_gaps(st);
+  // After the swaps (they pair face prisms by their bottom edges only).
+  collect_gap_elements(st);
   st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   log::info("layer ", layer_ + 1, "/", opt_.layers, ": inserted ", st.inserted, " of ", st.attempted, " points, ",
-            st.prisms, " prisms, ", st.pyramids, " pyramids, ", st.tets, " tets, ", st.seconds, " s");
+            st.prisms, " prisms, ", st.pyramids, " pyramids, ", st.tets, " tets, ", st.edge_elements, " edge- and ",
+            st.point_elements, " point-based elements, ", st.seconds, " s");
   stats_.push_back(st);
   ++layer_;
   return st.inserted > 0 && layer_ < opt_.layers;
@@ -427,9 +482,11 @@ bool LayerBuilder::project_to_slides(Index c, Vec3& x) const {
 void LayerBuilder::find_mates() {
   const Index nc = static_cast<Index>(columns_.size());
   mates_.assign(nc, {});
-  std::vector<std::pair<Index, Index>> top2col;
+  // Sub-columns still sharing their wall vertex are not merged: keyed apart.
+  std::vector<std::pair<std::pair<Index, Index>, Index>> top2col;
   for (Index c = 0; c < nc; ++c)
-    if (column_stop_[c] == ColumnStop::Active) top2col.emplace_back(columns_[c].back(), c);
+    if (column_stop_[c] == ColumnStop::Active)
+      top2col.push_back({{columns_[c].back(), shares_bottom(c) ? c : kInvalid}, c});
   std::sort(top2col.begin(), top2col.end());
   for (std::size_t k = 0; k < top2col.size();) {
     std::size_t e = k + 1;

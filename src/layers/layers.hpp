@@ -1,7 +1,9 @@
 // Boundary-layer insertion by constrained point insertion (Section 3,
-// Algorithm 2, mono-normal).
+// Algorithm 2: merged normals, multi-normals, mono-normals).
 //
-// Every wall vertex owns a column. Layer k moves each column top v to
+// Every wall vertex owns a column; with multi-normals (multi.cpp) a vertex
+// on an open ridge or convex corner owns one column per smooth sector of
+// its faces, and the gaps between them get edge- and point-based elements. Layer k moves each column top v to
 // Q = v + h_k x (x: the most normal step of the interface faces around v) by
 // inserting Q with the cavity seeded by B_v - K (K: the frozen layer tets).
 // The cone from Q over the cavity creates the edge v-Q; a wall face whose
@@ -36,6 +38,12 @@ struct LayerOptions {
   int smoothing_passes = 2;        // layer optimisation: direction smoothing passes (0: none)
   bool swap_diagonals = true;      // layer optimisation: quad diagonal swaps
   bool merge_normals = true;       // fictive extrusion: merge normals where predicted elements invert
+  // Multi-normals (multi.cpp): a wall vertex on an open (convex) ridge or
+  // corner, where the wall turns by more than feature_angle_deg, gets one
+  // column per smooth sector of its faces; edge- and point-based elements
+  // fill the gaps between them.
+  bool multi_normals = true;
+  double feature_angle_deg = 30.0;
   double smoothing_weight = 0.5;   // blend of a column's own step with its neighbours' mean
   // Options of the constrained inserter. New boundary triangles on sliding
   // planes are as thin as the layer (angles ~ h / edge), so no minimum angle
@@ -63,14 +71,25 @@ struct LayerStats {
   Index smoothed = 0;     // layer points moved by the optimisation
   Index swaps = 0;        // quad diagonals swapped by the optimisation
   Index merged = 0;       // points inserted along merged normals (each for 2+ columns)
+  Index multi = 0;        // points inserted along multi-normals (sub-columns of a split wall vertex)
+  Index edge_elements = 0;   // gap elements between the sub-columns of a ridge edge
+  Index point_elements = 0;  // gap elements between the sub-columns of a corner
   double seconds = 0;
   StatusCounts declines;  // last status of each column that stopped here
 };
 
-// A layer element recovered from K: the wall face it stands on, the layer,
-// and its tets.
+// Where a layer element stands: on a wall face, or in the gap between the
+// sub-columns of a split ridge edge (edge-based) or corner (point-based).
+enum class ElementBase : std::uint8_t { Face = 0, Edge, Point };
+
+// A layer element recovered from K: the wall face it stands on (kInvalid
+// for gap elements), the layer, and its tets (a gap element may have more
+// than three: `gap_tets`).
 struct LayerElement {
   Index wall_tri = kInvalid;
+  ElementBase base = ElementBase::Face;
+  Index gap = kInvalid;            // gap cell index (base != Face)
+  std::vector<Index> gap_tets;     // all tets of a gap element
   int layer = 0;
   HybridType type = HybridType::Prism;  // Prism, Pyramid; `is_tet` for a single tet
   bool is_tet = false;
@@ -99,8 +118,21 @@ class LayerBuilder {
   const std::vector<int>& column_layers() const { return column_layers_; }
   const std::vector<ColumnStop>& column_stops() const { return column_stop_; }
   const std::vector<Status>& column_status() const { return column_status_; }
-  // Column of wall vertex w (index), layer k: the vertex (k = 0: the wall vertex).
+  // Column c, layer k: the vertex (k = 0: its wall vertex). With
+  // multi-normals a wall vertex has several columns (wall_verts()[c] is the
+  // wall vertex of column c, repeated).
   Index column_vertex(Index w, int k) const { return columns_[w][k]; }
+  // Wall face (index into wall_tris()) -> its 3 columns (wall order).
+  const std::vector<std::array<Index, 3>>& face_columns() const { return face2cols_; }
+  // Gap cells between sub-columns: columns in cyclic order (ridge edge:
+  // a1, a2, b2, b1; corner: the fan of its sub-columns).
+  struct GapCell {
+    std::vector<Index> cols;
+    ElementBase base = ElementBase::Edge;
+  };
+  const std::vector<GapCell>& gaps() const { return gaps_; }
+  // Columns created by multi-normal splits (not the first of each vertex).
+  Index num_split_columns() const { return num_split_; }
   const std::vector<Index>& wall_tris() const { return wall_tris_; }
   // Records the layer elements as HybridElement (prisms, pyramids) in the
   // mesh, tagged with their layer: first every element that can is re-cut
@@ -125,6 +157,31 @@ class LayerBuilder {
   bool keeps_height(Index c, Index bottom, const Vec3& x, double h) const;
   bool project_to_slides(Index c, Vec3& x) const;
   std::vector<Index> order_columns(const std::vector<Index>& todo, const std::vector<Vec3>& targets) const;
+  // multi.cpp
+  void split_multi_columns();
+  // An edge of a vertex fan where the wall turns sharply over a convex edge:
+  // faces f, g sharing it, endpoints v (the split vertex) and u.
+  struct SplitEdgeRef {
+    Index f, g, v, u;
+  };
+  // A wall face seen from one of its vertices v: face (v, x, y), wall order.
+  struct FanFace {
+    Index face, x, y;
+  };
+  bool vertex_fan(Index c, std::vector<FanFace>& fan) const;
+  int fan_sectors(Index v, const std::vector<FanFace>& fan, std::vector<int>& sector,
+                  std::vector<SplitEdgeRef>& split) const;
+  Index add_sub_column(Index c, Index v);
+  void add_gap_cells(const std::vector<SplitEdgeRef>& edges);
+  void rebuild_wall2faces();
+  Index face_column(Index f, Index v) const;
+  bool shares_bottom(Index c) const;
+  bool last_sibling(Index c) const;
+  void multi_seed(Index c, bool close_gaps);
+  void keep_connected_seed(Index c);
+  void collect_gap_elements(LayerStats& st);
+  void swap_diagonals_beside_gaps(LayerStats& st);
+  std::vector<Index> order_multi_first(const std::vector<Index>& order) const;
 
   Mesh& m_;
   LayerOptions opt_;
@@ -139,6 +196,13 @@ class LayerBuilder {
   std::vector<std::array<Index, 2>> col_slide_;  // up to two sliding planes of each column
   std::vector<std::array<Vec3, 2>> slide_normal_;  // their unit normals at the wall vertex
   std::vector<std::vector<Index>> face_tets_;  // wall face -> tets frozen for it in the current layer
+  std::vector<GapCell> gaps_;                  // gap cells between sub-columns
+  std::vector<Index> col2gaps_, col2gaps_start_;  // CSR column -> gap cells
+  std::vector<std::vector<Index>> gap_tets_;   // gap cell -> tets frozen for it in the current layer
+  std::vector<Index> col_sibling_;             // column -> first column of its wall vertex
+  std::vector<char> tri_at_gap_;               // wall triangle id -> its prisms stand beside a gap
+  std::vector<std::vector<Index>> siblings_;   // first column of a split vertex -> its columns (fan order), else empty
+  Index num_split_ = 0;
   std::vector<std::vector<Index>> columns_;  // column -> vertices bottom to top
   std::vector<int> column_layers_;
   std::vector<ColumnStop> column_stop_;

@@ -63,8 +63,9 @@ std::vector<std::vector<Index>> LayerBuilder::merge_groups(const std::vector<Ind
   std::vector<Vec3> target = targets;
   // Columns merged in an earlier layer share their top: they stay one.
   {
-    std::vector<std::pair<Index, Index>> top2col;
-    for (Index c : todo) top2col.emplace_back(columns_[c].back(), c);
+    // Sub-columns still sharing their wall vertex (multi-normals) stay apart.
+    std::vector<std::pair<std::pair<Index, Index>, Index>> top2col;
+    for (Index c : todo) top2col.push_back({{columns_[c].back(), shares_bottom(c) ? c : kInvalid}, c});
     std::sort(top2col.begin(), top2col.end());
     int shared = 0;
     for (std::size_t k = 1; k < top2col.size(); ++k)

@@ -17,24 +17,39 @@ Vec3 inward(const Mesh& m, Index k) {
   return unit(cross(sub(c, a), sub(b, a)));
 }
 
+// Per wall vertex: the lowest first height over its columns (several with
+// multi-normals), each column measured over its own faces; a ridge vertex
+// has faces 30 deg apart or more.
 void first_heights(const Mesh& m, const LayerBuilder& b, double h0, LayerReport& r) {
   const Index nc = static_cast<Index>(b.wall_verts().size());
-  std::vector<std::vector<Vec3>> col_normals(nc);
-  std::vector<Index> vert2col(m.num_verts(), kInvalid);
-  for (Index c = 0; c < nc; ++c) vert2col[b.wall_verts()[c]] = c;
-  for (Index k : b.wall_tris())
-    for (int i = 0; i < 3; ++i) col_normals[vert2col[m.tri(k)[i]]].push_back(inward(m, k));
-  std::vector<double> all, ridges;
+  std::vector<std::vector<Vec3>> col_normals(nc), vert_normals(nc);
+  std::vector<Index> vert2first(m.num_verts(), kInvalid);  // wall vertex -> its first column
+  for (Index c = 0; c < nc; ++c)
+    if (vert2first[b.wall_verts()[c]] == kInvalid) vert2first[b.wall_verts()[c]] = c;
+  for (Index f = 0; f < static_cast<Index>(b.wall_tris().size()); ++f) {
+    const Vec3 n = inward(m, b.wall_tris()[f]);
+    for (Index c : b.face_columns()[f]) {
+      col_normals[c].push_back(n);
+      vert_normals[vert2first[b.wall_verts()[c]]].push_back(n);
+    }
+  }
+  std::vector<double> vert_h(nc, INFINITY);  // by first column
   for (Index c = 0; c < nc; ++c) {
     if (b.column_layers()[c] < 1) continue;
     const Vec3 step = sub(m.point(b.column_vertex(c, 1)), m.point(b.column_vertex(c, 0)));
-    double h = INFINITY, min_cos = 1;
-    for (const Vec3& n : col_normals[c]) {
-      h = std::min(h, dot(step, n));
-      for (const Vec3& n2 : col_normals[c]) min_cos = std::min(min_cos, dot(n, n2));
-    }
-    all.push_back(h / h0);
-    if (min_cos < std::cos(30.0 * M_PI / 180.0)) ridges.push_back(h / h0);
+    double h = INFINITY;
+    for (const Vec3& n : col_normals[c]) h = std::min(h, dot(step, n));
+    double& vh = vert_h[vert2first[b.wall_verts()[c]]];
+    vh = std::min(vh, h);
+  }
+  std::vector<double> all, ridges;
+  for (Index c = 0; c < nc; ++c) {
+    if (!std::isfinite(vert_h[c])) continue;
+    double min_cos = 1;
+    for (const Vec3& n : vert_normals[c])
+      for (const Vec3& n2 : vert_normals[c]) min_cos = std::min(min_cos, dot(n, n2));
+    all.push_back(vert_h[c] / h0);
+    if (min_cos < std::cos(30.0 * M_PI / 180.0)) ridges.push_back(vert_h[c] / h0);
   }
   r.first_height_ratio = Distribution::of(all);
   r.first_height_ratio_ridges = Distribution::of(ridges);
@@ -44,7 +59,7 @@ void coverage(const Mesh& m, const LayerBuilder& b, int layers, LayerReport& r) 
   std::map<Index, int> prisms_by_face;  // wall tri -> complete prisms standing on it
   for (Index k : b.wall_tris()) prisms_by_face[k] = 0;
   for (const LayerElement& e : b.elements())
-    if (!e.is_tet && e.type == HybridType::Prism && e.complete) ++prisms_by_face[e.wall_tri];
+    if (e.base == ElementBase::Face && !e.is_tet && e.type == HybridType::Prism && e.complete) ++prisms_by_face[e.wall_tri];
   for (const auto& [k, count] : prisms_by_face) {
     TagCoverage& t = r.coverage[m.tri2tag[k]];
     ++t.faces;
@@ -67,7 +82,7 @@ void element_quality(const Mesh& m, const LayerBuilder& b, LayerReport& r) {
     aspect.push_back(q.aspect_ratio);
   }
   for (const LayerElement& e : b.elements()) {
-    if (e.is_tet || e.type != HybridType::Prism) continue;
+    if (e.base != ElementBase::Face || e.is_tet || e.type != HybridType::Prism) continue;
     const Vec3 n = unit(cross(sub(m.point(e.verts[1]), m.point(e.verts[0])), sub(m.point(e.verts[2]), m.point(e.verts[0]))));
     for (int i = 0; i < 3; ++i) {
       const Vec3 edge = unit(sub(m.point(e.verts[i + 3]), m.point(e.verts[i])));
@@ -140,6 +155,8 @@ void write_layer_report_json(const LayerReport& r, std::ostream& os) {
     j.key("layer").value(s.layer + 1).key("height").value(s.height);
     j.key("attempted").value(s.attempted).key("inserted").value(s.inserted);
     j.key("prisms").value(s.prisms).key("pyramids").value(s.pyramids).key("tets").value(s.tets);
+    j.key("edge_elements").value(s.edge_elements).key("point_elements").value(s.point_elements);
+    j.key("multi").value(s.multi).key("merged").value(s.merged);
     j.key("sweeps").value(s.sweeps).key("smoothed").value(s.smoothed).key("swaps").value(s.swaps);
     j.key("seconds").value(s.seconds);
     j.key("prisms_per_second").value(s.seconds > 0 ? s.prisms / s.seconds : 0.0);

@@ -11,9 +11,11 @@ LayerRun build_layers(Mesh& m, const LayerOptions& options, bool hybrid) {
   run.report = make_layer_report(m, b, options);
   if (hybrid) b.record_hybrids();
   std::vector<int> slot2layer(m.num_tet_slots(), -1);
-  for (const LayerElement& e : b.elements())
+  for (const LayerElement& e : b.elements()) {
     for (Index t : e.tets)
       if (t != kInvalid) slot2layer[t] = e.layer;
+    for (Index t : e.gap_tets) slot2layer[t] = e.layer;
+  }
   const std::vector<Index> old2new = m.compact();
   run.tet2layer.assign(m.num_tet_slots(), -1);
   for (Index t = 0; t < static_cast<Index>(old2new.size()); ++t)

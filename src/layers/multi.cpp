@@ -1,0 +1,433 @@
+// Multi-normals at open ridges and convex corners (Section 3, "Possible
+// enhancements with multi-normals and merge"; Algorithm 2, step 4).
+//
+// A wall vertex whose faces turn by more than the feature angle across a
+// convex edge gets one column per smooth sector of its faces (the faces
+// between two such edges, edge-adjacent): the sub-columns share the wall
+// vertex, and each wall-face corner at it points at the sub-column of its
+// sector, so every sector is extruded along the most normal direction of its
+// own faces. A sub-column is inserted with the cavity seeded by the shells of
+// the interface edges shared by two of its faces (the tet on its face when it
+// has a single one), minus K. Between the sub-columns lie gap cells: the
+// ridge edge A-B gives the edge-based element [A, A1, A2, B, B1, B2] in the
+// first layer (a pyramid or tets when one end is not split) and the
+// hexahedron of the quad A1-A2-B2-B1 above; a corner gives the point-based
+// tet [A, A1, A2, A3] (or a fan) and then prisms. Their tets join K and the
+// layer elements.
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "layers/layers.hpp"
+#include "mesh/hybrid.hpp"
+#include "mesh/predicates.hpp"
+#include "mesh/vec3.hpp"
+
+namespace lamina {
+namespace {
+
+struct DisjointSets {
+  std::vector<int> parent;
+  explicit DisjointSets(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  int find(int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+};
+
+// Inward unit normal of a wall triangle (wall triangles point out of the domain).
+Vec3 inward_normal(const Mesh& m, Index tri) {
+  const Vec3 a = m.point(m.tri(tri)[0]), b = m.point(m.tri(tri)[1]), c = m.point(m.tri(tri)[2]);
+  return unit(cross(sub(c, a), sub(b, a)));
+}
+
+}  // namespace
+
+// The faces of column c's wall vertex as a fan, in walk order (each face
+// followed by the one across its edge v-y); false when they do not form a
+// single fan (non-manifold, several components).
+bool LayerBuilder::vertex_fan(Index c, std::vector<FanFace>& fan) const {
+  const Index v = wall_verts_[c];
+  std::vector<FanFace> faces;
+  for (Index k = wall2faces_start_[c]; k < wall2faces_start_[c + 1]; ++k) {
+    const Index f = wall2faces_[k];
+    const Index* t = m_.tri(wall_tris_[f]);
+    const int i = t[0] == v ? 0 : (t[1] == v ? 1 : 2);
+    faces.push_back({f, t[(i + 1) % 3], t[(i + 2) % 3]});
+  }
+  const int nf = static_cast<int>(faces.size());
+  int start = 0;
+  for (int a = 0; a < nf; ++a) {  // an open fan starts where no face precedes
+    bool has_prev = false;
+    for (int b = 0; b < nf; ++b) has_prev |= faces[b].y == faces[a].x;
+    if (!has_prev) start = a;
+  }
+  std::vector<char> seen(nf, 0);
+  fan.clear();
+  for (int a = start; a >= 0 && !seen[a];) {
+    seen[a] = 1;
+    fan.push_back(faces[a]);
+    int next = -1;
+    for (int b = 0; b < nf; ++b)
+      if (faces[b].x == faces[a].y && !seen[b]) next = b;
+    a = next;
+  }
+  return static_cast<int>(fan.size()) == nf;
+}
+
+// Sectors of a fan (sector id per face, ids in fan order): faces joined
+// across edges that are not open ridges; the open-ridge edges go to `split`.
+// A vertex that also has a closed (concave) ridge edge (saddles, mixed
+// corners) counts as one sector: it stays mono-normal (merged normals).
+int LayerBuilder::fan_sectors(Index v, const std::vector<FanFace>& fan, std::vector<int>& sector,
+                              std::vector<SplitEdgeRef>& split) const {
+  const double cos_feature = std::cos(opt_.feature_angle_deg * M_PI / 180.0);
+  const int nf = static_cast<int>(fan.size());
+  DisjointSets sets(nf);
+  for (int a = 0; a < nf; ++a)
+    for (int b = 0; b < nf; ++b) {
+      if (fan[a].x != fan[b].y) continue;  // a = (v, x, y), b = (v, z, x): they share v-x
+      const Vec3 na = inward_normal(m_, wall_tris_[fan[a].face]);
+      const Vec3 nb = inward_normal(m_, wall_tris_[fan[b].face]);
+      // Open (convex): b's far vertex lies behind a's plane.
+      const bool open = dot(na, sub(m_.point(fan[b].x), m_.point(v))) < 0;
+      if (dot(na, nb) < cos_feature && !open) return 1;  // a closed ridge too: mixed vertex, mono-normal
+      if (dot(na, nb) < cos_feature)
+        split.push_back({fan[a].face, fan[b].face, v, fan[a].x});
+      else
+        sets.parent[sets.find(a)] = sets.find(b);
+    }
+  std::vector<int> roots;
+  sector.assign(nf, 0);
+  for (int a = 0; a < nf; ++a) {
+    const int r = sets.find(a);
+    auto it = std::find(roots.begin(), roots.end(), r);
+    sector[a] = static_cast<int>(it - roots.begin());
+    if (it == roots.end()) roots.push_back(r);
+  }
+  return static_cast<int>(roots.size());
+}
+
+// A new column at wall vertex v, a sibling of column c (same slides).
+Index LayerBuilder::add_sub_column(Index c, Index v) {
+  const Index nc = static_cast<Index>(columns_.size());
+  columns_.push_back({v});
+  wall_verts_.push_back(v);
+  column_layers_.push_back(0);
+  column_stop_.push_back(ColumnStop::Active);
+  column_status_.push_back(Status::Applied);
+  col_slide_.push_back(col_slide_[c]);
+  slide_normal_.push_back(slide_normal_[c]);
+  col_sibling_.push_back(c);
+  siblings_.emplace_back();
+  siblings_[c].push_back(nc);
+  ++num_split_;
+  return nc;
+}
+
+// Splits the columns of open-ridge and convex-corner wall vertices into one
+// column per sector (see the file comment).
+void LayerBuilder::split_multi_columns() {
+  const Index nc0 = static_cast<Index>(columns_.size());
+  col_sibling_.resize(nc0);
+  std::iota(col_sibling_.begin(), col_sibling_.end(), 0);
+  siblings_.assign(nc0, {});
+  col2gaps_start_.assign(nc0 + 1, 0);
+  if (!opt_.multi_normals) return;
+  std::vector<SplitEdgeRef> split_edges, mine;
+  std::vector<FanFace> fan;
+  std::vector<int> sector;
+  for (Index c = 0; c < nc0; ++c) {
+    // Columns on two sliding planes (their intersection line) stay whole.
+    if (column_stop_[c] != ColumnStop::Active || col_slide_[c][1] != kInvalid) continue;
+    if (!vertex_fan(c, fan) || fan.size() < 2) continue;
+    mine.clear();
+    const int ns = fan_sectors(wall_verts_[c], fan, sector, mine);
+    if (ns < 2 || ns > 8) continue;  // a corner gap holds at most 8 columns
+    // The first sector keeps column c; the others get new columns.
+    siblings_[c] = {c};
+    std::vector<Index> sector2col{c};
+    for (int s = 1; s < ns; ++s) sector2col.push_back(add_sub_column(c, wall_verts_[c]));
+    for (std::size_t a = 0; a < fan.size(); ++a)
+      for (Index& col : face2cols_[fan[a].face])
+        if (col == c) col = sector2col[sector[a]];
+    split_edges.insert(split_edges.end(), mine.begin(), mine.end());
+  }
+  rebuild_wall2faces();
+  add_gap_cells(split_edges);
+}
+
+// Column of wall face f at its vertex v.
+Index LayerBuilder::face_column(Index f, Index v) const {
+  const Index* t = m_.tri(wall_tris_[f]);
+  for (int i = 0; i < 3; ++i)
+    if (t[i] == v) return face2cols_[f][i];
+  return kInvalid;
+}
+
+void LayerBuilder::rebuild_wall2faces() {
+  const Index nc = static_cast<Index>(columns_.size());
+  wall2faces_start_.assign(nc + 1, 0);
+  for (const auto& f : face2cols_)
+    for (Index c : f) ++wall2faces_start_[c + 1];
+  for (Index c = 0; c < nc; ++c) wall2faces_start_[c + 1] += wall2faces_start_[c];
+  wall2faces_.resize(wall2faces_start_[nc]);
+  std::vector<Index> fill(wall2faces_start_.begin(), wall2faces_start_.end() - 1);
+  for (Index f = 0; f < static_cast<Index>(face2cols_.size()); ++f)
+    for (Index c : face2cols_[f]) wall2faces_[fill[c]++] = f;
+}
+
+// Ridge gaps (one per split edge) and corner gaps (vertices with 3+ sectors).
+void LayerBuilder::add_gap_cells(const std::vector<SplitEdgeRef>& edges) {
+  std::vector<std::pair<Index, Index>> done;
+  for (const auto& e : edges) {
+    const auto key = std::minmax(e.v, e.u);
+    if (std::find(done.begin(), done.end(), std::pair<Index, Index>(key.first, key.second)) != done.end()) continue;
+    done.emplace_back(key.first, key.second);
+    const Index a1 = face_column(e.f, e.v), a2 = face_column(e.g, e.v);
+    const Index b1 = face_column(e.f, e.u), b2 = face_column(e.g, e.u);
+    if (a1 == a2 && b1 == b2) continue;
+    gaps_.push_back({{a1, a2, b2, b1}, ElementBase::Edge});
+    // Their prisms share the bottom edge but not the lateral quad.
+    for (Index f : {e.f, e.g}) {
+      if (static_cast<Index>(tri_at_gap_.size()) <= wall_tris_[f]) tri_at_gap_.resize(wall_tris_[f] + 1, 0);
+      tri_at_gap_[wall_tris_[f]] = 1;
+    }
+  }
+  for (Index c = 0; c < static_cast<Index>(siblings_.size()); ++c)
+    if (siblings_[c].size() >= 3) gaps_.push_back({siblings_[c], ElementBase::Point});
+  const Index nc = static_cast<Index>(columns_.size());
+  col2gaps_start_.assign(nc + 1, 0);
+  std::vector<std::vector<Index>> lists(nc);
+  for (Index g = 0; g < static_cast<Index>(gaps_.size()); ++g)
+    for (Index c : gaps_[g].cols)
+      if (std::find(lists[c].begin(), lists[c].end(), g) == lists[c].end()) lists[c].push_back(g);
+  for (Index c = 0; c < nc; ++c) {
+    col2gaps_start_[c + 1] = col2gaps_start_[c] + static_cast<Index>(lists[c].size());
+    col2gaps_.insert(col2gaps_.end(), lists[c].begin(), lists[c].end());
+  }
+}
+
+// A sub-column still at the vertex it shares with a sibling.
+bool LayerBuilder::shares_bottom(Index c) const {
+  if (c >= static_cast<Index>(col_sibling_.size())) return false;
+  const auto& sibs = siblings_[col_sibling_[c]];
+  for (Index u : sibs)
+    if (u != c && columns_[u].back() == columns_[c].back()) return true;
+  return false;
+}
+
+// Every other sub-column sharing c's bottom has its point of this layer.
+bool LayerBuilder::last_sibling(Index c) const {
+  for (Index u : siblings_[col_sibling_[c]])
+    if (u != c && columns_[u].back() == columns_[c].back() && new_top_[u] == kInvalid) return false;
+  return true;
+}
+
+// Seed of a sub-column (the paper's multi-normal cavity): tets of the ball of
+// its bottom, not in K, around the interface edges shared by two of its faces
+// or on its faces. With close_gaps, also the tets touching a ridge gap whose
+// other sub-column at this vertex is extruded already (the gap's end closes
+// here; at a corner a later sub-column lies in the planes of that gap's
+// lateral quads and could not close it).
+void LayerBuilder::multi_seed(Index c, bool close_gaps) {
+  const Index v = columns_[c].back();
+  auto cur = [&](Index u) { return new_top_[u] != kInvalid ? new_top_[u] : columns_[u].back(); };
+  std::vector<std::pair<Index, int>> edge_count;  // interface vertex -> own faces using edge v-it
+  std::vector<std::array<Index, 2>> tris;
+  for (Index k = wall2faces_start_[c]; k < wall2faces_start_[c + 1]; ++k) {
+    std::array<Index, 2> other{kInvalid, kInvalid};
+    int n = 0;
+    for (Index u : face2cols_[wall2faces_[k]])
+      if (u != c && n < 2) other[n++] = cur(u);
+    tris.push_back(other);
+    for (Index x : other) {
+      auto it = std::find_if(edge_count.begin(), edge_count.end(), [&](const auto& p) { return p.first == x; });
+      if (it == edge_count.end())
+        edge_count.emplace_back(x, 1);
+      else
+        ++it->second;
+    }
+  }
+  std::vector<Index> closing;  // per gap closing here: count, then its interface vertices besides v
+  for (Index k = col2gaps_start_[c]; close_gaps && k < col2gaps_start_[c + 1]; ++k) {
+    const GapCell& g = gaps_[col2gaps_[k]];
+    if (g.base != ElementBase::Edge) continue;
+    bool other_up = false;
+    for (Index u : g.cols) other_up = other_up || (u != c && col_sibling_[u] == col_sibling_[c] && new_top_[u] != kInvalid);
+    if (!other_up) continue;
+    std::vector<Index> ends;
+    for (Index u : g.cols)
+      if (cur(u) != v && std::find(ends.begin(), ends.end(), cur(u)) == ends.end()) ends.push_back(cur(u));
+    closing.push_back(static_cast<Index>(ends.size()));
+    closing.insert(closing.end(), ends.begin(), ends.end());
+  }
+  m_.ball(v, ball_);
+  seed_.clear();
+  std::vector<Index> extra;
+  for (Index t : ball_) {
+    if (frozen_.contains(t)) continue;
+    const Index* tv = m_.tet(t);
+    auto in = [&](Index x) { return std::find(tv, tv + 4, x) != tv + 4; };
+    bool take = false;
+    for (const auto& [x, count] : edge_count) take = take || (count >= 2 && in(x));
+    for (const auto& tr : tris) take = take || (in(tr[0]) && in(tr[1]));
+    if (take) {
+      seed_.push_back(t);
+      continue;
+    }
+    // In a closing gap: two of its interface vertices besides v.
+    for (std::size_t k = 0; k < closing.size() && !take; k += closing[k] + 1)
+      take = std::count_if(closing.begin() + k + 1, closing.begin() + k + 1 + closing[k], in) >= 2;
+    if (take) extra.push_back(t);
+  }
+  seed_.insert(seed_.end(), extra.begin(), extra.end());
+  keep_connected_seed(c);
+}
+
+// Makes seed_ face-connected (the inserter needs that): its parts are
+// joined by the shortest paths through the unfrozen ball of v that touch
+// no wall face but c's own; parts that cannot be joined are dropped.
+void LayerBuilder::keep_connected_seed(Index c) {
+  if (seed_.size() < 2) return;
+  std::vector<Index> own;
+  for (Index k = wall2faces_start_[c]; k < wall2faces_start_[c + 1]; ++k) own.push_back(wall_tris_[wall2faces_[k]]);
+  auto allowed = [&](Index t) {
+    if (std::find(ball_.begin(), ball_.end(), t) == ball_.end() || frozen_.contains(t)) return false;
+    for (int i = 0; i < 4; ++i) {
+      const FaceLink l = m_.tet2tets[4 * t + i];
+      if (link_is_tri(l) && std::find(own.begin(), own.end(), link_tri_index(l)) == own.end()) return false;
+    }
+    return true;
+  };
+  auto in = [](const std::vector<Index>& v, Index t) { return std::find(v.begin(), v.end(), t) != v.end(); };
+  std::vector<Index> part{seed_[0]};
+  auto flood = [&](std::size_t from) {  // seed tets face-connected to part[from..]
+    for (std::size_t k = from; k < part.size(); ++k)
+      for (int i = 0; i < 4; ++i) {
+        const FaceLink l = m_.tet2tets[4 * part[k] + i];
+        if (link_is_tet(l) && in(seed_, link_tet(l)) && !in(part, link_tet(l))) part.push_back(link_tet(l));
+      }
+  };
+  flood(0);
+  while (part.size() < seed_.size()) {
+    // Breadth first from part through allowed tets to a seed tet outside it.
+    std::vector<Index> queue = part, parent(part.size(), kInvalid);
+    Index hit = kInvalid;
+    for (std::size_t k = 0; k < queue.size() && hit == kInvalid; ++k)
+      for (int i = 0; i < 4 && hit == kInvalid; ++i) {
+        const FaceLink l = m_.tet2tets[4 * queue[k] + i];
+        if (!link_is_tet(l) || in(queue, link_tet(l))) continue;
+        const Index u = link_tet(l);
+        if (!in(seed_, u) && !allowed(u)) continue;
+        queue.push_back(u);
+        parent.push_back(static_cast<Index>(k));
+        if (in(seed_, u)) hit = static_cast<Index>(queue.size() - 1);
+      }
+    if (hit == kInvalid) break;
+    const std::size_t from = part.size();
+    for (Index k = hit; k != kInvalid && !in(part, queue[k]); k = parent[k]) part.push_back(queue[k]);
+    flood(from);
+  }
+  seed_.swap(part);
+}
+
+// Sub-columns first (multi-normals), then the others (mono-normals) in the
+// given order. The split vertices go one after the other along their ridges
+// (breadth first over the gap cells), the sub-columns of each in fan order:
+// each wedge then closes at one end before its other end is extruded (in
+// the other order a sub-column can meet a planar lateral quad it lies in).
+std::vector<Index> LayerBuilder::order_multi_first(const std::vector<Index>& order) const {
+  std::vector<char> todo(columns_.size(), 0), seen(columns_.size(), 0);
+  for (Index c : order)
+    if (shares_bottom(c)) todo[c] = 1;
+  std::vector<Index> out, queue;
+  for (Index start : order) {
+    if (!todo[start] || seen[col_sibling_[start]]) continue;
+    queue.assign(1, col_sibling_[start]);
+    seen[col_sibling_[start]] = 1;
+    for (std::size_t k = 0; k < queue.size(); ++k) {
+      const Index r = queue[k];
+      for (Index c : siblings_[r]) {
+        if (todo[c]) out.push_back(c);
+        for (Index g = col2gaps_start_[c]; g < col2gaps_start_[c + 1]; ++g)
+          for (Index u : gaps_[col2gaps_[g]].cols) {
+            const Index ru = col_sibling_[u];
+            if (seen[ru] || !shares_bottom(u)) continue;
+            seen[ru] = 1;
+            queue.push_back(ru);
+          }
+      }
+    }
+  }
+  for (Index c : order)
+    if (!todo[c]) out.push_back(c);
+  return out;
+}
+
+// Diagonal swaps pair the prisms of a layer by their bottom edges: the two
+// prisms beside a gap share theirs but not a quad, so they sit out.
+void LayerBuilder::swap_diagonals_beside_gaps(LayerStats& st) {
+  std::vector<Index> hidden;
+  for (Index k = first_element_of_layer_; k < static_cast<Index>(elements_.size()); ++k) {
+    LayerElement& e = elements_[k];
+    if (e.base != ElementBase::Face || !e.complete || e.wall_tri >= static_cast<Index>(tri_at_gap_.size()) ||
+        !tri_at_gap_[e.wall_tri])
+      continue;
+    e.complete = false;
+    hidden.push_back(k);
+  }
+  swap_diagonals(st);
+  for (Index k : hidden) elements_[k].complete = true;
+}
+
+// Elements of the gap cells in this layer (edge- and point-based).
+void LayerBuilder::collect_gap_elements(LayerStats& st) {
+  for (Index g = 0; g < static_cast<Index>(gaps_.size()); ++g) {
+    const auto& tets = gap_tets_[g];
+    if (tets.empty()) continue;
+    const auto& cols = gaps_[g].cols;
+    std::vector<Index> bottom, top;
+    for (Index c : cols) {
+      const bool up = new_top_[c] != kInvalid;
+      bottom.push_back(up ? columns_[c][columns_[c].size() - 2] : columns_[c].back());
+      top.push_back(up ? new_top_[c] : kInvalid);
+    }
+    LayerElement e;
+    e.base = gaps_[g].base;
+    e.gap = g;
+    e.layer = layer_;
+    e.gap_tets = tets;
+    std::copy_n(tets.begin(), std::min<std::size_t>(3, tets.size()), e.tets.begin());
+    // A prism: ridge gap split at both ends in its first layer
+    // [A, A1, A2 / B, B1, B2], or a 3-column corner above its first layer.
+    std::array<Index, 6> p{};
+    bool prism = false;
+    const bool all_up = std::find(top.begin(), top.end(), kInvalid) == top.end();
+    if (all_up && e.base == ElementBase::Edge && bottom[0] == bottom[1] && bottom[2] == bottom[3] &&
+        top[0] != top[1] && top[2] != top[3]) {
+      p = {bottom[0], top[0], top[1], bottom[3], top[3], top[2]};
+      prism = true;
+    } else if (all_up && e.base == ElementBase::Point && cols.size() == 3 && bottom[0] != bottom[1] &&
+               bottom[1] != bottom[2] && bottom[0] != bottom[2]) {
+      p = {bottom[0], bottom[1], bottom[2], top[0], top[1], top[2]};
+      prism = true;
+    }
+    if (prism) {
+      // Positive prism: the bottom triangle's normal points to the top.
+      const Vec3 n = cross(sub(m_.point(p[1]), m_.point(p[0])), sub(m_.point(p[2]), m_.point(p[0])));
+      if (dot(n, sub(m_.point(p[3]), m_.point(p[0]))) < 0) std::swap(p[1], p[2]), std::swap(p[4], p[5]);
+      e.type = HybridType::Prism;
+      std::copy(p.begin(), p.end(), e.verts.begin());
+      e.complete = tets.size() == 3;
+    } else {
+      e.is_tet = true;
+      std::copy_n(m_.tet(tets[0]), 4, e.verts.begin());
+      e.complete = true;
+    }
+    ++(e.base == ElementBase::Edge ? st.edge_elements : st.point_elements);
+    elements_.push_back(std::move(e));
+  }
+}
+
+}  // namespace lamina

@@ -1,0 +1,351 @@
+// Multi-normals at open ridges and convex corners (paper Fig. 8, Fig. 11):
+// sub-columns along each sector's own normal, edge- and point-based gap
+// elements recovered into K, validity after every layer, hybrid read-back.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <unistd.h>
+#include <set>
+
+#include "io/mesh_io.hpp"
+#include "io/msh.hpp"
+#include "layers/layers.hpp"
+#include "layers/report.hpp"
+#include "mesh/check.hpp"
+#include "mesh/generate.hpp"
+#include "mesh/hybrid.hpp"
+#include "mesh/predicates.hpp"
+#include "mesh/vec3.hpp"
+#include "base/error.hpp"
+
+using namespace lamina;
+
+namespace {
+
+constexpr Index kWall = 7;
+
+void expect_valid(const Mesh& m) {
+  ValidityReport r = check_mesh(m);
+  EXPECT_TRUE(r.ok()) << r.summary();
+}
+
+// The unit box (n cells a side) minus the block of cells whose centroid
+// satisfies `removed`; faces of the removed block's boundary inside the box
+// get the wall tag 7, the box faces keep generate_box's tags 1..6.
+template <typename Removed>
+Mesh box_minus(int n, Removed removed) {
+  Mesh box = generate_box(n);
+  Mesh m;
+  std::vector<Index> old2new(box.num_verts(), kInvalid);
+  auto vert = [&](Index v) {
+    if (old2new[v] == kInvalid) {
+      old2new[v] = m.num_verts();
+      const Vec3 p = box.point(v);
+      m.vert2coords.insert(m.vert2coords.end(), p.begin(), p.end());
+      m.vert2ref.push_back(0);
+      m.vert2class.push_back(VertexClass::Unknown);
+      m.vert2tet.push_back(kInvalid);
+    }
+    return old2new[v];
+  };
+  for (Index t = 0; t < box.num_tet_slots(); ++t) {
+    if (!box.tet_alive(t)) continue;
+    const Index* tv = box.tet(t);
+    Vec3 c{0, 0, 0};
+    for (int i = 0; i < 4; ++i) c = add(c, scale(box.point(tv[i]), 0.25));
+    if (!removed(c)) m.add_tet(vert(tv[0]), vert(tv[1]), vert(tv[2]), vert(tv[3]), 1);
+  }
+  m.build_adjacency();
+  close_boundary(m, [](const Vec3& c) {
+    for (int d = 0; d < 3; ++d) {
+      if (std::abs(c[d]) < 1e-9) return static_cast<Index>(2 * d + 1);
+      if (std::abs(c[d] - 1) < 1e-9) return static_cast<Index>(2 * d + 2);
+    }
+    return kWall;
+  });
+  return m;
+}
+
+// Open ridge: the block x, z < 0.5 removed; the ridge is x = z = 0.5 along y.
+Mesh ridge_case(int n) {
+  return box_minus(n, [](const Vec3& c) { return c[0] < 0.5 && c[2] < 0.5; });
+}
+// Convex corner: the block x, y, z < 0.5 removed; corner (0.5, 0.5, 0.5).
+Mesh corner_case(int n) {
+  return box_minus(n, [](const Vec3& c) { return c[0] < 0.5 && c[1] < 0.5 && c[2] < 0.5; });
+}
+
+LayerOptions options(int layers, bool multi, std::vector<Index> slides) {
+  LayerOptions o;
+  o.layers = layers;
+  o.first_height = 0.01;
+  o.growth = 1.2;
+  o.wall_tags = {kWall};
+  o.slide_tags = std::move(slides);
+  o.multi_normals = multi;
+  return o;
+}
+
+Vec3 inward(const Mesh& m, Index tri) {
+  const Vec3 a = m.point(m.tri(tri)[0]), b = m.point(m.tri(tri)[1]), c = m.point(m.tri(tri)[2]);
+  return unit(cross(sub(c, a), sub(b, a)));
+}
+
+// Largest angle (deg) between a face prism's lateral edges and its wall
+// face's normal, over the prisms standing on faces that touch `near`.
+template <typename Near>
+double max_skew_near(const Mesh& m, const LayerBuilder& b, Near near, Index* prisms = nullptr) {
+  double worst = 0;
+  Index count = 0;
+  for (const LayerElement& e : b.elements()) {
+    if (e.base != ElementBase::Face || e.is_tet || e.type != HybridType::Prism) continue;
+    bool touches = false;
+    for (int i = 0; i < 3; ++i) touches = touches || near(m.point(m.tri(e.wall_tri)[i]));
+    if (!touches) continue;
+    ++count;
+    const Vec3 n = inward(m, e.wall_tri);
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 edge = unit(sub(m.point(e.verts[i + 3]), m.point(e.verts[i])));
+      worst = std::max(worst, std::acos(std::min(1.0, dot(edge, n))) * 180.0 / M_PI);
+    }
+  }
+  if (prisms) *prisms = count;
+  return worst;
+}
+
+bool on_ridge(const Vec3& p) { return std::abs(p[0] - 0.5) < 1e-9 && std::abs(p[2] - 0.5) < 1e-9; }
+bool at_corner(const Vec3& p) { return dist(p, Vec3{0.5, 0.5, 0.5}) < 1e-9; }
+
+// Runs gmsh -3 on tests/data/<geo> into the build dir and reads the mesh.
+Mesh gmsh_case(const std::string& name) {
+  const std::string out = std::string(LAMINA_BINARY_DIR) + "/tests/multi_" + std::to_string(::getpid()) + "_" + name + ".msh";
+  const std::string cmd = "gmsh -3 " + std::string(LAMINA_SOURCE_DIR) + "/tests/data/" + name + ".geo -o " + out +
+                          " -format msh41 > " + out + ".log 2>&1";
+  if (std::system(cmd.c_str()) != 0) throw_error("gmsh failed: ", cmd);
+  Mesh m = io::read_mesh(out);
+  std::remove(out.c_str());
+  std::remove((out + ".log").c_str());
+  return m;
+}
+
+// On the bl_cube body (|x|, |y|, |z| <= 0.5): an edge point, a corner.
+bool cube_edge(const Vec3& p) {
+  int on = 0;
+  for (int d = 0; d < 3; ++d) on += std::abs(std::abs(p[d]) - 0.5) < 1e-9;
+  return on >= 2;
+}
+bool cube_corner(const Vec3& p) {
+  int on = 0;
+  for (int d = 0; d < 3; ++d) on += std::abs(std::abs(p[d]) - 0.5) < 1e-9;
+  return on == 3;
+}
+
+}  // namespace
+
+// Paper Fig. 11: each sector of the ridge is extruded along its own normal;
+// every ridge-adjacent face gets its N prisms, the gaps get edge elements.
+TEST(MultiNormals, OpenRidgeGivesStructuredLayers) {
+  const int n = 8, layers = 3;
+  Mesh m = ridge_case(n);
+  expect_valid(m);
+  LayerOptions o = options(layers, true, {1, 3, 4, 5});
+  LayerBuilder b(m, o);
+  EXPECT_EQ(b.num_split_columns(), n + 1);  // one extra column per ridge vertex
+  EXPECT_EQ(static_cast<Index>(b.gaps().size()), n);  // one gap per ridge edge
+  for (int k = 0; k < layers; ++k) {
+    b.next_layer();
+    expect_valid(m);
+  }
+  ASSERT_EQ(static_cast<int>(b.stats().size()), layers);
+  for (const auto& s : b.stats()) {
+    EXPECT_EQ(s.inserted, s.attempted);
+    EXPECT_EQ(s.edge_elements, n) << "layer " << s.layer;
+  }
+  EXPECT_EQ(b.stats()[0].multi, 2 * (n + 1));
+  // First layer: the gaps are complete wedges [A, A1, A2, B, B1, B2].
+  Index wedges = 0;
+  for (const auto& e : b.elements())
+    wedges += e.base == ElementBase::Edge && e.layer == 0 && !e.is_tet && e.type == HybridType::Prism && e.complete;
+  EXPECT_EQ(wedges, n);
+  // Their tets fill them exactly (lateral quads are planar here: any cut
+  // gives the same volume).
+  auto vol = [&](Index a, Index b2, Index c, Index d) {
+    return orient3d_value(m.point(a), m.point(b2), m.point(c), m.point(d)) / 6;
+  };
+  for (const auto& e : b.elements()) {
+    if (e.base != ElementBase::Edge || e.layer != 0) continue;
+    const auto& v = e.verts;
+    const double expected = vol(v[0], v[1], v[2], v[3]) + vol(v[1], v[2], v[3], v[4]) + vol(v[2], v[3], v[4], v[5]);
+    double sum = 0;
+    for (Index t : e.gap_tets) sum += vol(m.tet(t)[0], m.tet(t)[1], m.tet(t)[2], m.tet(t)[3]);
+    EXPECT_GT(expected, 0);
+    EXPECT_NEAR(sum, expected, 1e-12);
+  }
+  // Every ridge-adjacent face: all N layers as complete prisms, lateral
+  // edges along the face's own normal.
+  std::map<Index, int> full;
+  for (const auto& e : b.elements())
+    if (e.base == ElementBase::Face && !e.is_tet && e.type == HybridType::Prism && e.complete) ++full[e.wall_tri];
+  Index ridge_faces = 0;
+  for (Index tri : b.wall_tris()) {
+    bool touches = false;
+    for (int i = 0; i < 3; ++i) touches = touches || on_ridge(m.point(m.tri(tri)[i]));
+    if (!touches) continue;
+    ++ridge_faces;
+    EXPECT_EQ(full[tri], layers) << "wall triangle " << tri;
+  }
+  EXPECT_GT(ridge_faces, 2 * n);
+  Index prisms = 0;
+  EXPECT_LE(max_skew_near(m, b, on_ridge, &prisms), 5.0);
+  EXPECT_EQ(prisms, ridge_faces * layers);
+  // K holds the gap tets too; the report sees exact first heights.
+  const LayerReport r = make_layer_report(m, b, o);
+  EXPECT_TRUE(r.valid);
+  EXPECT_GE(r.first_height_ratio.min, 0.95);
+  EXPECT_LE(r.first_height_ratio.max, 1.05);
+  EXPECT_GE(r.first_height_ratio_ridges.count, n + 1);
+  for (const auto& e : b.elements())
+    for (Index t : e.gap_tets) EXPECT_TRUE(b.frozen().contains(t));
+}
+
+TEST(MultiNormals, OpenRidgeHybridOutputReadsBack) {
+  Mesh m = ridge_case(6);
+  LayerBuilder b(m, options(3, true, {1, 3, 4, 5}));
+  b.run();
+  b.record_hybrids();
+  expect_valid(m);
+  ASSERT_FALSE(m.hybrids.empty());
+  Mesh compact = m;
+  compact.compact();
+  const std::string path = std::string(LAMINA_BINARY_DIR) + "/layers_multi_roundtrip.msh";
+  io::write_msh(compact, path);
+  Mesh back = io::read_msh(path);
+  std::remove(path.c_str());
+  back.build_adjacency();
+  expect_valid(back);
+  EXPECT_EQ(back.vert2coords, compact.vert2coords);
+  auto hybrids = [](const Mesh& x) {
+    std::multiset<std::array<Index, 6>> s;
+    for (const auto& h : x.hybrids) s.insert(h.verts);
+    return s;
+  };
+  EXPECT_EQ(hybrids(back), hybrids(compact));
+  auto tets = [](const Mesh& x) {
+    std::multiset<std::set<Index>> s;
+    for (Index t = 0; t < x.num_tet_slots(); ++t)
+      if (x.tet_alive(t)) s.insert(std::set<Index>(x.tet(t), x.tet(t) + 4));
+    return s;
+  };
+  EXPECT_EQ(tets(back), tets(compact));
+}
+
+// Without multi-normals the ridge columns follow the bisector: 45 deg skew.
+TEST(MultiNormals, WithoutOptionRidgeColumnsAreSkewed) {
+  Mesh m = ridge_case(8);
+  LayerBuilder b(m, options(3, false, {1, 3, 4, 5}));
+  b.run();
+  expect_valid(m);
+  EXPECT_EQ(b.num_split_columns(), 0);
+  EXPECT_TRUE(b.gaps().empty());
+  for (const auto& s : b.stats()) EXPECT_EQ(s.edge_elements + s.point_elements, 0);
+  EXPECT_GT(max_skew_near(m, b, on_ridge), 40.0);
+}
+
+// A convex trihedral corner: three sub-columns and a point-based element.
+TEST(MultiNormals, ConvexCornerGetsThreeNormals) {
+  const int layers = 3;
+  Mesh m = corner_case(8);
+  expect_valid(m);
+  LayerOptions o = options(layers, true, {1, 3, 5});
+  LayerBuilder b(m, o);
+  Index corner_cols = 0;
+  for (Index c = 0; c < static_cast<Index>(b.wall_verts().size()); ++c)
+    corner_cols += at_corner(m.point(b.wall_verts()[c]));
+  EXPECT_EQ(corner_cols, 3);
+  Index point_gaps = 0;
+  for (const auto& g : b.gaps()) point_gaps += g.base == ElementBase::Point;
+  EXPECT_EQ(point_gaps, 1);
+  for (int k = 0; k < layers; ++k) {
+    b.next_layer();
+    expect_valid(m);
+  }
+  Index point_elements = 0, edge_elements = 0;
+  for (const auto& s : b.stats()) {
+    point_elements += s.point_elements;
+    edge_elements += s.edge_elements;
+  }
+  EXPECT_GE(point_elements, 1);
+  EXPECT_GT(edge_elements, 0);
+  // The first-layer point element is the tet [A, A1, A2, A3].
+  bool corner_tet = false;
+  for (const auto& e : b.elements())
+    if (e.base == ElementBase::Point && e.layer == 0) corner_tet = e.gap_tets.size() == 1;
+  EXPECT_TRUE(corner_tet);
+  Index prisms = 0;
+  EXPECT_LE(max_skew_near(m, b, at_corner, &prisms), 5.0);  // issue target: 45
+  EXPECT_GT(prisms, 0);
+  const LayerReport r = make_layer_report(m, b, o);
+  EXPECT_TRUE(r.valid);
+  EXPECT_GE(r.first_height_ratio.min, 0.95);
+}
+// The bl_cube body (gmsh, unstructured): 12 open ridges, 8 convex corners.
+// With multi-normals every ridge vertex gets 2 columns and every corner 3,
+// each along its own faces' normal; without, the columns follow the
+// bisectors (45 deg at ridges, 54.7 deg at corners).
+TEST(MultiNormals, CubeBodyRidgesAndCornersAreStructured) {
+  for (bool multi : {true, false}) {
+    SCOPED_TRACE(multi ? "multi-normals" : "mono-normals");
+    Mesh m = gmsh_case("bl_cube");
+    LayerOptions o;
+    o.layers = 3;
+    o.first_height = 0.25 / 500;
+    o.growth = 1.2;
+    o.wall_tags = {1};
+    o.multi_normals = multi;
+    LayerBuilder b(m, o);
+    std::map<Index, int> vert_cols;
+    for (Index w : b.wall_verts()) ++vert_cols[w];
+    Index corners = 0, edges = 0;
+    for (const auto& [w, k] : vert_cols) {
+      const Vec3 p = m.point(w);
+      if (cube_corner(p)) {
+        ++corners;
+        EXPECT_EQ(k, multi ? 3 : 1);
+      } else if (cube_edge(p)) {
+        ++edges;
+        EXPECT_EQ(k, multi ? 2 : 1);
+      } else {
+        EXPECT_EQ(k, 1);
+      }
+    }
+    EXPECT_EQ(corners, 8);
+    EXPECT_GT(edges, 12);
+    Index edge_gaps = 0;
+    for (const auto& g : b.gaps()) edge_gaps += g.base == ElementBase::Edge;
+    for (int k = 0; k < o.layers; ++k) {
+      b.next_layer();
+      expect_valid(m);
+      const LayerStats& st = b.stats().back();
+      EXPECT_EQ(st.inserted, st.attempted);
+      EXPECT_EQ(st.edge_elements, edge_gaps);
+      EXPECT_EQ(st.point_elements, multi ? 8 : 0);
+    }
+    const double ridge = max_skew_near(m, b, cube_edge), corner = max_skew_near(m, b, cube_corner);
+    if (multi) {
+      EXPECT_GT(edge_gaps, 12);
+      EXPECT_LE(ridge, 5.0);
+      EXPECT_LE(corner, 5.0);
+    } else {
+      EXPECT_GT(ridge, 40.0);
+      EXPECT_GT(corner, 50.0);
+    }
+    const LayerReport r = make_layer_report(m, b, o);
+    EXPECT_TRUE(r.valid);
+    EXPECT_GE(r.first_height_ratio.min, 0.95);
+    EXPECT_LE(r.first_height_ratio.max, 1.05);
+    ASSERT_EQ(r.coverage.count(1), 1u);
+    EXPECT_EQ(r.coverage.at(1).full_fraction, 1.0);
+  }
+}
