@@ -202,10 +202,7 @@ Vec3 LayerBuilder::step(Index c, int /*layer*/, bool* ok) {
 
 bool LayerBuilder::insert_column(Index c, const Vec3& q) {
   const Index v = columns_[c].back();
-  const auto& slide = col_slide_[c];
-  const MoveConstraint mc = slide[1] != kInvalid   ? MoveConstraint::ridge(slide[0], slide[1])
-                            : slide[0] != kInvalid ? MoveConstraint::surface(slide[0])
-                                                   : MoveConstraint::interior();
+  const MoveConstraint mc = slide_constraint(c);
   Index nv = kInvalid;
   Status s = Status::InvalidInput;
   if (shares_bottom(c) && !last_sibling(c)) {
@@ -230,6 +227,14 @@ bool LayerBuilder::insert_column(Index c, const Vec3& q) {
   new_top_[c] = nv;
   freeze_new_tets(c, nv);
   return true;
+}
+
+// How a new point of column c may lie: in its sliding planes, if any.
+MoveConstraint LayerBuilder::slide_constraint(Index c) const {
+  const auto& slide = col_slide_[c];
+  return slide[1] != kInvalid   ? MoveConstraint::ridge(slide[0], slide[1])
+         : slide[0] != kInvalid ? MoveConstraint::surface(slide[0])
+                                : MoveConstraint::interior();
 }
 
 // New tets of q lying inside the prism (or pyramid, tet) of a wall face of

@@ -147,6 +147,7 @@ class LayerBuilder {
   void collect_wall();
   Vec3 step(Index w, int k, bool* ok);
   bool insert_column(Index w, const Vec3& q);
+  MoveConstraint slide_constraint(Index c) const;
   void freeze_new_tets(Index w, Index q);
   void collect_elements(LayerStats& st);
   void smooth_layer(LayerStats& st);

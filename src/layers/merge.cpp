@@ -95,8 +95,7 @@ std::vector<std::vector<Index>> LayerBuilder::merge_groups(const std::vector<Ind
       bool moves[3];
       for (int i = 0; i < 3; ++i) {
         b[i] = m_.point(columns_[cols[i]].back());
-        // Columns on sliding planes keep their own points (no merge).
-        moves[i] = moving[cols[i]] && col_slide_[cols[i]][0] == kInvalid;
+        moves[i] = moving[cols[i]] != 0;
         q[i] = moves[i] ? target[groups.find(cols[i])] : b[i];
       }
       // A face whose bottom collapsed (columns merged before) has no element.
@@ -108,6 +107,8 @@ std::vector<std::vector<Index>> LayerBuilder::merge_groups(const std::vector<Ind
       for (int i = 0; i < 3; ++i)
         for (int j = i + 1; j < 3; ++j) {
           if (!moves[i] || !moves[j] || groups.find(cols[i]) == groups.find(cols[j])) continue;
+          // Only columns with the same sliding planes share a point (it stays in them).
+          if (col_slide_[cols[i]] != col_slide_[cols[j]]) continue;
           const double d = norm(sub(q[i], q[j]));
           if (d < best) best = d, bi = i, bj = j;
         }
@@ -149,7 +150,7 @@ bool LayerBuilder::insert_group(const std::vector<Index>& group, const Vec3& q) 
       if (!frozen_.contains(t) && std::find(seed_.begin(), seed_.end(), t) == seed_.end()) seed_.push_back(t);
   }
   Index nv = kInvalid;
-  const Status s = inserter_.insert_seeded(seed_, q, MoveConstraint::interior(), &frozen_, &nv);
+  const Status s = inserter_.insert_seeded(seed_, q, slide_constraint(group[0]), &frozen_, &nv);
   for (Index c : group) column_status_[c] = s;
   if (s != Status::Applied) return false;
   for (Index c : group) new_top_[c] = nv;
