@@ -21,6 +21,9 @@
 namespace lamina {
 namespace {
 
+// Most columns one merged point may serve.
+constexpr Index kMaxGroup = 6;
+
 struct UnionFind {
   std::vector<Index> parent;
   explicit UnionFind(Index n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
@@ -31,26 +34,32 @@ struct UnionFind {
   void unite(Index a, Index b) { parent[find(a)] = find(b); }
 };
 
-// Positive orientation of every tet of the predicted element of a face with
-// bottoms b and tops q (tops may coincide where columns are merged).
+// The predicted element of a face with bottoms b and tops q (tops may
+// coincide where columns are merged) is valid when some cut of the prism
+// into three tets (the insertion order decides which) has every tet that
+// touches a moving top positive; collapsed tets of merged faces are skipped.
 bool predicted_valid(const Vec3 b[3], const Vec3 q[3], const bool moves[3]) {
   // Wall order points out of the domain: the prism is (b0, b2, b1 / q0, q2, q1).
   const Vec3 v[6] = {b[0], b[2], b[1], q[0], q[2], q[1]};
   const bool up[6] = {false, false, false, moves[0], moves[2], moves[1]};
-  Index ids[6] = {0, 1, 2, 3, 4, 5};
-  Index t[3][4];
-  prism_split(ids, 0, true, t);
-  for (auto& tet : t) {
-    bool degenerate = false;
-    for (int i = 0; i < 4 && !degenerate; ++i)
-      for (int j = i + 1; j < 4 && !degenerate; ++j) degenerate = v[tet[i]] == v[tet[j]];
-    if (degenerate) continue;  // a collapsed tet of a merged face
-    bool any_top = false;
-    for (Index k : tet) any_top |= k >= 3 && up[k];
-    if (!any_top) continue;
-    if (orient3d_value(v[tet[0]], v[tet[1]], v[tet[2]], v[tet[3]]) <= 0) return false;
-  }
-  return true;
+  const Index ids[6] = {0, 1, 2, 3, 4, 5};
+  for (int rotation = 0; rotation < 3; ++rotation)
+    for (bool diag15 : {true, false}) {
+      Index t[3][4];
+      prism_split(ids, rotation, diag15, t);
+      bool ok = true;
+      for (auto& tet : t) {
+        bool degenerate = false;
+        for (int i = 0; i < 4 && !degenerate; ++i)
+          for (int j = i + 1; j < 4 && !degenerate; ++j) degenerate = v[tet[i]] == v[tet[j]];
+        bool any_top = false;
+        for (Index k : tet) any_top |= k >= 3 && up[k];
+        if (degenerate || !any_top) continue;
+        if (orient3d_value(v[tet[0]], v[tet[1]], v[tet[2]], v[tet[3]]) <= 0) ok = false;
+      }
+      if (ok) return true;
+    }
+  return false;
 }
 
 }  // namespace
@@ -86,6 +95,8 @@ std::vector<std::vector<Index>> LayerBuilder::merge_groups(const std::vector<Ind
       if (count[r] > 1) target[r] = scale(sum[r], 1.0 / count[r]);
     }
   }
+  std::vector<Index> size(nc, 0);  // columns per group (at roots)
+  for (Index c : todo) ++size[groups.find(c)];
   bool changed = opt_.merge_normals;
   for (int round = 0; changed && round < 8; ++round) {
     changed = false;
@@ -114,8 +125,13 @@ std::vector<std::vector<Index>> LayerBuilder::merge_groups(const std::vector<Ind
         }
       if (bi < 0) continue;
       const Index ri = groups.find(cols[bi]), rj = groups.find(cols[bj]);
+      // Merging is local (a face, a ridge vertex and its neighbours): chains
+      // of merges along a ridge would pull many columns onto one far point.
+      const Index total = size[ri] + size[rj];
+      if (total > kMaxGroup) continue;
       groups.unite(ri, rj);
       const Index r = groups.find(ri);
+      size[r] = total;
       target[r] = scale(add(target[ri], target[rj]), 0.5);
       changed = true;
     }
