@@ -399,7 +399,7 @@ bool LayerBuilder::next_layer() {
   for (Index c : multi_cols) st.multi += columns_[c].size() > 1 && columns_[c].back() == new_top_[c];
   collect_elements(st);
   smooth_layer(st);
-  if (opt_.swap_diagonals) swap_diagonals_beside_gaps(st);
+  if (opt_.swap_diagonals) swap_diagonals(st);
   // After the swaps (they pair face prisms by their bottom edges only).
   collect_gap_elements(st);
   st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

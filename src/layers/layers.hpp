@@ -181,7 +181,6 @@ class LayerBuilder {
   void multi_seed(Index c, bool close_gaps);
   void keep_connected_seed(Index c);
   void collect_gap_elements(LayerStats& st);
-  void swap_diagonals_beside_gaps(LayerStats& st);
   std::vector<Index> order_multi_first(const std::vector<Index>& order) const;
 
   Mesh& m_;
@@ -201,7 +200,6 @@ class LayerBuilder {
   std::vector<Index> col2gaps_, col2gaps_start_;  // CSR column -> gap cells
   std::vector<std::vector<Index>> gap_tets_;   // gap cell -> tets frozen for it in the current layer
   std::vector<Index> col_sibling_;             // column -> first column of its wall vertex
-  std::vector<char> tri_at_gap_;               // wall triangle id -> its prisms stand beside a gap
   std::vector<std::vector<Index>> siblings_;   // first column of a split vertex -> its columns (fan order), else empty
   Index num_split_ = 0;
   std::vector<std::vector<Index>> columns_;  // column -> vertices bottom to top

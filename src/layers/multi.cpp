@@ -188,11 +188,6 @@ void LayerBuilder::add_gap_cells(const std::vector<SplitEdgeRef>& edges) {
     const Index b1 = face_column(e.f, e.u), b2 = face_column(e.g, e.u);
     if (a1 == a2 && b1 == b2) continue;
     gaps_.push_back({{a1, a2, b2, b1}, ElementBase::Edge});
-    // Their prisms share the bottom edge but not the lateral quad.
-    for (Index f : {e.f, e.g}) {
-      if (static_cast<Index>(tri_at_gap_.size()) <= wall_tris_[f]) tri_at_gap_.resize(wall_tris_[f] + 1, 0);
-      tri_at_gap_[wall_tris_[f]] = 1;
-    }
   }
   for (Index c = 0; c < static_cast<Index>(siblings_.size()); ++c)
     if (siblings_[c].size() >= 3) gaps_.push_back({siblings_[c], ElementBase::Point});
@@ -363,22 +358,6 @@ std::vector<Index> LayerBuilder::order_multi_first(const std::vector<Index>& ord
   for (Index c : order)
     if (!todo[c]) out.push_back(c);
   return out;
-}
-
-// Diagonal swaps pair the prisms of a layer by their bottom edges: the two
-// prisms beside a gap share theirs but not a quad, so they sit out.
-void LayerBuilder::swap_diagonals_beside_gaps(LayerStats& st) {
-  std::vector<Index> hidden;
-  for (Index k = first_element_of_layer_; k < static_cast<Index>(elements_.size()); ++k) {
-    LayerElement& e = elements_[k];
-    if (e.base != ElementBase::Face || !e.complete || e.wall_tri >= static_cast<Index>(tri_at_gap_.size()) ||
-        !tri_at_gap_[e.wall_tri])
-      continue;
-    e.complete = false;
-    hidden.push_back(k);
-  }
-  swap_diagonals(st);
-  for (Index k : hidden) elements_[k].complete = true;
 }
 
 // Elements of the gap cells in this layer (edge- and point-based).
