@@ -16,7 +16,8 @@ namespace {
 
 const char* kLayersUsage =
     "usage: lamina layers MESH --wall TAGS --layers N (--first-height H | --yplus Y --reynolds RE --ref-length L)\n"
-    "                     [--growth R] [--slide TAGS] [--thickness T] [--hybrid] -o OUT [--report R.json]\n"
+    "                     [--growth R] [--slide TAGS] [--thickness T] [--normals KIND] [--feature-angle DEG]\n"
+    "                     [--hybrid] -o OUT [--report R.json]\n"
     "\n"
     "Inserts N boundary layers on the wall surfaces inside the existing mesh,\n"
     "layer by layer, with the constrained point inserter (no remeshing of the\n"
@@ -33,6 +34,11 @@ const char* kLayersUsage =
     "                      cf = 0.026 Re^(-1/7), h0 = Y L / (RE sqrt(cf/2)))\n"
     "  --slide TAGS        symmetry planes: layer points on them stay in them\n"
     "  --thickness T       cap on the total layer thickness\n"
+    "  --normals KIND      multi (default): merged normals where normals would\n"
+    "                      cross, several normals at open ridges and corners;\n"
+    "                      merged: no multi-normals; mono: one smoothed normal\n"
+    "                      per vertex, no merging\n"
+    "  --feature-angle DEG turn above which an open edge splits normals (default 30)\n"
     "  --hybrid            write prisms and pyramids (default: tets only)\n"
     "  -o, --output OUT    output mesh (.msh .mesh .meshb .vtu .h5)\n"
     "  --report R.json     write the layer report as JSON\n"
@@ -78,7 +84,8 @@ int cmd_layers(const Context& ctx, const std::vector<std::string>& argv) {
   const Args args = parse_args(argv, {{"--wall", true, ""}, {"--layers", true, ""}, {"--first-height", true, ""},
                                       {"--growth", true, ""}, {"--yplus", true, ""}, {"--reynolds", true, ""},
                                       {"--ref-length", true, ""}, {"--slide", true, ""}, {"--thickness", true, ""},
-                                      {"--hybrid", false, ""}, {"--output", true, "-o"}, {"--report", true, ""}});
+                                      {"--hybrid", false, ""}, {"--output", true, "-o"}, {"--report", true, ""},
+                                      {"--normals", true, ""}, {"--feature-angle", true, ""}});
   if (args.help) {
     std::cout << kLayersUsage;
     return kExitOk;
@@ -101,6 +108,18 @@ int cmd_layers(const Context& ctx, const std::vector<std::string>& argv) {
   o.layers = parse_int(args.get("--layers"), "--layers", 1, 10000);
   if (args.has("--growth")) o.growth = parse_double(args.get("--growth"), "--growth");
   if (args.has("--thickness")) o.max_thickness = parse_double(args.get("--thickness"), "--thickness");
+  if (args.has("--normals")) {
+    const std::string kind = args.get("--normals");
+    if (kind != "multi" && kind != "merged" && kind != "mono")
+      throw UsageError("--normals: expected multi, merged or mono, got '" + kind + "'");
+    o.multi_normals = kind == "multi";
+    o.merge_normals = kind != "mono";
+  }
+  if (args.has("--feature-angle")) {
+    o.feature_angle_deg = parse_double(args.get("--feature-angle"), "--feature-angle");
+    if (!(o.feature_angle_deg > 0 && o.feature_angle_deg < 180))
+      throw UsageError("--feature-angle: expected a value in (0, 180) degrees, got " + args.get("--feature-angle"));
+  }
   if (yplus)
     o.first_height = first_height_from_yplus(parse_double(args.get("--yplus"), "--yplus"),
                                              parse_double(args.get("--reynolds"), "--reynolds"),

@@ -9,7 +9,7 @@ set(_cli_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA
              "MPIEXEC=${MPIEXEC_EXECUTABLE}")
 set(_cli_cases help check_box check_corrupt bad_options convert_roundtrip convert_h5 demo layers)
 if(LAMINA_GMSH)
-  list(APPEND _cli_cases gmsh)
+  list(APPEND _cli_cases gmsh normals)
   list(APPEND _cli_env "GMSH=${LAMINA_GMSH}")
 endif()
 foreach(case ${_cli_cases} mpi)

@@ -268,6 +268,33 @@ demo)
   expect_exit 0 info-layers.out "$lamina" info out/layers.msh
   expect_grep 'prisms [1-9]' info-layers.out
   ;;
+normals)
+  # A cube body (12 open ridges, 8 convex corners): multi-normals take the
+  # ridge and corner columns along each face's own normal, mono-normal along
+  # the bisector (45 deg) and the diagonal (54.7 deg).
+  gmsh=${GMSH:-gmsh}
+  "$gmsh" -3 "$src/../data/bl_cube.geo" -o c.msh -format msh41 > gmsh.log 2>&1 || { fail "gmsh failed"; tail gmsh.log; }
+  for kind in mono merged multi; do
+    expect_exit 0 $kind.out "$lamina" layers c.msh --wall wall --layers 3 --first-height 1e-3 --normals $kind \
+      -o $kind.msh --report $kind.json
+    expect_exit 0 check-$kind.out "$lamina" check $kind.msh
+  done
+  python3 - mono.json merged.json multi.json <<'PY' || fail "--normals does not give the expected columns"
+import json, sys
+mono, merged, multi = (json.load(open(p)) for p in sys.argv[1:])
+for r in (mono, merged, multi):
+    assert r["valid"] is True
+    assert r["coverage"]["1"]["full_fraction"] == 1.0, r["coverage"]
+skew = lambda r: r["prism_column_skew_deg"]["max"]
+assert skew(mono) > 50 and skew(merged) > 50, (skew(mono), skew(merged))
+assert skew(multi) < 10, skew(multi)
+PY
+  expect_exit 2 bad-normals.out "$lamina" layers c.msh --wall wall --layers 2 --first-height 1e-3 --normals many -o x.msh
+  expect_grep 'normals' bad-normals.out
+  expect_exit 2 bad-angle.out "$lamina" layers c.msh --wall wall --layers 2 --first-height 1e-3 --feature-angle 190 -o x.msh
+  expect_grep 'feature-angle' bad-angle.out
+  test -e x.msh && fail "x.msh written by a failed run"
+  ;;
 layers)
   expect_exit 0 gen.out "$lamina" generate sphere --n 8 -o s.msh
   expect_exit 0 layers.out "$lamina" layers s.msh --wall sphere --layers 3 --first-height 1e-3 --growth 1.3 \
