@@ -7,6 +7,7 @@
 #include <set>
 
 #include "io/msh.hpp"
+#include "layer_test_util.hpp"
 #include "layers/layers.hpp"
 #include "layers/report.hpp"
 #include "mesh/check.hpp"
@@ -17,10 +18,7 @@ using namespace lamina;
 
 namespace {
 
-void expect_valid(const Mesh& m) {
-  ValidityReport r = check_mesh(m);
-  EXPECT_TRUE(r.ok()) << r.summary();
-}
+using test::expect_valid;
 
 double radius(const Vec3& p) { return std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]); }
 
@@ -111,31 +109,7 @@ TEST(LayerCases, HybridOutputReadBackMatches) {
   b.run();
   b.record_hybrids();
   ASSERT_FALSE(m.hybrids.empty());
-  const std::string path = std::string(LAMINA_BINARY_DIR) + "/layers_hybrid_roundtrip.msh";
-  Mesh compact = m;
-  compact.compact();
-  io::write_msh(compact, path);
-  Mesh back = io::read_msh(path);
-  std::remove(path.c_str());
-  back.build_adjacency();
-  expect_valid(back);
-  EXPECT_EQ(back.vert2coords, compact.vert2coords);
-  // Element level: the same prisms (as vertex lists) and the same other tets.
-  auto prisms = [](const Mesh& x) {
-    std::multiset<std::array<Index, 6>> s;
-    for (const auto& h : x.hybrids) s.insert(h.verts);
-    return s;
-  };
-  EXPECT_EQ(prisms(back), prisms(compact));
-  auto plain_tets = [](const Mesh& x) {
-    std::multiset<std::set<Index>> s;
-    const std::vector<Index> covered = tet2hybrid(x);
-    for (Index t = 0; t < x.num_tet_slots(); ++t)
-      if (x.tet_alive(t) && covered[t] == kInvalid) s.insert(std::set<Index>(x.tet(t), x.tet(t) + 4));
-    return s;
-  };
-  EXPECT_EQ(plain_tets(back), plain_tets(compact));
-  EXPECT_EQ(back.num_tris(), compact.num_tris());
+  test::expect_hybrid_roundtrip(m, "layers_hybrid_roundtrip");
 }
 
 TEST(LayerCases, SymmetryPlaneVerticesStayInThePlane) {

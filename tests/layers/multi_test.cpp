@@ -11,6 +11,7 @@
 
 #include "io/mesh_io.hpp"
 #include "io/msh.hpp"
+#include "layer_test_util.hpp"
 #include "layers/layers.hpp"
 #include "layers/report.hpp"
 #include "mesh/check.hpp"
@@ -26,10 +27,7 @@ namespace {
 
 constexpr Index kWall = 7;
 
-void expect_valid(const Mesh& m) {
-  ValidityReport r = check_mesh(m);
-  EXPECT_TRUE(r.ok()) << r.summary();
-}
+using test::expect_valid;
 
 // The unit box (n cells a side) minus the block of cells whose centroid
 // satisfies `removed`; faces of the removed block's boundary inside the box
@@ -217,28 +215,7 @@ TEST(MultiNormals, OpenRidgeHybridOutputReadsBack) {
   b.record_hybrids();
   expect_valid(m);
   ASSERT_FALSE(m.hybrids.empty());
-  Mesh compact = m;
-  compact.compact();
-  const std::string path = std::string(LAMINA_BINARY_DIR) + "/layers_multi_roundtrip.msh";
-  io::write_msh(compact, path);
-  Mesh back = io::read_msh(path);
-  std::remove(path.c_str());
-  back.build_adjacency();
-  expect_valid(back);
-  EXPECT_EQ(back.vert2coords, compact.vert2coords);
-  auto hybrids = [](const Mesh& x) {
-    std::multiset<std::array<Index, 6>> s;
-    for (const auto& h : x.hybrids) s.insert(h.verts);
-    return s;
-  };
-  EXPECT_EQ(hybrids(back), hybrids(compact));
-  auto tets = [](const Mesh& x) {
-    std::multiset<std::set<Index>> s;
-    for (Index t = 0; t < x.num_tet_slots(); ++t)
-      if (x.tet_alive(t)) s.insert(std::set<Index>(x.tet(t), x.tet(t) + 4));
-    return s;
-  };
-  EXPECT_EQ(tets(back), tets(compact));
+  test::expect_hybrid_roundtrip(m, "layers_multi_roundtrip");
 }
 
 // Without multi-normals the ridge columns follow the bisector: 45 deg skew.

@@ -10,19 +10,15 @@
 #include "mesh/check.hpp"
 #include "mesh/generate.hpp"
 #include "mesh/predicates.hpp"
+#include "operators_test_util.hpp"
 
 using namespace lamina;
+using test::boundary_of;
+using test::total_volume;
 
 namespace {
 
 Index lattice(int n, int i, int j, int k) { return i + (n + 1) * (j + (n + 1) * k); }
-
-double total_volume(const Mesh& m) {
-  double v = 0;
-  for (Index t = 0; t < m.num_tet_slots(); ++t)
-    if (m.tet_alive(t)) v += tet_volume(m, t);
-  return v;
-}
 
 void expect_valid(const Mesh& m) {
   CheckOptions o;
@@ -42,18 +38,6 @@ void expect_identical(const Mesh& a, const Mesh& b) {
   EXPECT_EQ(a.tri2tag, b.tri2tag);
   EXPECT_EQ(a.tri2face, b.tri2face);
   EXPECT_EQ(a.free_tets(), b.free_tets());
-}
-
-// Boundary triangles as a sorted multiset of (sorted vertex triple, tag).
-std::vector<std::array<Index, 4>> boundary_of(const Mesh& m) {
-  std::vector<std::array<Index, 4>> out;
-  for (Index k = 0; k < m.num_tris(); ++k) {
-    std::array<Index, 4> e{m.tri(k)[0], m.tri(k)[1], m.tri(k)[2], m.tri2tag[k]};
-    std::sort(e.begin(), e.begin() + 3);
-    out.push_back(e);
-  }
-  std::sort(out.begin(), out.end());
-  return out;
 }
 
 }  // namespace

@@ -20,8 +20,11 @@
 #include "mesh/check.hpp"
 #include "mesh/predicates.hpp"
 #include "operators/reinsert.hpp"
+#include "operators_test_util.hpp"
 
 using namespace lamina;
+using test::boundary_of;
+using test::total_volume;
 
 namespace {
 
@@ -36,24 +39,6 @@ Index nearest_vertex(const Mesh& m, const Vec3& x) {
     if (d < d_best) best = v, d_best = d;
   }
   return best;
-}
-
-double total_volume(const Mesh& m) {
-  double v = 0;
-  for (Index t = 0; t < m.num_tet_slots(); ++t)
-    if (m.tet_alive(t)) v += tet_volume(m, t);
-  return v;
-}
-
-std::vector<std::array<Index, 4>> boundary_of(const Mesh& m) {
-  std::vector<std::array<Index, 4>> out;
-  for (Index k = 0; k < m.num_tris(); ++k) {
-    std::array<Index, 4> e{m.tri(k)[0], m.tri(k)[1], m.tri(k)[2], m.tri2tag[k]};
-    std::sort(e.begin(), e.begin() + 3);
-    out.push_back(e);
-  }
-  std::sort(out.begin(), out.end());
-  return out;
 }
 
 Index live_verts(const Mesh& m) {
