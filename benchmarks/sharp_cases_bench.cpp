@@ -5,7 +5,7 @@
 // ridge, corner, saddle). Driven by benchmarks/sharp_cases.sh.
 //
 //   sharp_cases_bench --case NAME --mesh M.msh --wall 1[,..] [--slide 3[,..]]
-//       [--layers 20] [--growth 1.2] --first-height H --out DIR [--mode M]
+//       [--layers 20] [--growth 1.2] [--feature-angle 30] --first-height H --out DIR [--mode M]
 //
 // Modes: mono (merge_normals = false, direction smoothing on: mono-normal
 // with normal smoothing), merged (merge_normals = true, the default), multi
@@ -85,7 +85,7 @@ struct Args {
   std::string name, mesh, out = ".", mode = "merged";
   std::vector<Index> wall, slide;
   int layers = 20;
-  double growth = 1.2, first_height = 0;
+  double growth = 1.2, first_height = 0, feature_angle = 30;
 };
 
 std::vector<Index> parse_tags(const std::string& s) {
@@ -109,6 +109,7 @@ Args parse(int argc, char** argv) {
     else if (k == "--first-height") a.first_height = std::stod(v);
     else if (k == "--out") a.out = v;
     else if (k == "--mode") a.mode = v;
+    else if (k == "--feature-angle") a.feature_angle = std::stod(v);
     else throw_error("sharp_cases_bench: unknown option ", k);
   }
   if (a.name.empty() || a.mesh.empty() || a.wall.empty() || !(a.first_height > 0))
@@ -384,6 +385,7 @@ bool set_mode(const Args& a, LayerOptions& o) {
     o.merge_normals = true;
   }
   const bool has_multi = set_multi_normals(o, a.mode == "multi");
+  o.feature_angle_deg = a.feature_angle;
   return a.mode != "multi" || has_multi;
 }
 
