@@ -178,10 +178,7 @@ Vec3 LayerBuilder::step(Index c, int /*layer*/, bool* ok) {
   for (Index i = 0; i < ncols; ++i) {
     const Index col = cols_begin[i];
     for (Index k = wall2faces_start_[col]; k < wall2faces_start_[col + 1]; ++k) {
-      const auto& cols = face2cols_[wall2faces_[k]];
-      // Wall triangles point out of the domain: the interface normal is the opposite.
-      Vec3 n = unit_normal(m_.point(columns_[cols[0]].back()), m_.point(columns_[cols[2]].back()),
-                           m_.point(columns_[cols[1]].back()));
+      const Vec3& n = face_up_[wall2faces_[k]];
       if (n != Vec3{0, 0, 0}) normals[count++] = n;
     }
   }
@@ -244,21 +241,29 @@ void LayerBuilder::freeze_new_tets(Index c, Index /*q*/) {
   // on each vertex (a tet lies in the first prism whose bit all its
   // vertices carry).
   Index faces[64];
-  Index uverts[64 * 16 + 2];
   std::uint64_t umask[64 * 16 + 2];
   int nsets = 0, nu = 0;
-  std::uint64_t bloom = 0;  // bit v % 64 of every set vertex: most misses stop here
-  auto slot = [&](Index v) {
-    if (!(bloom >> (v & 63) & 1)) return -1;
-    for (int k = 0; k < nu; ++k)
-      if (uverts[k] == v) return k;
-    return -1;
-  };
-  for (Index v : {columns_[c].back(), new_top_[c]}) {  // in every set: looked up first
-    uverts[nu] = v;
-    umask[nu++] = 0;
-    bloom |= std::uint64_t{1} << (v & 63);
+  // Vertex -> its slot in umask: stamped per call (no clearing).
+  if (vslot_.size() < static_cast<std::size_t>(m_.num_verts())) {
+    vslot_.resize(m_.num_verts() + 1024, 0);
+    vslot_gen_.resize(vslot_.size(), 0);
   }
+  if (++vslot_stamp_ == 0) {
+    std::fill(vslot_gen_.begin(), vslot_gen_.end(), 0);
+    vslot_stamp_ = 1;
+  }
+  const std::uint32_t stamp = vslot_stamp_;
+  std::uint32_t* vgen = vslot_gen_.data();
+  int* vslot = vslot_.data();
+  auto slot = [&](Index v) { return vgen[v] == stamp ? vslot[v] : -1; };
+  auto add = [&](Index v) {
+    vgen[v] = stamp;
+    vslot[v] = nu;
+    umask[nu] = 0;
+    return nu++;
+  };
+  for (Index v : {columns_[c].back(), new_top_[c]})  // in every set
+    if (v != kInvalid && slot(v) < 0) add(v);
   // Wall faces of c, then its gap cells (ids offset by the face count).
   const Index nfaces = static_cast<Index>(face2cols_.size());
   const Index ngaps = col2gaps_start_[c + 1] - col2gaps_start_[c];
@@ -272,12 +277,7 @@ void LayerBuilder::freeze_new_tets(Index c, Index /*q*/) {
       for (Index v : {columns_[*col].back(), new_top_[*col]}) {
         if (v == kInvalid) continue;
         int u = slot(v);
-        if (u < 0) {
-          u = nu++;
-          uverts[u] = v;
-          umask[u] = 0;
-          bloom |= std::uint64_t{1} << (v & 63);
-        }
+        if (u < 0) u = add(v);
         umask[u] |= std::uint64_t{1} << s;
       }
   }
@@ -312,8 +312,14 @@ std::vector<Index> LayerBuilder::order_columns(const std::vector<Index>& todo, c
         const double uc = norm(sub(targets[u], m_.point(columns_[c].back())));
         if (cu < uc) ++wins[c];
       }
-  std::vector<Index> order = todo;
-  std::stable_sort(order.begin(), order.end(), [&](Index a, Index b) { return wins[a] > wins[b]; });
+  // Stable by decreasing wins: a counting sort (same order as stable_sort).
+  int most = 0;
+  for (Index c : todo) most = std::max(most, wins[c]);
+  std::vector<Index> start(static_cast<std::size_t>(most) + 2, 0);
+  for (Index c : todo) ++start[most - wins[c] + 1];
+  for (int k = 0; k <= most; ++k) start[k + 1] += start[k];
+  std::vector<Index> order(todo.size());
+  for (Index c : todo) order[start[most - wins[c]]++] = c;
   return order;
 }
 
@@ -327,8 +333,20 @@ bool LayerBuilder::next_layer() {
   for (int k = 0; k < layer_; ++k) below += layer_height(k);
   const Index nc = static_cast<Index>(columns_.size());
   new_top_.assign(nc, kInvalid);
-  face_tets_.assign(face2cols_.size(), {});
-  gap_tets_.assign(gaps_.size(), {});
+  // Emptied, not re-created: each face keeps its buffer from layer to layer.
+  face_tets_.resize(face2cols_.size());
+  for (auto& tets : face_tets_) tets.clear();
+  gap_tets_.resize(gaps_.size());
+  for (auto& tets : gap_tets_) tets.clear();
+  // The interface normal of every wall face at the layer's start (wall
+  // triangles point out of the domain: the opposite orientation), shared by
+  // its columns' steps and the smoothing's height test.
+  face_up_.resize(face2cols_.size());
+  for (std::size_t f = 0; f < face2cols_.size(); ++f) {
+    const auto& cols = face2cols_[f];
+    face_up_[f] = unit_normal(m_.point(columns_[cols[0]].back()), m_.point(columns_[cols[2]].back()),
+                              m_.point(columns_[cols[1]].back()));
+  }
   std::vector<Vec3> targets(nc, Vec3{0, 0, 0});
   std::vector<Index> todo;
   find_mates();
@@ -452,13 +470,9 @@ void LayerBuilder::smooth_layer(LayerStats& st) {
 // face plane by at least the layer height (1e-9 relative slack).
 bool LayerBuilder::keeps_height(Index c, Index bottom, const Vec3& x, double h) const {
   for (Index k = wall2faces_start_[c]; k < wall2faces_start_[c + 1]; ++k) {
-    const auto& cols = face2cols_[wall2faces_[k]];
-    Index v[3];
-    for (int i = 0; i < 3; ++i) {
-      const auto& col = columns_[cols[i]];
-      v[i] = new_top_[cols[i]] != kInvalid ? col[col.size() - 2] : col.back();
-    }
-    const Vec3 nrm = unit_normal(m_.point(v[0]), m_.point(v[2]), m_.point(v[1]));
+    // The face's bottoms (tops at the layer's start) have not moved since
+    // next_layer computed its normal.
+    const Vec3& nrm = face_up_[wall2faces_[k]];
     (void)bottom;
     if (dot(nrm, x) < h * (1 - 1e-9)) return false;
   }

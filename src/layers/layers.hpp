@@ -196,6 +196,7 @@ class LayerBuilder {
   std::vector<std::array<Index, 2>> col_slide_;  // up to two sliding planes of each column
   std::vector<std::array<Vec3, 2>> slide_normal_;  // their unit normals at the wall vertex
   std::vector<std::vector<Index>> face_tets_;  // wall face -> tets frozen for it in the current layer
+  std::vector<Vec3> face_up_;                  // wall face -> unit interface normal at the current layer's start
   std::vector<GapCell> gaps_;                  // gap cells between sub-columns
   std::vector<Index> col2gaps_, col2gaps_start_;  // CSR column -> gap cells
   std::vector<std::vector<Index>> gap_tets_;   // gap cell -> tets frozen for it in the current layer
@@ -210,6 +211,9 @@ class LayerBuilder {
   std::vector<LayerElement> elements_;
   std::vector<Index> new_top_;         // column -> vertex inserted in the current layer
   std::vector<Index> ball_, seed_;     // walk buffers
+  std::vector<int> vslot_;             // freeze_new_tets: vertex -> slot (valid where vslot_gen_ == vslot_stamp_)
+  std::vector<std::uint32_t> vslot_gen_;
+  std::uint32_t vslot_stamp_ = 0;
   std::vector<std::vector<Index>> mates_;  // column -> all active columns sharing its top (incl. itself), or empty
   int layer_ = 0;
   Index first_element_of_layer_ = 0;  // elements_ index where the current layer starts

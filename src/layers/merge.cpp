@@ -10,6 +10,7 @@
 // element is inverted. A merged point is inserted with the cavity seeded by
 // the union of the balls of the merged tops minus K.
 #include <algorithm>
+#include <cstdint>
 #include <numeric>
 
 #include "base/log.hpp"
@@ -98,10 +99,21 @@ std::vector<std::vector<Index>> LayerBuilder::merge_groups(const std::vector<Ind
   std::vector<Index> size(nc, 0);  // columns per group (at roots)
   for (Index c : todo) ++size[groups.find(c)];
   bool changed = opt_.merge_normals;
+  // A face's outcome depends only on the groups (root, size, target) of its
+  // columns: it is evaluated again only when one of them changed since its
+  // last evaluation (clock stamps; same merges in the same order).
+  const Index nfaces = static_cast<Index>(face2cols_.size());
+  std::vector<std::int64_t> seen_at(changed ? nfaces : 0, -1);
+  std::vector<std::int64_t> root_mod(changed ? nc : 0, 0);
+  std::int64_t clock = 0;
   for (int round = 0; changed && round < 8; ++round) {
     changed = false;
-    for (Index f = 0; f < static_cast<Index>(face2cols_.size()); ++f) {
+    for (Index f = 0; f < nfaces; ++f) {
       const auto& cols = face2cols_[f];
+      if (seen_at[f] >= 0 && root_mod[groups.find(cols[0])] <= seen_at[f] &&
+          root_mod[groups.find(cols[1])] <= seen_at[f] && root_mod[groups.find(cols[2])] <= seen_at[f])
+        continue;
+      seen_at[f] = clock;
       Vec3 b[3], q[3];
       bool moves[3];
       for (int i = 0; i < 3; ++i) {
@@ -133,6 +145,7 @@ std::vector<std::vector<Index>> LayerBuilder::merge_groups(const std::vector<Ind
       const Index r = groups.find(ri);
       size[r] = total;
       target[r] = scale(add(target[ri], target[rj]), 0.5);
+      root_mod[r] = ++clock;
       changed = true;
     }
   }

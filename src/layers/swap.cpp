@@ -90,6 +90,18 @@ double worst_ratio(const Mesh& m, const Split& a, const Split& b) {
   return w;
 }
 
+// worst_ratio(m, a, b) > bound, stopping at the first tet that reaches the
+// bound (the running minimum only decreases: the same answer).
+bool worst_above(const Mesh& m, const Split& a, const Split& b, double bound) {
+  double w = INFINITY;
+  for (const Split* s : {&a, &b})
+    for (const Tet& t : *s) {
+      w = std::min(w, shape(m, t));
+      if (w <= bound) return false;
+    }
+  return !(w <= bound);
+}
+
 bool all_positive(const Mesh& m, const Split& s) {
   for (const Tet& t : s)
     if (orient3d_sign(m.point(t[0]), m.point(t[1]), m.point(t[2]), m.point(t[3])) <= 0) return false;
@@ -211,7 +223,7 @@ static bool try_swap(Mesh& m, FrozenSet& frozen, LayerElement& e1, LayerElement&
   Split n1, n2;
   if (!split_with(e1.verts, d1, &n1) || !split_with(e2.verts, d2, &n2)) return false;
   if (!all_positive(m, n1) || !all_positive(m, n2)) return false;
-  if (worst_ratio(m, n1, n2) <= worst_ratio(m, s1, s2) * (1 + 1e-6)) return false;
+  if (!worst_above(m, n1, n2, worst_ratio(m, s1, s2) * (1 + 1e-6))) return false;
   replace_pair(m, frozen, e1, e2, n1, n2);
   return true;
 }
