@@ -48,9 +48,10 @@ Index Mesh::add_tet(Index a, Index b, Index c, Index d, Index tag) {
   if (!free_tets_.empty()) {
     t = free_tets_.back();
     free_tets_.pop_back();
-    Index* tv = &tet2verts[4 * t];
+    Index* tv = &tet2verts[4 * static_cast<std::size_t>(t)];
     tv[0] = a, tv[1] = b, tv[2] = c, tv[3] = d;
-    std::fill_n(&tet2tets[4 * t], 4, kNoLink);
+    FaceLink* tt = &tet2tets[4 * static_cast<std::size_t>(t)];
+    tt[0] = tt[1] = tt[2] = tt[3] = kNoLink;
     tet2tag[t] = tag;
   } else {
     t = num_tet_slots();
@@ -58,17 +59,24 @@ Index Mesh::add_tet(Index a, Index b, Index c, Index d, Index tag) {
     for (int i = 0; i < 4; ++i) tet2tets.push_back(kNoLink);
     tet2tag.push_back(tag);
   }
-  if (vert2tet.size() < vert2coords.size() / 3) vert2tet.resize(vert2coords.size() / 3, kInvalid);
-  vert2tet[a] = vert2tet[b] = vert2tet[c] = vert2tet[d] = t;
+  const std::size_t nv = vert2coords.size() / 3;
+  if (__builtin_expect(vert2tet.size() < nv, 0)) vert2tet.resize(nv, kInvalid);
+  Index* v2t = vert2tet.data();
+  v2t[a] = v2t[b] = v2t[c] = v2t[d] = t;
   return t;
 }
 
 void Mesh::remove_tet(Index t) {
-  Index* tv = &tet2verts[4 * t];
-  for (int i = 0; i < 4; ++i)
-    if (tv[i] >= 0 && tv[i] < static_cast<Index>(vert2tet.size()) && vert2tet[tv[i]] == t) vert2tet[tv[i]] = kInvalid;
+  Index* tv = &tet2verts[4 * static_cast<std::size_t>(t)];
+  const Index nv = static_cast<Index>(vert2tet.size());
+  Index* v2t = vert2tet.data();
+  for (int i = 0; i < 4; ++i) {
+    const Index v = tv[i];
+    if (static_cast<std::uint32_t>(v) < static_cast<std::uint32_t>(nv) && v2t[v] == t) v2t[v] = kInvalid;
+  }
   tv[0] = kInvalid;
-  std::fill_n(&tet2tets[4 * t], 4, kNoLink);
+  FaceLink* tt = &tet2tets[4 * static_cast<std::size_t>(t)];
+  tt[0] = tt[1] = tt[2] = tt[3] = kNoLink;
   free_tets_.push_back(t);
 }
 
@@ -122,14 +130,16 @@ void Mesh::ball(Index v, std::vector<Index>& out) const {
   if (t0 == kInvalid) return;
   const std::uint32_t gen = next_generation();  // mark_ covers every tet slot now
   std::uint32_t* mk = mark_.data();
+  const Index* t2v = tet2verts.data();
+  const FaceLink* t2t = tet2tets.data();
   mk[t0] = gen;
   out.push_back(t0);
   for (std::size_t k = 0; k < out.size(); ++k) {
-    const Index t = out[k];
-    const int lv = local_vertex(t, v);
-    const FaceLink* links = &tet2tets[4 * t];
+    const std::size_t at = 4 * static_cast<std::size_t>(out[k]);
+    const Index* tv = t2v + at;
+    const FaceLink* links = t2t + at;
     for (int i = 0; i < 4; ++i) {
-      if (i == lv) continue;  // the faces containing v are those not opposite it
+      if (tv[i] == v) continue;  // the faces containing v are those not opposite it
       const FaceLink l = links[i];
       if (!link_is_tet(l)) continue;
       const Index n = link_tet(l);

@@ -41,7 +41,9 @@ struct Orient3dFloat {
   double bound;
 };
 
-inline Orient3dFloat orient3d_float(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+// P: a Vec3 or a pointer to three coordinates (e.g. into Mesh::vert2coords).
+template <class P>
+inline Orient3dFloat orient3d_float(const P& a, const P& b, const P& c, const P& d) {
   const double bx = b[0] - a[0], by = b[1] - a[1], bz = b[2] - a[2];
   const double cx = c[0] - a[0], cy = c[1] - a[1], cz = c[2] - a[2];
   const double dx = d[0] - a[0], dy = d[1] - a[1], dz = d[2] - a[2];

@@ -9,19 +9,13 @@ void Cavity::reset(const Mesh& m) {
   tets_.clear();
   const std::size_t slots = static_cast<std::size_t>(m.num_tet_slots());
   if (mark_.size() < slots) mark_.resize(std::max(slots, mark_.size() + mark_.size() / 2), 0);  // amortised
-  if (++gen_ == 0) {
+  gen_ += 2;  // even: gen_ + 1 is connected()'s "reached" mark
+  if (gen_ == 0) {
     std::fill(mark_.begin(), mark_.end(), 0);
-    gen_ = 1;
+    gen_ = 2;
   }
 }
 
-bool Cavity::add(Index t) {
-  if (t >= static_cast<Index>(mark_.size())) mark_.resize(t + 1, 0);
-  if (mark_[t] == gen_) return false;
-  mark_[t] = gen_;
-  tets_.push_back(t);
-  return true;
-}
 
 void Cavity::external_faces(const Mesh& m, std::vector<FaceLink>& internal, std::vector<FaceLink>& boundary) const {
   internal.clear();
@@ -38,29 +32,27 @@ void Cavity::external_faces(const Mesh& m, std::vector<FaceLink>& internal, std:
 
 bool Cavity::connected(const Mesh& m) const {
   if (tets_.empty()) return true;
-  if (seen_.size() < mark_.size()) seen_.resize(mark_.size(), 0);
-  if (++seen_gen_ == 0) {
-    std::fill(seen_.begin(), seen_.end(), 0);
-    seen_gen_ = 1;
-  }
-  // Breadth-first over faces inside the cavity (stack_ is the queue).
-  std::uint32_t* seen = seen_.data();
-  const std::uint32_t* in = mark_.data();
+  // Breadth-first over faces inside the cavity (stack_ is the queue); a
+  // reached tet's mark is gen_ + 1 (one test per face), restored after.
+  std::uint32_t* mark = mark_.data();
+  const std::uint32_t in = gen_, reached = gen_ + 1;
   const Index limit = static_cast<Index>(mark_.size());
+  const FaceLink* tet2tets = m.tet2tets.data();
   stack_.clear();
   stack_.push_back(tets_[0]);
-  seen[tets_[0]] = seen_gen_;
+  mark[tets_[0]] = reached;
   for (std::size_t k = 0; k < stack_.size(); ++k) {
-    const FaceLink* links = &m.tet2tets[4 * static_cast<std::size_t>(stack_[k])];
+    const FaceLink* links = tet2tets + 4 * static_cast<std::size_t>(stack_[k]);
     for (int i = 0; i < 4; ++i) {
       const FaceLink l = links[i];
       if (!link_is_tet(l)) continue;
       const Index n = link_tet(l);
-      if (n >= limit || in[n] != gen_ || seen[n] == seen_gen_) continue;
-      seen[n] = seen_gen_;
+      if (n >= limit || mark[n] != in) continue;
+      mark[n] = reached;
       stack_.push_back(n);
     }
   }
+  for (Index t : stack_) mark[t] = in;
   return stack_.size() == tets_.size();
 }
 

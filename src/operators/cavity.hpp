@@ -21,7 +21,13 @@ class Cavity {
   void reset(const Mesh& m);
   bool contains(Index t) const { return t < static_cast<Index>(mark_.size()) && mark_[t] == gen_; }
   // Adds t; returns false if it was already in.
-  bool add(Index t);
+  bool add(Index t) {
+    if (t >= static_cast<Index>(mark_.size())) mark_.resize(t + 1, 0);
+    if (mark_[t] == gen_) return false;
+    mark_[t] = gen_;
+    tets_.push_back(t);
+    return true;
+  }
   const std::vector<Index>& tets() const { return tets_; }
   Index size() const { return static_cast<Index>(tets_.size()); }
 
@@ -35,10 +41,8 @@ class Cavity {
 
  private:
   std::vector<Index> tets_;
-  std::vector<std::uint32_t> mark_;
+  mutable std::vector<std::uint32_t> mark_;  // gen_ (even): in; gen_ + 1 only inside connected()
   std::uint32_t gen_ = 0;
-  mutable std::vector<std::uint32_t> seen_;  // connected(): its own marks
-  mutable std::uint32_t seen_gen_ = 0;
   mutable std::vector<Index> stack_;
 };
 
@@ -64,11 +68,14 @@ class EdgeTable {
   }
   // The value of key (a, b), inserted as `fresh` (and *inserted set) if absent.
   int& get(Index a, Index b, int fresh, bool* inserted) {
+    const std::uint32_t gen = gen_;  // locals: the slot stores below may alias members
+    const std::size_t mask = mask_;
+    Slot* slots = slots_.data();
     std::size_t h = (static_cast<std::uint32_t>(a) * 0x9E3779B1u) ^ (static_cast<std::uint32_t>(b) * 0x85EBCA77u);
-    for (h = (h ^ (h >> 15)) & mask_;; h = (h + 1) & mask_) {
-      Slot& s = slots_[h];
-      if (s.gen != gen_) {
-        s = {a, b, fresh, gen_};
+    for (h = (h ^ (h >> 15)) & mask;; h = (h + 1) & mask) {
+      Slot& s = slots[h];
+      if (s.gen != gen) {
+        s = {a, b, fresh, gen};
         *inserted = true;
         return s.value;
       }

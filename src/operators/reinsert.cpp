@@ -18,6 +18,24 @@ bool slides_on(const MoveConstraint& c, Index tag) {
   return false;
 }
 
+// The exact fallback of positive_with (out of line: rarely taken).
+[[gnu::noinline]] bool positive_exact(const double* const q[4]) {
+  Vec3 w[4];
+  for (int k = 0; k < 4; ++k) w[k] = {q[k][0], q[k][1], q[k][2]};
+  return detail::orient3d_sign_exact(w[0], w[1], w[2], w[3]) > 0;
+}
+
+// Tet tv (vertex ids into xyz) with local vertex i replaced by point:
+// positive? orient3d_sign on the coordinates in place, no copies.
+inline bool positive_with(const double* xyz, const Index* tv, int i, const Vec3& point) {
+  const double* q[4] = {xyz + 3 * static_cast<std::size_t>(tv[0]), xyz + 3 * static_cast<std::size_t>(tv[1]),
+                        xyz + 3 * static_cast<std::size_t>(tv[2]), xyz + 3 * static_cast<std::size_t>(tv[3])};
+  q[i] = point.data();
+  const detail::Orient3dFloat o = detail::orient3d_float(q[0], q[1], q[2], q[3]);
+  if (__builtin_expect(std::fabs(o.det) > o.bound, 1)) return o.det > 0;
+  return positive_exact(q);
+}
+
 }  // namespace
 
 // A new point on a ridge (two sliding surfaces) collinear with a boundary
@@ -47,11 +65,7 @@ void Reinserter::finish(Status s) { stats_.status.add(s); }
 
 // The tet of face f with its opposite vertex replaced by point: positive?
 bool Reinserter::visible(FaceLink f, const Vec3& point) const {
-  const Index* v = m_.tet(link_tet(f));
-  const int i = link_face(f);
-  Vec3 p[4];
-  for (int k = 0; k < 4; ++k) p[k] = k == i ? point : m_.point(v[k]);
-  return orient3d_sign(p[0], p[1], p[2], p[3]) > 0;
+  return positive_with(m_.vert2coords.data(), m_.tet(link_tet(f)), link_face(f), point);
 }
 
 // New boundary triangle (a, b, target) replacing (a, b, c) on the same side:
@@ -135,17 +149,23 @@ Status Reinserter::grow_volume(Index p, const Vec3& target, const FrozenSet* fro
   faces_ready_ = next == 0;
   internal_.clear();
   boundary_.clear();
+  const double* xyz = m_.vert2coords.data();  // the mesh does not change here
+  const Index* tet2verts = m_.tet2verts.data();
+  const FaceLink* tet2tets = m_.tet2tets.data();
   for (; next < cavity_.tets().size(); ++next) {
     const Index t = cavity_.tets()[next];
+    const Index* tv = tet2verts + 4 * static_cast<std::size_t>(t);
+    const FaceLink* links = tet2tets + 4 * static_cast<std::size_t>(t);
+    const int lp = p != kInvalid ? m_.local_vertex(t, p) : -1;
     for (int i = 0; i < 4; ++i) {
-      const FaceLink l = m_.mirror(t, i);
+      const FaceLink l = links[i];
       if (link_is_tri(l)) {  // surface part
         boundary_.push_back(link_tet_face(t, i));
         continue;
       }
       if (link_is_tet(l) && cavity_.contains(link_tet(l))) continue;
-      if ((p != kInvalid && m_.tet(t)[i] != p && m_.local_vertex(t, p) >= 0) ||  // face holds P
-          visible(link_tet_face(t, i), target)) {
+      if ((lp >= 0 && lp != i) ||  // face holds P
+          positive_with(xyz, tv, i, target)) {
         internal_.push_back(link_tet_face(t, i));
         continue;
       }
@@ -229,6 +249,8 @@ Status Reinserter::surface_part(Index p, const Vec3& target, const MoveConstrain
   std::vector<FaceLink> local;
   std::vector<FaceLink>& blocked = blocking ? *blocking : local;
   blocked.clear();
+  if (comps_.empty())  // no boundary triangle: nothing below applies
+    return cavity_.size() > options_.max_cavity_tets ? Status::CavityTooLarge : Status::Applied;
   for (auto& comp : comps_) {
     // Type (iii): a moving P's own surface, or the surface a new point lies on.
     comp.slides = p != kInvalid ? comp.contains_vertex : slides_on(c, comp.tag);

@@ -72,28 +72,35 @@ Status Reinserter::make_plan(Index p, const Vec3& target, const MoveConstraint& 
   std::size_t npairs = 0;  // entries written (2 per pair)
   std::size_t once = 0;    // edges used once so far
   std::uint32_t* vmark = vmark_.data();
-  for (std::size_t k = 0; k < plan_.cone.size(); ++k) {
-    const FaceLink f = plan_.cone[k];
-    const int s = link_face(f);
-    const Index* tv = m_.tet(link_tet(f));
-    const int* fv = kFaceVerts[s];
-    const Index v[3] = {tv[fv[0]], tv[fv[1]], tv[fv[2]]};
-    for (int e = 0; e < 3; ++e) {
-      const Index a = v[e], b = v[e == 2 ? 0 : e + 1];
-      vmark[a] = gen;
-      const int side = static_cast<int>(4 * k) + fv[e == 0 ? 2 : e - 1];
-      bool fresh = false;
-      int& first = edges_.get(a < b ? a : b, a < b ? b : a, side, &fresh);
-      if (fresh) {
-        ++once;
-        continue;
-      }
-      if (first < 0) return Status::Topology;  // a third user
-      pairs[npairs++] = first;
-      pairs[npairs++] = side;
-      first = -1;
-      --once;
+  const Index* tet2verts = m_.tet2verts.data();
+  // One use of edge (a, b) by side `side`; false on a third user.
+  auto use = [&](Index a, Index b, int side) {
+    bool fresh = false;
+    int& first = edges_.get(a < b ? a : b, a < b ? b : a, side, &fresh);
+    if (fresh) {
+      ++once;
+      return true;
     }
+    if (first < 0) return false;
+    pairs[npairs] = first;
+    pairs[npairs + 1] = side;
+    npairs += 2;
+    first = -1;
+    --once;
+    return true;
+  };
+  const std::size_t ncone = plan_.cone.size();
+  for (std::size_t k = 0; k < ncone; ++k) {
+    const FaceLink f = plan_.cone[k];
+    const int* fv = kFaceVerts[link_face(f)];
+    const Index* tv = tet2verts + (f & ~3);  // f = 4 t + s: the tet's vertices
+    const Index v0 = tv[fv[0]], v1 = tv[fv[1]], v2 = tv[fv[2]];
+    vmark[v0] = vmark[v1] = vmark[v2] = gen;
+    // Edge (v_e, v_e+1) is the side of the new tet opposite the face's
+    // third vertex.
+    const int base = static_cast<int>(4 * k);
+    if (!use(v0, v1, base + fv[2]) || !use(v1, v2, base + fv[0]) || !use(v2, v0, base + fv[1]))
+      return Status::Topology;  // a third user
   }
   plan_.pairs.resize(npairs);
   if (once != plan_.fan.size() / 3) return Status::Topology;
@@ -113,14 +120,16 @@ Status Reinserter::make_plan(Index p, const Vec3& target, const MoveConstraint& 
   }
 
   // Vertices of the cavity on no cone face disappear; features must not.
-  for (Index t : cavity_.tets())
+  for (Index t : cavity_.tets()) {
+    const Index* tv = tet2verts + 4 * static_cast<std::size_t>(t);
     for (int i = 0; i < 4; ++i) {
-      const Index v = m_.tet(t)[i];
-      if (v != p && vmark_[v] != gen) {
-        vmark_[v] = gen;  // once
+      const Index v = tv[i];
+      if (v != p && vmark[v] != gen) {
+        vmark[v] = gen;  // once
         plan_.dead.push_back(v);
       }
     }
+  }
   std::sort(plan_.dead.begin(), plan_.dead.end());
   for (Index v : plan_.dead) {
     VertexClass k = m_.vert2class[v];
@@ -140,23 +149,45 @@ Status Reinserter::make_plan(Index p, const Vec3& target, const MoveConstraint& 
 // H - C_P + B_P. p == kInvalid inserts a new vertex at target.
 void Reinserter::commit(Index p, const Vec3& target) {
   auto& cone = scratch_.cone;
-  cone.clear();
-  for (FaceLink f : plan_.cone) {
-    const Index t = link_tet(f);
-    ConeFace cf;
-    std::copy_n(m_.tet(t), 4, cf.verts.begin());
-    cf.tag = m_.tet2tag[t];
-    cf.slot = link_face(f);
-    cf.outside = m_.mirror(t, cf.slot);
-    cone.push_back(cf);
+  const std::size_t nnew = plan_.cone.size();
+  cone.resize(nnew);
+  {
+    const Index* tet2verts = m_.tet2verts.data();
+    const FaceLink* tet2tets = m_.tet2tets.data();
+    for (std::size_t k = 0; k < nnew; ++k) {
+      const FaceLink f = plan_.cone[k];
+      const Index t = link_tet(f);
+      ConeFace& cf = cone[k];
+      std::copy_n(tet2verts + 4 * static_cast<std::size_t>(t), 4, cf.verts.begin());
+      cf.tag = m_.tet2tag[t];
+      cf.slot = link_face(f);
+      cf.outside = tet2tets[f];  // mirror(t, slot): f == 4 t + slot
+    }
   }
   auto& slide_tris = scratch_.slide_tris;
   slide_tris.clear();
   for (FaceLink f : plan_.slide) slide_tris.push_back(link_tri_index(m_.mirror(link_tet(f), link_face(f))));
   last_cavity_ = cavity_.size();
   stats_.add_cavity(last_cavity_);
-  for (Index t : cavity_.tets()) m_.remove_tet(t);
-  new_tets_.clear();
+  // Removing every cavity tet and adding the new ones with add_tet would
+  // hand the new tets the freed slots last-freed first, then the slots
+  // already free (last first), then new slots at the end: the same slots are
+  // taken here directly, the end ones in one resize. Reused slots' vert2tet
+  // entries need no clearing: every vertex of the cavity is on a new tet
+  // (which rewrites it) or dies (plan_.dead).
+  const std::vector<Index>& old = cavity_.tets();
+  const std::size_t nold = old.size();
+  const std::size_t reused = std::min(nold, nnew);
+  for (std::size_t k = 0; k + reused < nold; ++k) m_.remove_tet(old[k]);
+  const std::size_t popped = std::min(m_.free_tets().size(), nnew - reused);  // by add_tet
+  const std::size_t appended = nnew - reused - popped;
+  const Index first_appended = m_.num_tet_slots();
+  if (appended > 0) {
+    const std::size_t slots = static_cast<std::size_t>(first_appended) + appended;
+    m_.tet2verts.resize(4 * slots, kInvalid);
+    m_.tet2tets.resize(4 * slots, kNoLink);
+    m_.tet2tag.resize(slots, 0);
+  }
   if (p == kInvalid)
     p = m_.add_vertex(target);
   else
@@ -165,18 +196,48 @@ void Reinserter::commit(Index p, const Vec3& target) {
   // The new tets' side faces (P, a, b) sharing an edge (a, b) were paired
   // by make_plan (plan_.pairs); the unpaired ones get fan triangles,
   // created in edge order.
-  for (ConeFace& cf : cone) {
+  if (m_.vert2tet.size() < static_cast<std::size_t>(m_.num_verts())) m_.vert2tet.resize(m_.num_verts(), kInvalid);
+  new_tets_.resize(nnew);
+  Index* nts = new_tets_.data();
+  for (std::size_t k = reused; k < reused + popped; ++k) {
+    ConeFace& cf = cone[k];
     cf.verts[cf.slot] = p;
-    const Index nt = m_.add_tet(cf.verts[0], cf.verts[1], cf.verts[2], cf.verts[3], cf.tag);
-    new_tets_.push_back(nt);
-    if (link_is_tet(cf.outside))
-      m_.set_adjacency(nt, cf.slot, link_tet(cf.outside), link_face(cf.outside));
-    else if (link_is_tri(cf.outside))
-      m_.link_boundary(nt, cf.slot, link_tri_index(cf.outside));
+    nts[k] = m_.add_tet(cf.verts[0], cf.verts[1], cf.verts[2], cf.verts[3], cf.tag);  // vert2tet as below
   }
+  Index* vert2tet = m_.vert2tet.data();  // add_tet does not resize it now
+  Index* tet2verts = m_.tet2verts.data();
+  FaceLink* tet2tets = m_.tet2tets.data();
+  Index* tet2tag = m_.tet2tag.data();
+  for (std::size_t k = 0; k < nnew; ++k) {
+    ConeFace& cf = cone[k];
+    Index nt;
+    if (k >= reused && k < reused + popped) {
+      nt = nts[k];
+      for (Index v : cf.verts) vert2tet[v] = nt;  // the order add_tet would have left
+    } else {
+      cf.verts[cf.slot] = p;
+      nt = k < reused ? old[nold - 1 - k] : first_appended + static_cast<Index>(k - reused - popped);
+      nts[k] = nt;
+      const std::size_t at = 4 * static_cast<std::size_t>(nt);
+      std::copy_n(cf.verts.begin(), 4, tet2verts + at);
+      std::fill_n(tet2tets + at, 4, kNoLink);
+      tet2tag[nt] = cf.tag;
+      for (Index v : cf.verts) vert2tet[v] = nt;
+    }
+    const FaceLink out = cf.outside;
+    if (link_is_tet(out)) {
+      tet2tets[4 * static_cast<std::size_t>(nt) + cf.slot] = out;
+      tet2tets[out] = link_tet_face(nt, cf.slot);
+    } else if (link_is_tri(out)) {
+      m_.link_boundary(nt, cf.slot, link_tri_index(out));
+    }
+  }
+  const int* pairs = plan_.pairs.data();
   for (std::size_t k = 0; k < plan_.pairs.size(); k += 2) {
-    const int x = plan_.pairs[k], y = plan_.pairs[k + 1];
-    m_.set_adjacency(new_tets_[x >> 2], x & 3, new_tets_[y >> 2], y & 3);
+    const int x = pairs[k], y = pairs[k + 1];
+    const FaceLink lx = link_tet_face(nts[x >> 2], x & 3), ly = link_tet_face(nts[y >> 2], y & 3);
+    tet2tets[lx] = ly;
+    tet2tets[ly] = lx;
   }
   const std::size_t singles = 3 * cone.size() - plan_.pairs.size();
   if (singles > 0) {
