@@ -119,17 +119,9 @@ void LayerBuilder::collect_wall() {
     face2cols_.push_back(cols);
   }
   const Index nc = static_cast<Index>(wall_verts_.size());
-  wall2faces_start_.assign(nc + 1, 0);
-  for (const auto& f : face2cols_)
-    for (Index c : f) ++wall2faces_start_[c + 1];
-  for (Index c = 0; c < nc; ++c) wall2faces_start_[c + 1] += wall2faces_start_[c];
-  wall2faces_.resize(wall2faces_start_[nc]);
-  std::vector<Index> fill(wall2faces_start_.begin(), wall2faces_start_.end() - 1);
-  for (Index f = 0; f < static_cast<Index>(face2cols_.size()); ++f)
-    for (Index c : face2cols_[f]) wall2faces_[fill[c]++] = f;
-
   columns_.assign(nc, {});
   for (Index c = 0; c < nc; ++c) columns_[c] = {wall_verts_[c]};
+  rebuild_wall2faces();
   column_layers_.assign(nc, 0);
   column_stop_.assign(nc, ColumnStop::Active);
   column_status_.assign(nc, Status::Applied);

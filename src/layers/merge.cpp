@@ -15,6 +15,7 @@
 
 #include "base/log.hpp"
 #include "layers/layers.hpp"
+#include "layers/union_find.hpp"
 #include "mesh/hybrid.hpp"
 #include "mesh/predicates.hpp"
 #include "mesh/vec3.hpp"
@@ -25,15 +26,6 @@ namespace {
 // Most columns one merged point may serve.
 constexpr Index kMaxGroup = 6;
 
-struct UnionFind {
-  std::vector<Index> parent;
-  explicit UnionFind(Index n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  Index find(Index x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void unite(Index a, Index b) { parent[find(a)] = find(b); }
-};
 
 // The predicted element of a face with bottoms b and tops q (tops may
 // coincide where columns are merged) is valid when some cut of the prism

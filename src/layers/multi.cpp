@@ -19,6 +19,7 @@
 #include <numeric>
 
 #include "layers/layers.hpp"
+#include "layers/union_find.hpp"
 #include "mesh/hybrid.hpp"
 #include "mesh/predicates.hpp"
 #include "mesh/vec3.hpp"
@@ -26,14 +27,6 @@
 namespace lamina {
 namespace {
 
-struct DisjointSets {
-  std::vector<int> parent;
-  explicit DisjointSets(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  int find(int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-};
 
 // Inward unit normal of a wall triangle (wall triangles point out of the domain).
 Vec3 inward_normal(const Mesh& m, Index tri) {
@@ -83,7 +76,7 @@ int LayerBuilder::fan_sectors(Index v, const std::vector<FanFace>& fan, std::vec
                               std::vector<SplitEdgeRef>& split) const {
   const double cos_feature = std::cos(opt_.feature_angle_deg * M_PI / 180.0);
   const int nf = static_cast<int>(fan.size());
-  DisjointSets sets(nf);
+  UnionFind sets(nf);
   for (int a = 0; a < nf; ++a)
     for (int b = 0; b < nf; ++b) {
       if (fan[a].x != fan[b].y) continue;  // a = (v, x, y), b = (v, z, x): they share v-x
@@ -95,7 +88,7 @@ int LayerBuilder::fan_sectors(Index v, const std::vector<FanFace>& fan, std::vec
       if (dot(na, nb) < cos_feature)
         split.push_back({fan[a].face, fan[b].face, v, fan[a].x});
       else
-        sets.parent[sets.find(a)] = sets.find(b);
+        sets.unite(a, b);
     }
   std::vector<int> roots;
   sector.assign(nf, 0);
