@@ -22,6 +22,16 @@ layers=${LAMINA_SHARP_LAYERS:-20}
 growth=${LAMINA_SHARP_GROWTH:-1.2}
 tmo=${LAMINA_PEER_TIMEOUT:-600}
 py=/usr/bin/python3
+# The peers' Python modules (Debian packages): installed when missing and root.
+if ! "$py" -c 'import gmsh, netgen' 2>/dev/null; then
+  if [ "$(id -u)" = 0 ]; then
+    echo "sharp_peers.sh: installing python3-gmsh python3-netgen" >&2
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq python3-gmsh python3-netgen >/dev/null
+  else
+    echo "sharp_peers.sh: needs python3-gmsh and python3-netgen (apt-get install python3-gmsh python3-netgen)" >&2
+    exit 1
+  fi
+fi
 mkdir -p "$out"
 out=$(cd "$out" && pwd)
 # case -> "geo | gmsh args | wall tag | first height" (as sharp_cases.sh)
