@@ -13,24 +13,13 @@
 
 #include "base/error.hpp"
 #include "io/mesh_io.hpp"
+#include "layer_test_util.hpp"
 #include "layers/features.hpp"
 
 using namespace lamina;
+using test::gmsh_case;
 
 namespace {
-
-// Runs gmsh -3 on tests/data/<geo> into the build dir and reads the mesh.
-Mesh gmsh_case(const std::string& name) {
-  const std::string out = std::string(LAMINA_BINARY_DIR) + "/tests/features_" + std::to_string(::getpid()) + "_" +
-                          name + ".msh";
-  const std::string cmd = "gmsh -3 " + std::string(LAMINA_SOURCE_DIR) + "/tests/data/" + name + ".geo -o " + out +
-                          " -format msh41 > " + out + ".log 2>&1";
-  if (std::system(cmd.c_str()) != 0) throw_error("gmsh failed: ", cmd);
-  Mesh m = io::read_mesh(out);  // builds adjacency, orients boundary triangles outward
-  std::remove(out.c_str());
-  std::remove((out + ".log").c_str());
-  return m;
-}
 
 FeatureReport case_features(const std::string& name, Mesh* keep = nullptr) {
   Mesh m = gmsh_case(name);

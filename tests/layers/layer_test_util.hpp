@@ -3,11 +3,16 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <set>
 #include <string>
 
+#include "base/error.hpp"
+#include "io/mesh_io.hpp"
 #include "io/msh.hpp"
 #include "mesh/check.hpp"
 #include "mesh/hybrid.hpp"
@@ -17,6 +22,20 @@ namespace lamina::test {
 inline void expect_valid(const Mesh& m) {
   const ValidityReport r = check_mesh(m);
   EXPECT_TRUE(r.ok()) << r.summary();
+}
+
+// Runs gmsh -3 on tests/data/<name>.geo into the build dir and reads the
+// mesh (adjacency built, boundary triangles oriented outward).
+inline Mesh gmsh_case(const std::string& name) {
+  const std::string out =
+      std::string(LAMINA_BINARY_DIR) + "/tests/case_" + std::to_string(::getpid()) + "_" + name + ".msh";
+  const std::string cmd = "gmsh -3 " + std::string(LAMINA_SOURCE_DIR) + "/tests/data/" + name + ".geo -o " + out +
+                          " -format msh41 > " + out + ".log 2>&1";
+  if (std::system(cmd.c_str()) != 0) throw_error("gmsh failed: ", cmd);
+  Mesh m = io::read_mesh(out);
+  std::remove(out.c_str());
+  std::remove((out + ".log").c_str());
+  return m;
 }
 
 // Writes m (hybrids recorded) as MSH, reads it back and expects the same

@@ -22,6 +22,7 @@
 #include "base/error.hpp"
 
 using namespace lamina;
+using test::gmsh_case;
 
 namespace {
 
@@ -115,18 +116,6 @@ double max_skew_near(const Mesh& m, const LayerBuilder& b, Near near, Index* pri
 
 bool on_ridge(const Vec3& p) { return std::abs(p[0] - 0.5) < 1e-9 && std::abs(p[2] - 0.5) < 1e-9; }
 bool at_corner(const Vec3& p) { return dist(p, Vec3{0.5, 0.5, 0.5}) < 1e-9; }
-
-// Runs gmsh -3 on tests/data/<geo> into the build dir and reads the mesh.
-Mesh gmsh_case(const std::string& name) {
-  const std::string out = std::string(LAMINA_BINARY_DIR) + "/tests/multi_" + std::to_string(::getpid()) + "_" + name + ".msh";
-  const std::string cmd = "gmsh -3 " + std::string(LAMINA_SOURCE_DIR) + "/tests/data/" + name + ".geo -o " + out +
-                          " -format msh41 > " + out + ".log 2>&1";
-  if (std::system(cmd.c_str()) != 0) throw_error("gmsh failed: ", cmd);
-  Mesh m = io::read_mesh(out);
-  std::remove(out.c_str());
-  std::remove((out + ".log").c_str());
-  return m;
-}
 
 // On the bl_cube body (|x|, |y|, |z| <= 0.5): an edge point, a corner.
 bool cube_edge(const Vec3& p) {
@@ -325,4 +314,33 @@ TEST(MultiNormals, CubeBodyRidgesAndCornersAreStructured) {
     ASSERT_EQ(r.coverage.count(1), 1u);
     EXPECT_EQ(r.coverage.at(1).full_fraction, 1.0);
   }
+}
+
+// The saddle body (tests/data/bl_saddle.geo): its vertex at the origin has
+// faces whose normals surround it, so no direction sees them all. The
+// layers must end valid with that column stopped for that reason, and the
+// ridges and corners around it still split and covered.
+TEST(MultiNormals, SaddleCornerEndsValid) {
+  Mesh m = gmsh_case("bl_saddle");
+  LayerOptions o;
+  o.layers = 6;
+  o.first_height = 0.3 / 500;
+  o.growth = 1.2;
+  o.wall_tags = {1};
+  LayerBuilder b(m, o);
+  while (b.next_layer()) {
+    const ValidityReport v = check_mesh(m);
+    ASSERT_TRUE(v.ok()) << v.summary();
+  }
+  const LayerReport r = make_layer_report(m, b, o);
+  EXPECT_TRUE(r.valid);
+  EXPECT_GT(b.num_split_columns(), 0);
+  bool saddle_stopped = false;
+  for (Index c = 0; c < static_cast<Index>(b.wall_verts().size()); ++c) {
+    const Vec3 p = m.point(b.wall_verts()[c]);
+    if (std::abs(p[0]) + std::abs(p[1]) + std::abs(p[2]) < 1e-12)
+      saddle_stopped |= b.column_stops()[c] == ColumnStop::NoNormal && b.column_layers()[c] == 0;
+  }
+  EXPECT_TRUE(saddle_stopped);
+  EXPECT_GT(r.coverage.at(1).full_fraction, 0.85);
 }
