@@ -24,19 +24,6 @@ double wedge_profile(WedgeProfile p, double a, double x, double x0, double x1) {
 
 Mesh make_wedge_box(const WedgeOptions& o) { return generate_box(o.nx, o.ny, o.nz, o.lower, o.upper); }
 
-namespace {
-
-std::vector<Index> bottom_vertices(const Mesh& m, Index tag) {
-  std::vector<Index> out;
-  for (Index k = 0; k < m.num_tris(); ++k)
-    if (m.tri2tag[k] == tag) out.insert(out.end(), m.tri(k), m.tri(k) + 3);
-  std::sort(out.begin(), out.end());
-  out.erase(std::unique(out.begin(), out.end()), out.end());
-  return out;
-}
-
-}  // namespace
-
 WedgeStepReport move_bottom(Mesh& m, WedgeProfile profile, double amplitude, const WedgeOptions& o,
                             const std::string& name) {
   WedgeStepReport r;
@@ -46,7 +33,7 @@ WedgeStepReport move_bottom(Mesh& m, WedgeProfile profile, double amplitude, con
   r.tets_before = m.num_live_tets();
   classify_vertices(m);
   const std::vector<MoveConstraint> vert2constraint = vertex_constraints(m);
-  const std::vector<Index> bottom = bottom_vertices(m, o.bottom_tag);
+  const std::vector<Index> bottom = surface_vertices(m, o.bottom_tag);
   std::vector<std::pair<Index, Vec3>> targets;
   for (Index v : bottom) {
     const Vec3 p = m.point(v);

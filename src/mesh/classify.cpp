@@ -53,6 +53,15 @@ bool is_ridge_group(const Mesh& m, const std::vector<EdgeUse>& uses, std::size_t
 
 }  // namespace
 
+std::vector<Index> surface_vertices(const Mesh& m, Index tag) {
+  std::vector<Index> out;
+  for (Index k = 0; k < m.num_tris(); ++k)
+    if (m.tri2tag[k] == tag) out.insert(out.end(), m.tri(k), m.tri(k) + 3);
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
 VertexTags vertex_tags(const Mesh& m) {
   const Index n = m.num_verts();
   std::vector<std::pair<Index, Index>> vert_tag;

@@ -45,6 +45,8 @@ struct VertexTags {
   const Index* begin(Index v) const { return tags.data() + offset[v]; }
 };
 VertexTags vertex_tags(const Mesh& m);
+// The distinct vertices of the boundary triangles with this tag, ascending.
+std::vector<Index> surface_vertices(const Mesh& m, Index tag);
 
 struct ClassCounts {
   Index unknown = 0, interior = 0, surface = 0, ridge = 0, corner = 0, dead = 0;

@@ -39,7 +39,26 @@ void dihedral_range(const Vec3 (&n)[4], const double (&area2)[4], TetQuality& q)
   q.max_dihedral_deg = hi;
 }
 
+// Mean ratio 12 (3V)^(2/3) / sum l^2, sign of V; 0 when flat or degenerate.
+double mean_ratio_of(double volume, double sum_l2) {
+  const double v3 = 3.0 * std::fabs(volume);
+  if (!(sum_l2 > 0 && v3 > 0)) return 0;
+  const double r = std::cbrt(v3);
+  return std::copysign(12.0 * r * r / sum_l2, volume);
+}
+
 }  // namespace
+
+double tet_mean_ratio(const Mesh& m, Index t) {
+  const Index* v = m.tet(t);
+  const Vec3 p[4] = {m.point(v[0]), m.point(v[1]), m.point(v[2]), m.point(v[3])};
+  double sum_l2 = 0;
+  for (const auto& e : kEdgeVerts) {
+    const Vec3 d = sub(p[e[1]], p[e[0]]);
+    sum_l2 += dot(d, d);
+  }
+  return mean_ratio_of(orient3d_value(p[0], p[1], p[2], p[3]) / 6.0, sum_l2);
+}
 
 TetQuality tet_quality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   const Vec3 p[4] = {a, b, c, d};
@@ -65,12 +84,8 @@ TetQuality tet_quality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& 
   }
   dihedral_range(n, area2, q);
 
-  // Mean ratio 12 (3V)^(2/3) / sum l^2, sign of V.
+  q.mean_ratio = mean_ratio_of(q.volume, sum_l2);
   const double v3 = 3.0 * std::fabs(q.volume);
-  if (sum_l2 > 0 && v3 > 0) {
-    const double r = std::cbrt(v3);
-    q.mean_ratio = std::copysign(12.0 * r * r / sum_l2, q.volume);
-  }
   // Aspect ratio: longest edge / (2 sqrt 6 inradius), inradius = 3|V| / area.
   const double inradius = area_sum > 0 ? v3 / area_sum : 0.0;
   q.aspect_ratio = inradius > 0 ? std::sqrt(max_l2) / (2.0 * std::sqrt(6.0) * inradius) : kInf;

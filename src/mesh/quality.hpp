@@ -22,6 +22,8 @@ struct TetQuality {
 // Inverted tets have the angles and aspect ratio of their mirror image.
 TetQuality tet_quality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 TetQuality tet_quality(const Mesh& m, Index t);
+// tet_quality(m, t).mean_ratio alone (the same value, without the angles).
+double tet_mean_ratio(const Mesh& m, Index t);
 
 struct Histogram {
   double lo = 0, hi = 1;                // range of the bins; values outside go to the end bins

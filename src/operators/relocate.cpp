@@ -5,31 +5,14 @@
 #include <vector>
 
 #include "mesh/predicates.hpp"
-#include "mesh/vec3.hpp"
+#include "mesh/quality.hpp"
 
 namespace lamina {
 namespace {
 
-// tet_quality(m, t).mean_ratio without the dihedral angles and aspect ratio
-// (same arithmetic in the same order: the same value, bit for bit).
-double mean_ratio(const Mesh& m, Index t) {
-  const Index* v = m.tet(t);
-  const Vec3 p[4] = {m.point(v[0]), m.point(v[1]), m.point(v[2]), m.point(v[3])};
-  const double volume = orient3d_value(p[0], p[1], p[2], p[3]) / 6.0;
-  double sum_l2 = 0;
-  for (const auto& e : kEdgeVerts) {
-    const Vec3 d = sub(p[e[1]], p[e[0]]);
-    sum_l2 += dot(d, d);
-  }
-  const double v3 = 3.0 * std::fabs(volume);
-  if (!(sum_l2 > 0 && v3 > 0)) return 0;
-  const double r = std::cbrt(v3);
-  return std::copysign(12.0 * r * r / sum_l2, volume);
-}
-
 double worst_mean_ratio(const Mesh& m, const std::vector<Index>& ball) {
   double worst = INFINITY;
-  for (Index t : ball) worst = std::min(worst, mean_ratio(m, t));
+  for (Index t : ball) worst = std::min(worst, tet_mean_ratio(m, t));
   return worst;
 }
 
@@ -38,7 +21,7 @@ double worst_mean_ratio(const Mesh& m, const std::vector<Index>& ball) {
 bool below(const Mesh& m, const std::vector<Index>& ball, double bound) {
   double worst = INFINITY;
   for (Index t : ball) {
-    worst = std::min(worst, mean_ratio(m, t));
+    worst = std::min(worst, tet_mean_ratio(m, t));
     if (worst < bound) return true;
   }
   return false;

@@ -20,19 +20,10 @@
 namespace lamina {
 namespace {
 
-std::vector<Index> tag_vertices(const Mesh& m, Index tag) {
-  std::vector<Index> out;
-  for (Index k = 0; k < m.num_tris(); ++k)
-    if (m.tri2tag[k] == tag) out.insert(out.end(), m.tri(k), m.tri(k) + 3);
-  std::sort(out.begin(), out.end());
-  out.erase(std::unique(out.begin(), out.end()), out.end());
-  return out;
-}
-
 // Largest |r - R| / R over the sphere's vertices.
 double sphere_error(const Mesh& m) {
   double worst = 0;
-  for (Index v : tag_vertices(m, test::kSphereTag))
+  for (Index v : surface_vertices(m, test::kSphereTag))
     worst = std::max(worst, std::abs(test::radius(m.point(v)) - test::kSphereRadius) / test::kSphereRadius);
   return worst;
 }
@@ -62,7 +53,7 @@ TEST(Reproject, RefinedSphereGoesBackOntoTheSphere) {
   expect_valid(m);
   // The linear refinement put new wall vertices on the flat facets: inside the ball.
   Index inside = 0;
-  for (Index v : tag_vertices(m, test::kSphereTag))
+  for (Index v : surface_vertices(m, test::kSphereTag))
     inside += test::radius(m.point(v)) < test::kSphereRadius * (1 - 1e-6);
   ASSERT_GT(inside, 100);
   ASSERT_GT(sphere_error(m), 1e-3);
@@ -86,7 +77,7 @@ Index add_wall_layer(Mesh& m, double h, StatusCounts& counts) {
   classify_vertices(m);
   Reinserter ins(m);
   Index applied = 0;
-  for (Index v : tag_vertices(m, test::kSphereTag)) {
+  for (Index v : surface_vertices(m, test::kSphereTag)) {
     const Vec3 p = m.point(v);
     const double r = test::radius(p);
     const Vec3 q{p[0] * (r + h) / r, p[1] * (r + h) / r, p[2] * (r + h) / r};
@@ -100,7 +91,7 @@ Index add_wall_layer(Mesh& m, double h, StatusCounts& counts) {
 TEST(Reproject, ThroughAThinLayerOfAspectRatio1e4) {
   const auto files = test::sphere_case(0.25, "layer");
   Mesh m = io::read_mesh(files.fine);
-  const Index wall = static_cast<Index>(tag_vertices(m, test::kSphereTag).size());
+  const Index wall = static_cast<Index>(surface_vertices(m, test::kSphereTag).size());
   const double h = 1e-4 * mean_edge_length(m, test::kSphereTag);
   StatusCounts inserted;
   const Index applied = add_wall_layer(m, h, inserted);
@@ -134,7 +125,7 @@ TEST(Reproject, DiscreteGeometryPullsPerturbedVerticesBack) {
   const auto vert2constraint = vertex_constraints(m);
   Reinserter mover(m);
   Index pushed = 0;
-  for (Index v : tag_vertices(m, test::kSphereTag)) {
+  for (Index v : surface_vertices(m, test::kSphereTag)) {
     if (m.vert2class[v] != VertexClass::Surface) continue;
     const Vec3 p = m.point(v);
     const double s = (test::radius(p) + 1e-3) / test::radius(p);
