@@ -10,17 +10,11 @@
 #include "layers/normals.hpp"
 #include "mesh/hybrid.hpp"
 #include "mesh/predicates.hpp"
+#include "mesh/vec3.hpp"
 #include "operators/relocate.hpp"
 
 namespace lamina {
 namespace {
-
-Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
 
 // Unit normal of (a, b, c) (right-hand rule); zero when degenerate.
 Vec3 unit_normal(const Vec3& a, const Vec3& b, const Vec3& c) {
@@ -155,7 +149,7 @@ void LayerBuilder::collect_wall() {
 }
 
 // The step x of column c for the current layer (see normals.hpp).
-Vec3 LayerBuilder::step(Index c, int /*layer*/, bool* ok) {
+Vec3 LayerBuilder::step(Index c, bool* ok) {
   // The incident face normals: on the stack for the usual valences.
   // Merged columns share their top: the faces of all of them count.
   const Index self[1] = {c};
@@ -214,7 +208,7 @@ bool LayerBuilder::insert_column(Index c, const Vec3& q) {
   if (s != Status::Applied) return false;
   if (static_cast<Index>(vert2wall_.size()) < m_.num_verts()) vert2wall_.resize(m_.num_verts(), kInvalid);
   new_top_[c] = nv;
-  freeze_new_tets(c, nv);
+  freeze_new_tets(c);
   return true;
 }
 
@@ -228,7 +222,7 @@ MoveConstraint LayerBuilder::slide_constraint(Index c) const {
 
 // New tets of q lying inside the prism (or pyramid, tet) of a wall face of
 // column c join K (the paper's K1, K2, K3).
-void LayerBuilder::freeze_new_tets(Index c, Index /*q*/) {
+void LayerBuilder::freeze_new_tets(Index c) {
   // The vertex sets of the prisms around the column, as one bit per prism
   // on each vertex (a tet lies in the first prism whose bit all its
   // vertices carry).
@@ -349,7 +343,7 @@ bool LayerBuilder::next_layer() {
       continue;
     }
     bool ok = false;
-    const Vec3 x = step(c, layer_, &ok);
+    const Vec3 x = step(c, &ok);
     if (!ok) {
       column_stop_[c] = ColumnStop::NoNormal;
       continue;
@@ -450,7 +444,7 @@ void LayerBuilder::smooth_layer(LayerStats& st) {
       const double xl = norm(x);
       if (!(xl > 0)) continue;
       for (auto& v : x) v *= len / xl;
-      if (!keeps_height(c, bottom, x, st.height) || !project_to_slides(c, x)) continue;
+      if (!keeps_height(c, x, st.height) || !project_to_slides(c, x)) continue;
       Vec3 target;
       for (int i = 0; i < 3; ++i) target[i] = b[i] + x[i];
       if (relocate_vertex(m_, new_top_[c], target) == Status::Applied) ++st.smoothed;
@@ -460,12 +454,11 @@ void LayerBuilder::smooth_layer(LayerStats& st) {
 
 // The step x from the layer's base vertex offsets every incident interface
 // face plane by at least the layer height (1e-9 relative slack).
-bool LayerBuilder::keeps_height(Index c, Index bottom, const Vec3& x, double h) const {
+bool LayerBuilder::keeps_height(Index c, const Vec3& x, double h) const {
   for (Index k = wall2faces_start_[c]; k < wall2faces_start_[c + 1]; ++k) {
     // The face's bottoms (tops at the layer's start) have not moved since
     // next_layer computed its normal.
     const Vec3& nrm = face_up_[wall2faces_[k]];
-    (void)bottom;
     if (dot(nrm, x) < h * (1 - 1e-9)) return false;
   }
   return true;

@@ -145,17 +145,17 @@ class LayerBuilder {
 
  private:
   void collect_wall();
-  Vec3 step(Index w, int k, bool* ok);
+  Vec3 step(Index w, bool* ok);
   bool insert_column(Index w, const Vec3& q);
   MoveConstraint slide_constraint(Index c) const;
-  void freeze_new_tets(Index w, Index q);
+  void freeze_new_tets(Index w);
   void collect_elements(LayerStats& st);
   void smooth_layer(LayerStats& st);
   void swap_diagonals(LayerStats& st);
   std::vector<std::vector<Index>> merge_groups(const std::vector<Index>& todo, std::vector<Vec3>& targets);
   bool insert_group(const std::vector<Index>& group, const Vec3& q);
   void find_mates();
-  bool keeps_height(Index c, Index bottom, const Vec3& x, double h) const;
+  bool keeps_height(Index c, const Vec3& x, double h) const;
   bool project_to_slides(Index c, Vec3& x) const;
   std::vector<Index> order_columns(const std::vector<Index>& todo, const std::vector<Vec3>& targets) const;
   // multi.cpp

@@ -176,7 +176,7 @@ bool LayerBuilder::insert_group(const std::vector<Index>& group, const Vec3& q) 
   if (s != Status::Applied) return false;
   for (Index c : group) new_top_[c] = nv;
   // K: new tets inside the (collapsed) prism of a face of the group.
-  for (Index c : group) freeze_new_tets(c, nv);
+  for (Index c : group) freeze_new_tets(c);
   return true;
 }
 

@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "mesh/vec3.hpp"
+
 namespace lamina {
 namespace {
-
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 bool feasible(const Vec3& x, const Vec3* n, int count) {
   for (int i = 0; i < count; ++i)
