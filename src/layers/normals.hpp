@@ -23,8 +23,14 @@ struct MostNormal {
   double visibility = 0;  // min_i n . n_i (> 0 when ok)
 };
 
-// Solves the QP exactly by enumerating active sets of one, two and three
-// constraints (the optimum in 3D has at most three). normals must be unit.
+// Solves the QP through its dual: x = p / |p|^2 where p is the point of the
+// convex hull of the normals nearest the origin (Gilbert's iteration, a
+// simplex of at most three normals, a few steps). ok is false when count is
+// 0, some normal is not finite, or |p| (the best visibility) is below 1e-9:
+// the hull holds the origin (antipodal normals, a saddle). When ok,
+// n_i . x >= 1 for every i up to rounding, |x| = 1 / visibility, and x is
+// the optimum to rounding, including nearly parallel and repeated normals.
+// normals must be unit; count is small (a vertex's faces, up to ~40).
 MostNormal most_normal(const Vec3* normals, int count);
 
 }  // namespace lamina
