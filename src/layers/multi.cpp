@@ -3,7 +3,10 @@
 //
 // A wall vertex whose faces turn by more than the feature angle across a
 // convex edge gets one column per smooth sector of its faces (the faces
-// between two such edges, edge-adjacent): the sub-columns share the wall
+// between two such edges, edge-adjacent; a mixed corner's closed ridges stay
+// inside a sector, and it is split only when each sector and the whole fan
+// are visible; where a single open ridge ends and its one sector would lean
+// over 45 deg, a smooth fan edge is cut too): the sub-columns share the wall
 // vertex, and each wall-face corner at it points at the sub-column of its
 // sector, so every sector is extruded along the most normal direction of its
 // own faces. A sub-column is inserted with the cavity seeded by the shells of
@@ -19,6 +22,7 @@
 #include <numeric>
 
 #include "layers/layers.hpp"
+#include "layers/normals.hpp"
 #include "layers/union_find.hpp"
 #include "mesh/hybrid.hpp"
 #include "mesh/predicates.hpp"
@@ -32,6 +36,71 @@ namespace {
 Vec3 inward_normal(const Mesh& m, Index tri) {
   const Vec3 a = m.point(m.tri(tri)[0]), b = m.point(m.tri(tri)[1]), c = m.point(m.tri(tri)[2]);
   return unit(cross(sub(c, a), sub(b, a)));
+}
+
+// Every sector's faces (fan faces with that sector id) are seen by one
+// direction with visibility above min_visibility.
+template <class Fan>
+bool sectors_visible(const Mesh& m, const std::vector<Index>& wall_tris, const Fan& fan, const std::vector<int>& sector,
+                     int ns, double min_visibility) {
+  std::vector<Vec3> normals;
+  for (int s = 0; s < ns; ++s) {
+    normals.clear();
+    for (std::size_t a = 0; a < fan.size(); ++a)
+      if (sector[a] == s) normals.push_back(inward_normal(m, wall_tris[fan[a].face]));
+    const MostNormal mn = most_normal(normals.data(), static_cast<int>(normals.size()));
+    if (!mn.ok || mn.visibility < min_visibility) return false;
+  }
+  return true;
+}
+
+// Most normal direction of the `count` fan faces from position `from` (cyclic).
+template <class Fan>
+MostNormal arc_normal(const Mesh& m, const std::vector<Index>& wall_tris, const Fan& fan, int from, int count) {
+  const int nf = static_cast<int>(fan.size());
+  std::vector<Vec3> normals;
+  for (int k = 0; k < count; ++k) normals.push_back(inward_normal(m, wall_tris[fan[(from + k) % nf].face]));
+  return most_normal(normals.data(), static_cast<int>(normals.size()));
+}
+
+// A closed fan where a single open ridge ends (with closed ridges: the
+// vertical edge of a box standing on a floor) is one sector, whose column
+// leans by acos(visibility) (54.7 deg at the box corner). When that is over
+// 45 deg, a second cut along a smooth fan edge (the one giving the best
+// least visibility of the two arcs; the two arcs' directions must diverge
+// across it, as over an open ridge) makes two sectors, each leaning less:
+// the box corner's floor splits along its diagonal, 45 deg on every face.
+template <class Fan, class Splits>
+int split_ridge_end(const Mesh& m, const std::vector<Index>& wall_tris, double cos_feature, Index v, const Fan& fan,
+                    std::vector<int>& sector, Splits& split) {
+  const int nf = static_cast<int>(fan.size());
+  if (nf < 4 || fan.back().y != fan[0].x) return 1;
+  const MostNormal whole = arc_normal(m, wall_tris, fan, 0, nf);
+  if (!whole.ok || whole.visibility >= std::cos(45.0 * M_PI / 180.0) - 1e-9) return 1;
+  int cut = 0;  // the ridge lies before fan[cut]
+  while (cut < nf && fan[cut].face != split.back().f) ++cut;
+  if (cut == nf) return 1;
+  auto normal_of = [&](int k) { return inward_normal(m, wall_tris[fan[(k + nf) % nf].face]); };
+  int best = -1;
+  double best_vis = whole.visibility + std::sin(5.0 * M_PI / 180.0);  // at least ~5 deg better
+  for (int d = 1; d < nf; ++d) {
+    const int j = (cut + d) % nf;  // second cut before fan[j]: arcs [cut, j) and [j, cut)
+    if (dot(normal_of(j - 1), normal_of(j)) < cos_feature) continue;  // smooth edges only
+    const MostNormal n1 = arc_normal(m, wall_tris, fan, cut, d), n2 = arc_normal(m, wall_tris, fan, j, nf - d);
+    if (!n1.ok || !n2.ok || std::min(n1.visibility, n2.visibility) <= best_vis) continue;
+    // Diverging across the edge v-fan[j].x: each direction leans to its own side.
+    const Vec3 d12 = sub(n1.n, n2.n), pv = m.point(v);
+    if (dot(d12, sub(m.point(fan[j].y), pv)) >= 0 || dot(d12, sub(m.point(fan[(j + nf - 1) % nf].x), pv)) <= 0)
+      continue;
+    best = j;
+    best_vis = std::min(n1.visibility, n2.visibility);
+  }
+  if (best < 0) return 1;
+  split.push_back({fan[best].face, fan[(best + nf - 1) % nf].face, v, fan[best].x});
+  // Sector ids in fan order: fan[0]'s arc is 0.
+  auto first_arc = [&](int k) { return (k - cut + nf) % nf < (best - cut + nf) % nf; };
+  for (int k = 0; k < nf; ++k) sector[k] = first_arc(k) == first_arc(0) ? 0 : 1;
+  return 2;
 }
 
 }  // namespace
@@ -70,13 +139,20 @@ bool LayerBuilder::vertex_fan(Index c, std::vector<FanFace>& fan) const {
 
 // Sectors of a fan (sector id per face, ids in fan order): faces joined
 // across edges that are not open ridges; the open-ridge edges go to `split`.
-// A vertex that also has a closed (concave) ridge edge (saddles, mixed
-// corners) counts as one sector: it stays mono-normal (merged normals).
+// A closed (concave) ridge edge stays inside its sector (the normals cross
+// there: the sector's most normal direction bisects it, as a mono column
+// would). A mixed corner (open and closed ridges) is split like an open one
+// when every sector is visible on its own (most_normal of its faces, with
+// visibility above cos 85 deg); otherwise, and at saddles, it counts as one
+// sector: mono-normal (merged normals). A fan where one open ridge ends may
+// get a second cut (split_ridge_end).
 int LayerBuilder::fan_sectors(Index v, const std::vector<FanFace>& fan, std::vector<int>& sector,
                               std::vector<SplitEdgeRef>& split) const {
   const double cos_feature = std::cos(opt_.feature_angle_deg * M_PI / 180.0);
   const int nf = static_cast<int>(fan.size());
   UnionFind sets(nf);
+  bool closed = false;
+  const std::size_t split0 = split.size();
   for (int a = 0; a < nf; ++a)
     for (int b = 0; b < nf; ++b) {
       if (fan[a].x != fan[b].y) continue;  // a = (v, x, y), b = (v, z, x): they share v-x
@@ -84,11 +160,12 @@ int LayerBuilder::fan_sectors(Index v, const std::vector<FanFace>& fan, std::vec
       const Vec3 nb = inward_normal(m_, wall_tris_[fan[b].face]);
       // Open (convex): b's far vertex lies behind a's plane.
       const bool open = dot(na, sub(m_.point(fan[b].x), m_.point(v))) < 0;
-      if (dot(na, nb) < cos_feature && !open) return 1;  // a closed ridge too: mixed vertex, mono-normal
-      if (dot(na, nb) < cos_feature)
+      if (dot(na, nb) < cos_feature && open) {
         split.push_back({fan[a].face, fan[b].face, v, fan[a].x});
-      else
+      } else {
+        closed = closed || dot(na, nb) < cos_feature;
         sets.unite(a, b);
+      }
     }
   std::vector<int> roots;
   sector.assign(nf, 0);
@@ -98,7 +175,19 @@ int LayerBuilder::fan_sectors(Index v, const std::vector<FanFace>& fan, std::vec
     sector[a] = static_cast<int>(it - roots.begin());
     if (it == roots.end()) roots.push_back(r);
   }
-  return static_cast<int>(roots.size());
+  const int ns = static_cast<int>(roots.size());
+  if (ns == 1 && split.size() == split0 + 1)
+    return split_ridge_end(m_, wall_tris_, cos_feature, v, fan, sector, split);
+  if (!closed || ns < 2) return ns;
+  // A saddle (no direction sees the whole fan) stays whole too: its sectors
+  // would close around the empty cone.
+  const std::vector<int> whole(fan.size(), 0);
+  if (sectors_visible(m_, wall_tris_, fan, whole, 1, 0.0) &&
+      sectors_visible(m_, wall_tris_, fan, sector, ns, std::cos(85.0 * M_PI / 180.0)))
+    return ns;
+  split.resize(split0);
+  sector.assign(nf, 0);
+  return 1;
 }
 
 // A new column at wall vertex v, a sibling of column c (same slides).

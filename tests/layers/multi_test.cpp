@@ -117,6 +117,32 @@ double max_skew_near(const Mesh& m, const LayerBuilder& b, Near near, Index* pri
 bool on_ridge(const Vec3& p) { return std::abs(p[0] - 0.5) < 1e-9 && std::abs(p[2] - 0.5) < 1e-9; }
 bool at_corner(const Vec3& p) { return dist(p, Vec3{0.5, 0.5, 0.5}) < 1e-9; }
 
+// Mixed corner: the L-shaped slab z < 0.5, x < 0.5 or y < 0.5 removed. At
+// (0.5, 0.5, 0.5) the top meets the two vertical faces over open ridges,
+// and the vertical faces meet over a closed one (the L's inner edge).
+Mesh mixed_corner_case(int n) {
+  return box_minus(n, [](const Vec3& c) { return c[2] < 0.5 && (c[0] < 0.5 || c[1] < 0.5); });
+}
+
+// First height of column c over h0: its first step, the lowest over the
+// planes of the wall faces it stands on.
+double first_height_ratio(const Mesh& m, const LayerBuilder& b, Index c, double h0) {
+  const Vec3 step = sub(m.point(b.column_vertex(c, 1)), m.point(b.column_vertex(c, 0)));
+  double h = INFINITY;
+  for (Index f = 0; f < static_cast<Index>(b.wall_tris().size()); ++f)
+    for (Index u : b.face_columns()[f])
+      if (u == c) h = std::min(h, dot(step, inward(m, b.wall_tris()[f])));
+  return h / h0;
+}
+
+// A block standing on a floor: the slab z < 0.25 and the block x, y < 0.5,
+// z < 0.625 removed. The block's vertical (open) edge x = y = 0.5 ends on
+// the floor at (0.5, 0.5, 0.25) between two closed ridges (the block's foot).
+Mesh block_on_floor_case(int n) {
+  return box_minus(n, [](const Vec3& c) { return c[2] < 0.25 || (c[0] < 0.5 && c[1] < 0.5 && c[2] < 0.625); });
+}
+bool at_foot(const Vec3& p) { return dist(p, Vec3{0.5, 0.5, 0.25}) < 1e-9; }
+
 // On the bl_cube body (|x|, |y|, |z| <= 0.5): an edge point, a corner.
 bool cube_edge(const Vec3& p) {
   int on = 0;
@@ -343,4 +369,144 @@ TEST(MultiNormals, SaddleCornerEndsValid) {
   }
   EXPECT_TRUE(saddle_stopped);
   EXPECT_GT(r.coverage.at(1).full_fraction, 0.85);
+  // The mixed corner at (0.288, 0.799, -0.529) (four open ridges and one
+  // closed, its fan barely visible as a whole: one column would need a step
+  // 30 times the height, capped at 3) is split into sectors each visible on
+  // its own: every column has its first height, its prisms stand within
+  // 45 deg of their faces.
+  EXPECT_GE(r.first_height_ratio.min, 0.95);
+  Index prisms = 0;
+  auto mixed = [](const Vec3& p) { return dist(p, Vec3{0.288, 0.799, -0.529}) < 1e-9; };
+  const double skew = max_skew_near(m, b, mixed, &prisms);
+  EXPECT_GT(prisms, 0);
+  EXPECT_LE(skew, 45.0);
+}
+
+// A mixed corner (two open ridges, one closed) whose sectors are each
+// visible: split into two sub-columns, the top sector along its own normal,
+// the two vertical faces (across the closed ridge) along their bisector,
+// instead of one column along (1, 1, 1) (54.7 deg on every face). Valid
+// after every layer, every column reaches every layer with its height.
+TEST(MultiNormals, MixedCornerSplitsIntoVisibleSectors) {
+  const int n = 8, layers = 4;
+  for (bool multi : {true, false}) {
+    SCOPED_TRACE(multi ? "multi-normals" : "mono-normals");
+    Mesh m = mixed_corner_case(n);
+    expect_valid(m);
+    LayerOptions o = options(layers, multi, {1, 2, 3, 4, 5});
+    LayerBuilder b(m, o);
+    Index corner_cols = 0;
+    for (Index w : b.wall_verts()) corner_cols += at_corner(m.point(w));
+    EXPECT_EQ(corner_cols, multi ? 2 : 1);
+    for (int k = 0; k < layers; ++k) {
+      b.next_layer();
+      const ValidityReport v = check_mesh(m);
+      ASSERT_TRUE(v.ok()) << "layer " << k << ": " << v.summary();
+      EXPECT_EQ(b.stats().back().inserted, b.stats().back().attempted) << "layer " << k;
+    }
+    // Skew of the prisms at the corner, top faces (normal +z) and the others.
+    double top = 0, side = 0;
+    Index prisms = 0;
+    for (const LayerElement& e : b.elements()) {
+      if (e.base != ElementBase::Face || e.is_tet || e.type != HybridType::Prism) continue;
+      for (int i = 0; i < 3; ++i) {
+        if (!at_corner(m.point(e.verts[i]))) continue;
+        ++prisms;
+        const Vec3 nrm = inward(m, e.wall_tri);
+        const Vec3 edge = unit(sub(m.point(e.verts[i + 3]), m.point(e.verts[i])));
+        const double deg = std::acos(std::min(1.0, dot(edge, nrm))) * 180.0 / M_PI;
+        (nrm[2] > 0.99 ? top : side) = std::max(nrm[2] > 0.99 ? top : side, deg);
+      }
+    }
+    EXPECT_GT(prisms, 0);
+    if (multi) {
+      EXPECT_LE(top, 5.0);
+      EXPECT_LE(side, 45.5);  // the closed ridge's bisector
+    } else {
+      EXPECT_GT(top, 50.0);
+      EXPECT_GT(side, 50.0);
+    }
+    const LayerReport r = make_layer_report(m, b, o);
+    EXPECT_TRUE(r.valid);
+    EXPECT_GE(r.first_height_ratio.min, 0.95);
+    for (Index c = 0; c < static_cast<Index>(b.wall_verts().size()); ++c)
+      EXPECT_EQ(b.column_layers()[c], layers) << "column " << c;
+  }
+}
+
+// The wing-tip configuration (tests/data/bl_tip.geo): a swept blade with a
+// sharp trailing edge ending at a flat tip. The tip's trailing-edge vertex
+// gets one sub-column per sector (trailing edge, two tip edges: three),
+// every column reaches every layer, valid after each; off the symmetry
+// plane every column has its first height and the tip corner's prisms
+// stand square on their faces.
+TEST(MultiNormals, SweptBladeTipCornerIsStructured) {
+  Mesh m = gmsh_case("bl_tip");
+  LayerOptions o;
+  o.layers = 6;
+  o.first_height = 0.08 / 500;
+  o.growth = 1.2;
+  o.wall_tags = {1};
+  o.slide_tags = {3};
+  LayerBuilder b(m, o);
+  auto tip_te = [](const Vec3& p) { return dist(p, Vec3{1.4, 0.6, 0}) < 1e-9; };
+  Index tip_cols = 0;
+  for (Index w : b.wall_verts()) tip_cols += tip_te(m.point(w));
+  EXPECT_EQ(tip_cols, 3);
+  for (int k = 0; k < o.layers; ++k) {
+    b.next_layer();
+    const ValidityReport v = check_mesh(m);
+    ASSERT_TRUE(v.ok()) << "layer " << k << ": " << v.summary();
+    EXPECT_EQ(b.stats().back().inserted, b.stats().back().attempted) << "layer " << k;
+  }
+  Index off_plane = 0;
+  for (Index c = 0; c < static_cast<Index>(b.wall_verts().size()); ++c) {
+    EXPECT_EQ(b.column_layers()[c], o.layers) << "column " << c;
+    if (b.column_layers()[c] < 1 || m.point(b.wall_verts()[c])[1] < 1e-9) continue;
+    ++off_plane;
+    EXPECT_GE(first_height_ratio(m, b, c, o.first_height), 0.95) << "column " << c;
+  }
+  EXPECT_GT(off_plane, 100);
+  Index prisms = 0;
+  EXPECT_LE(max_skew_near(m, b, tip_te, &prisms), 5.0);
+  EXPECT_GT(prisms, 0);
+  EXPECT_TRUE(make_layer_report(m, b, o).valid);
+}
+
+// An open ridge ending between two closed ones (the block's vertical edge at
+// its foot): one sector, whose column would lean 54.7 deg. It is split
+// along a floor edge into two sectors leaning 45 deg each (the block's
+// sides with their half of the floor), the floor edge getting a gap element
+// like an open ridge. Valid after every layer, every column reaches every
+// layer with its height.
+TEST(MultiNormals, RidgeEndingAtClosedRidgesSplitsAlongTheFloor) {
+  const int n = 8, layers = 4;
+  for (bool multi : {true, false}) {
+    SCOPED_TRACE(multi ? "multi-normals" : "mono-normals");
+    Mesh m = block_on_floor_case(n);
+    expect_valid(m);
+    LayerOptions o = options(layers, multi, {1, 2, 3, 4});
+    LayerBuilder b(m, o);
+    Index foot_cols = 0;
+    for (Index w : b.wall_verts()) foot_cols += at_foot(m.point(w));
+    EXPECT_EQ(foot_cols, multi ? 2 : 1);
+    for (int k = 0; k < layers; ++k) {
+      b.next_layer();
+      const ValidityReport v = check_mesh(m);
+      ASSERT_TRUE(v.ok()) << "layer " << k << ": " << v.summary();
+      EXPECT_EQ(b.stats().back().inserted, b.stats().back().attempted) << "layer " << k;
+    }
+    Index prisms = 0;
+    const double skew = max_skew_near(m, b, at_foot, &prisms);
+    EXPECT_GT(prisms, 0);
+    if (multi)
+      EXPECT_LE(skew, 45.5);
+    else
+      EXPECT_GT(skew, 50.0);
+    const LayerReport r = make_layer_report(m, b, o);
+    EXPECT_TRUE(r.valid);
+    EXPECT_GE(r.first_height_ratio.min, 0.95);
+    for (Index c = 0; c < static_cast<Index>(b.wall_verts().size()); ++c)
+      EXPECT_EQ(b.column_layers()[c], layers) << "column " << c;
+  }
 }
