@@ -114,7 +114,10 @@ void LayerBuilder::collect_wall() {
   }
   const Index nc = static_cast<Index>(wall_verts_.size());
   columns_.assign(nc, {});
-  for (Index c = 0; c < nc; ++c) columns_[c] = {wall_verts_[c]};
+  for (Index c = 0; c < nc; ++c) {
+    columns_[c].reserve(static_cast<std::size_t>(std::min(opt_.layers, 64)) + 1);  // no reallocation per layer
+    columns_[c].push_back(wall_verts_[c]);
+  }
   rebuild_wall2faces();
   column_layers_.assign(nc, 0);
   column_stop_.assign(nc, ColumnStop::Active);
@@ -208,6 +211,7 @@ bool LayerBuilder::insert_column(Index c, const Vec3& q) {
   if (s != Status::Applied) return false;
   if (static_cast<Index>(vert2wall_.size()) < m_.num_verts()) vert2wall_.resize(m_.num_verts(), kInvalid);
   new_top_[c] = nv;
+  set_top_col(nv, c);
   freeze_new_tets(c);
   return true;
 }
@@ -222,82 +226,23 @@ MoveConstraint LayerBuilder::slide_constraint(Index c) const {
 
 // New tets of q lying inside the prism (or pyramid, tet) of a wall face of
 // column c join K (the paper's K1, K2, K3).
-void LayerBuilder::freeze_new_tets(Index c) {
-  // The vertex sets of the prisms around the column, as one bit per prism
-  // on each vertex (a tet lies in the first prism whose bit all its
-  // vertices carry).
-  Index faces[64];
-  std::uint64_t umask[64 * 16 + 2];
-  int nsets = 0, nu = 0;
-  // Vertex -> its slot in umask: stamped per call (no clearing).
-  if (vslot_.size() < static_cast<std::size_t>(m_.num_verts())) {
-    vslot_.resize(m_.num_verts() + 1024, 0);
-    vslot_gen_.resize(vslot_.size(), 0);
-  }
-  if (++vslot_stamp_ == 0) {
-    std::fill(vslot_gen_.begin(), vslot_gen_.end(), 0);
-    vslot_stamp_ = 1;
-  }
-  const std::uint32_t stamp = vslot_stamp_;
-  std::uint32_t* vgen = vslot_gen_.data();
-  int* vslot = vslot_.data();
-  auto slot = [&](Index v) { return vgen[v] == stamp ? vslot[v] : -1; };
-  auto add = [&](Index v) {
-    vgen[v] = stamp;
-    vslot[v] = nu;
-    umask[nu] = 0;
-    return nu++;
-  };
-  for (Index v : {columns_[c].back(), new_top_[c]})  // in every set
-    if (v != kInvalid && slot(v) < 0) add(v);
-  // Wall faces of c, then its gap cells (ids offset by the face count).
-  const Index nfaces = static_cast<Index>(face2cols_.size());
-  const Index ngaps = col2gaps_start_[c + 1] - col2gaps_start_[c];
-  for (Index k = wall2faces_start_[c]; k < wall2faces_start_[c + 1] + ngaps && nsets < 64; ++k) {
-    const int s = nsets++;
-    const bool gap = k >= wall2faces_start_[c + 1];
-    faces[s] = gap ? nfaces + col2gaps_[col2gaps_start_[c] + k - wall2faces_start_[c + 1]] : wall2faces_[k];
-    const Index* cb = gap ? gaps_[faces[s] - nfaces].cols.data() : face2cols_[faces[s]].data();
-    const Index* ce = gap ? cb + gaps_[faces[s] - nfaces].cols.size() : cb + 3;
-    for (const Index* col = cb; col != ce; ++col)
-      for (Index v : {columns_[*col].back(), new_top_[*col]}) {
-        if (v == kInvalid) continue;
-        int u = slot(v);
-        if (u < 0) u = add(v);
-        umask[u] |= std::uint64_t{1} << s;
-      }
-  }
-  for (Index t : inserter_.last_new_tets()) {
-    if (frozen_.contains(t)) continue;  // taken by another column of a merged point
-    const Index* tv = m_.tet(t);
-    std::uint64_t in = ~std::uint64_t{0};
-    for (int i = 0; i < 4 && in; ++i) {
-      const int u = slot(tv[i]);
-      in &= u < 0 ? 0 : umask[u];
-    }
-    if (!in) continue;
-    frozen_.insert(t);
-    const Index id = faces[__builtin_ctzll(in)];
-    auto& tets = id < nfaces ? face_tets_[id] : gap_tets_[id - nfaces];
-    if (tets.capacity() == 0) tets.reserve(3);  // a prism's three tets: one allocation
-    tets.push_back(t);
-  }
-}
-
 // Favour the shorter quad diagonals: column c before neighbour u when the
 // diagonal Q_c - top_u is shorter than Q_u - top_c.
 std::vector<Index> LayerBuilder::order_columns(const std::vector<Index>& todo, const std::vector<Vec3>& targets) const {
   std::vector<int> wins(columns_.size(), 0);
   std::vector<char> in(columns_.size(), 0);
   for (Index c : todo) in[c] = 1;
-  for (Index c : todo)
-    for (Index k = wall2faces_start_[c]; k < wall2faces_start_[c + 1]; ++k)
-      for (Index u : face2cols_[wall2faces_[k]]) {
-        if (u == c || !in[u]) continue;
-        const double cu = norm(sub(targets[c], m_.point(columns_[u].back())));
-        const double uc = norm(sub(targets[u], m_.point(columns_[c].back())));
-        if (cu < uc) ++wins[c];
-      }
+  // Each face's three column pairs once: of c and u, the one whose diagonal
+  // is shorter wins (a tie: neither), once per face holding both.
+  for (const auto& cols : face2cols_)
+    for (int i = 0; i < 3; ++i) {
+      const Index c = cols[i], u = cols[(i + 1) % 3];
+      if (u == c || !in[c] || !in[u]) continue;
+      const double cu = norm(sub(targets[c], m_.point(columns_[u].back())));
+      const double uc = norm(sub(targets[u], m_.point(columns_[c].back())));
+      if (cu < uc) ++wins[c];
+      if (uc < cu) ++wins[u];
+    }
   // Stable by decreasing wins: a counting sort (same order as stable_sort).
   int most = 0;
   for (Index c : todo) most = std::max(most, wins[c]);
@@ -336,6 +281,7 @@ bool LayerBuilder::next_layer() {
   std::vector<Vec3> targets(nc, Vec3{0, 0, 0});
   std::vector<Index> todo;
   find_mates();
+  map_column_tops();
   for (Index c = 0; c < nc; ++c) {
     if (column_stop_[c] != ColumnStop::Active) continue;
     if (below + st.height > opt_.max_thickness) {
@@ -480,26 +426,6 @@ bool LayerBuilder::project_to_slides(Index c, Vec3& x) const {
     for (int d = 0; d < 3; ++d) x[d] -= xs * s[d];
   }
   return true;
-}
-
-// Active columns that share their top vertex (merged in an earlier layer).
-void LayerBuilder::find_mates() {
-  const Index nc = static_cast<Index>(columns_.size());
-  mates_.assign(nc, {});
-  // Sub-columns still sharing their wall vertex are not merged: keyed apart.
-  std::vector<std::pair<std::pair<Index, Index>, Index>> top2col;
-  for (Index c = 0; c < nc; ++c)
-    if (column_stop_[c] == ColumnStop::Active)
-      top2col.push_back({{columns_[c].back(), shares_bottom(c) ? c : kInvalid}, c});
-  std::sort(top2col.begin(), top2col.end());
-  for (std::size_t k = 0; k < top2col.size();) {
-    std::size_t e = k + 1;
-    while (e < top2col.size() && top2col[e].first == top2col[k].first) ++e;
-    if (e - k > 1)
-      for (std::size_t i = k; i < e; ++i)
-        for (std::size_t j = k; j < e; ++j) mates_[top2col[i].second].push_back(top2col[j].second);
-    k = e;
-  }
 }
 
 void LayerBuilder::run() {

@@ -155,6 +155,11 @@ class LayerBuilder {
   std::vector<std::vector<Index>> merge_groups(const std::vector<Index>& todo, std::vector<Vec3>& targets);
   bool insert_group(const std::vector<Index>& group, const Vec3& q);
   void find_mates();
+  void shared_top_heads(const std::vector<Index>& cols, std::vector<Index>& head);
+  std::uint32_t vertex_stamp();
+  void map_column_tops();
+  void set_top_col(Index v, Index c);
+  bool freeze_by_columns(Index c);
   bool keeps_height(Index c, const Vec3& x, double h) const;
   bool project_to_slides(Index c, Vec3& x) const;
   std::vector<Index> order_columns(const std::vector<Index>& todo, const std::vector<Vec3>& targets) const;
@@ -214,6 +219,12 @@ class LayerBuilder {
   std::vector<int> vslot_;             // freeze_new_tets: vertex -> slot (valid where vslot_gen_ == vslot_stamp_)
   std::vector<std::uint32_t> vslot_gen_;
   std::uint32_t vslot_stamp_ = 0;
+  struct TopCol {
+    std::uint32_t gen = 0;  // valid when == top_col_stamp_
+    Index col = kInvalid;
+  };
+  std::vector<TopCol> top_col_;  // vertex -> column it is the bottom or new top of (see map_column_tops)
+  std::uint32_t top_col_stamp_ = 0;
   std::vector<std::vector<Index>> mates_;  // column -> all active columns sharing its top (incl. itself), or empty
   int layer_ = 0;
   Index first_element_of_layer_ = 0;  // elements_ index where the current layer starts

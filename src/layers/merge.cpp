@@ -65,14 +65,12 @@ std::vector<std::vector<Index>> LayerBuilder::merge_groups(const std::vector<Ind
   std::vector<Vec3> target = targets;
   // Columns merged in an earlier layer share their top: they stay one.
   {
-    // Sub-columns still sharing their wall vertex (multi-normals) stay apart.
-    std::vector<std::pair<std::pair<Index, Index>, Index>> top2col;
-    for (Index c : todo) top2col.push_back({{columns_[c].back(), shares_bottom(c) ? c : kInvalid}, c});
-    std::sort(top2col.begin(), top2col.end());
+    std::vector<Index> head;
+    shared_top_heads(todo, head);
     int shared = 0;
-    for (std::size_t k = 1; k < top2col.size(); ++k)
-      if (top2col[k].first == top2col[k - 1].first) {
-        groups.unite(top2col[k].second, top2col[k - 1].second);
+    for (std::size_t k = 0; k < todo.size(); ++k)
+      if (head[k] != todo[k]) {
+        groups.unite(todo[k], head[k]);
         ++shared;
       }
     log::debug("merge: ", shared, " columns share a top with another");
@@ -141,24 +139,59 @@ std::vector<std::vector<Index>> LayerBuilder::merge_groups(const std::vector<Ind
       changed = true;
     }
   }
-  std::vector<std::vector<Index>> out;
+  // The groups of two columns or more, in the order of their first column.
+  std::vector<std::vector<Index>> merged;
   std::vector<Index> root2group(nc, kInvalid);
   for (Index c : todo) {
     const Index r = groups.find(c);
+    if (size[r] < 2) continue;
     if (root2group[r] == kInvalid) {
-      root2group[r] = static_cast<Index>(out.size());
-      out.emplace_back();
+      root2group[r] = static_cast<Index>(merged.size());
+      merged.emplace_back();
     }
-    out[root2group[r]].push_back(c);
-  }
-  std::vector<std::vector<Index>> merged;
-  for (auto& g : out) {
-    if (g.size() < 2) continue;
-    const Vec3 t = target[groups.find(g[0])];
-    for (Index c : g) targets[c] = t;
-    merged.push_back(std::move(g));
+    merged[root2group[r]].push_back(c);
+    targets[c] = target[r];
   }
   return merged;
+}
+
+// For each of cols (increasing ids), the first column of cols with the same
+// top vertex (itself when none comes before). Sub-columns still sharing
+// their wall vertex (multi-normals) never match. Linear: stamped vertex slots.
+void LayerBuilder::shared_top_heads(const std::vector<Index>& cols, std::vector<Index>& head) {
+  const std::uint32_t stamp = vertex_stamp();
+  head.resize(cols.size());
+  for (std::size_t k = 0; k < cols.size(); ++k) {
+    const Index c = cols[k], top = columns_[c].back();
+    head[k] = c;
+    if (shares_bottom(c)) continue;
+    if (vslot_gen_[top] == stamp) {
+      head[k] = vslot_[top];
+    } else {
+      vslot_gen_[top] = stamp;
+      vslot_[top] = c;
+    }
+  }
+}
+
+// Active columns that share their top vertex (merged in an earlier layer):
+// each one's list holds all of them (itself too) in increasing order.
+void LayerBuilder::find_mates() {
+  const Index nc = static_cast<Index>(columns_.size());
+  mates_.assign(nc, {});
+  std::vector<Index> active, head;
+  for (Index c = 0; c < nc; ++c)
+    if (column_stop_[c] == ColumnStop::Active) active.push_back(c);
+  shared_top_heads(active, head);
+  for (std::size_t k = 0; k < active.size(); ++k)
+    if (head[k] != active[k]) {
+      auto& g = mates_[head[k]];
+      if (g.empty()) g.push_back(head[k]);
+      g.push_back(active[k]);
+    }
+  for (Index c = 0; c < nc; ++c)
+    if (mates_[c].size() > 1 && mates_[c][0] == c)
+      for (std::size_t i = 1; i < mates_[c].size(); ++i) mates_[mates_[c][i]] = mates_[c];
 }
 
 // One point for a group of merged columns: cavity = union of their top
@@ -174,7 +207,10 @@ bool LayerBuilder::insert_group(const std::vector<Index>& group, const Vec3& q) 
   const Status s = inserter_.insert_seeded(seed_, q, slide_constraint(group[0]), &frozen_, &nv);
   for (Index c : group) column_status_[c] = s;
   if (s != Status::Applied) return false;
-  for (Index c : group) new_top_[c] = nv;
+  for (Index c : group) {
+    new_top_[c] = nv;
+    set_top_col(nv, c);
+  }
   // K: new tets inside the (collapsed) prism of a face of the group.
   for (Index c : group) freeze_new_tets(c);
   return true;

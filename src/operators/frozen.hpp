@@ -3,6 +3,7 @@
 // the end are not frozen, so new tets start unfrozen.
 #pragma once
 
+#include <algorithm>
 #include <vector>
 
 #include "mesh/mesh.hpp"
@@ -15,7 +16,8 @@ class FrozenSet {
   explicit FrozenSet(std::vector<char> tet2frozen) : tet2frozen_(std::move(tet2frozen)) {}
   bool contains(Index t) const { return t < static_cast<Index>(tet2frozen_.size()) && tet2frozen_[t]; }
   void insert(Index t) {
-    if (t >= static_cast<Index>(tet2frozen_.size())) tet2frozen_.resize(t + 1, 0);
+    if (t >= static_cast<Index>(tet2frozen_.size()))  // geometric growth: new tets come one by one
+      tet2frozen_.resize(std::max(static_cast<std::size_t>(t) + 1, tet2frozen_.size() + tet2frozen_.size() / 2), 0);
     tet2frozen_[t] = 1;
   }
   void erase(Index t) {
