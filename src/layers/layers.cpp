@@ -263,6 +263,7 @@ bool LayerBuilder::next_layer() {
   double below = 0;
   for (int k = 0; k < layer_; ++k) below += layer_height(k);
   const Index nc = static_cast<Index>(columns_.size());
+  reserve_for_layers();
   new_top_.assign(nc, kInvalid);
   // Emptied, not re-created: each face keeps its buffer from layer to layer.
   face_tets_.resize(face2cols_.size());
@@ -426,6 +427,18 @@ bool LayerBuilder::project_to_slides(Index c, Vec3& x) const {
     for (int d = 0; d < 3; ++d) x[d] -= xs * s[d];
   }
   return true;
+}
+
+// Room for the next layers (up to 16 at a time) in the mesh and the element
+// list, so they are not regrown (and copied) layer after layer: a layer adds
+// about one vertex per column and four tets and one element per wall face.
+void LayerBuilder::reserve_for_layers() {
+  const std::size_t per_layer = face2cols_.size() + gaps_.size();
+  if (elements_.capacity() >= elements_.size() + per_layer) return;
+  const Index ahead = std::min(opt_.layers - layer_, 16);
+  const Index nc = static_cast<Index>(columns_.size()), nf = static_cast<Index>(face2cols_.size());
+  m_.reserve(m_.num_verts() + ahead * nc, m_.num_tet_slots() + ahead * 4 * nf);
+  elements_.reserve(elements_.size() + static_cast<std::size_t>(ahead) * per_layer);
 }
 
 void LayerBuilder::run() {

@@ -158,6 +158,7 @@ class LayerBuilder {
   void shared_top_heads(const std::vector<Index>& cols, std::vector<Index>& head);
   std::uint32_t vertex_stamp();
   void map_column_tops();
+  void reserve_for_layers();
   void set_top_col(Index v, Index c);
   bool freeze_by_columns(Index c);
   bool keeps_height(Index c, const Vec3& x, double h) const;

@@ -22,6 +22,22 @@ void Mesh::set_point(Index v, const Vec3& p) {
   for (int d = 0; d < 3; ++d) vert2coords[3 * v + d] = p[d];
 }
 
+void Mesh::reserve(Index verts, Index tet_slots) {
+  if (verts > 0) {
+    const std::size_t n = static_cast<std::size_t>(verts);
+    vert2coords.reserve(3 * n);
+    vert2ref.reserve(n);
+    vert2class.reserve(n);
+    vert2tet.reserve(n);
+  }
+  if (tet_slots > 0) {
+    const std::size_t n = static_cast<std::size_t>(tet_slots);
+    tet2verts.reserve(4 * n);
+    tet2tets.reserve(4 * n);
+    tet2tag.reserve(n);
+  }
+}
+
 Index Mesh::add_vertex(const Vec3& p, Index ref) {
   vert2coords.insert(vert2coords.end(), p.begin(), p.end());
   vert2ref.push_back(ref);

@@ -125,6 +125,9 @@ class Mesh {
   }
 
   // --- building ---
+  // Capacity for this many vertices and tet slots (no change of content):
+  // operators that add many of either say so once instead of regrowing.
+  void reserve(Index verts, Index tet_slots);
   Index add_vertex(const Vec3& p, Index ref = 0);
   // Appends a triangle (adjacency is not updated; call build_adjacency or link it).
   Index add_tri(Index a, Index b, Index c, Index tag);
