@@ -243,14 +243,39 @@ std::vector<Index> LayerBuilder::order_columns(const std::vector<Index>& todo, c
       if (cu < uc) ++wins[c];
       if (uc < cu) ++wins[u];
     }
-  // Stable by decreasing wins: a counting sort (same order as stable_sort).
-  int most = 0;
-  for (Index c : todo) most = std::max(most, wins[c]);
-  std::vector<Index> start(static_cast<std::size_t>(most) + 2, 0);
-  for (Index c : todo) ++start[most - wins[c] + 1];
-  for (int k = 0; k <= most; ++k) start[k + 1] += start[k];
-  std::vector<Index> order(todo.size());
-  for (Index c : todo) order[start[most - wins[c]]++] = c;
+  // Only the order of neighbours decides a quad's diagonal: c goes before
+  // a neighbour u when it has more wins (ties: the smaller index). Any order
+  // keeping that for every pair of neighbours gives the same diagonals; this
+  // one walks the columns by index and puts each one's earlier neighbours
+  // first (a depth-first topological order), so consecutive insertions are
+  // neighbours and find their tets in cache.
+  auto before = [&](Index u, Index c) { return wins[u] > wins[c] || (wins[u] == wins[c] && u < c); };
+  std::vector<Index> order;
+  order.reserve(todo.size());
+  std::vector<char> done(columns_.size(), 0);
+  std::vector<std::pair<Index, Index>> stack;  // (column, next wall2faces_ entry to look at)
+  for (Index c0 : todo) {
+    if (done[c0]) continue;
+    stack.assign(1, {c0, wall2faces_start_[c0]});
+    while (!stack.empty()) {
+      auto& [c, k] = stack.back();
+      Index next = kInvalid;
+      for (; k < wall2faces_start_[c + 1] && next == kInvalid; ++k)
+        for (Index u : face2cols_[wall2faces_[k]])
+          if (u != c && in[u] && !done[u] && before(u, c)) {
+            next = u;
+            break;
+          }
+      if (next != kInvalid) {
+        --k;  // the same face may hold another earlier neighbour
+        stack.push_back({next, wall2faces_start_[next]});
+        continue;
+      }
+      done[c] = 1;
+      order.push_back(c);
+      stack.pop_back();
+    }
+  }
   return order;
 }
 
