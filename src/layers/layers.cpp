@@ -23,29 +23,6 @@ Vec3 unit_normal(const Vec3& a, const Vec3& b, const Vec3& c) {
   return l > 0 ? Vec3{n[0] / l, n[1] / l, n[2] / l} : Vec3{0, 0, 0};
 }
 
-// Fallback of most_normal for nearly parallel normals (its active-set
-// enumeration can miss the optimum when three normals differ by rounding
-// only): the mean direction, scaled so that every n_i . x >= 1. Not ok when
-// some normal does not see the mean (then no direction sees them all, or
-// the spread is too wide for this estimate).
-MostNormal mean_normal_step(const Vec3* n, int count) {
-  MostNormal r;
-  Vec3 mean{0, 0, 0};
-  for (int i = 0; i < count; ++i)
-    for (int d = 0; d < 3; ++d) mean[d] += n[i][d];
-  const double len = norm(mean);
-  if (!(len > 0)) return r;
-  for (auto& v : mean) v /= len;
-  double low = INFINITY;
-  for (int i = 0; i < count; ++i) low = std::min(low, dot(mean, n[i]));
-  if (!(low > 0.5)) return r;
-  r.ok = true;
-  r.n = mean;
-  r.visibility = low;
-  for (int d = 0; d < 3; ++d) r.x[d] = mean[d] / low;
-  return r;
-}
-
 bool has(const std::vector<Index>& v, Index x) { return std::find(v.begin(), v.end(), x) != v.end(); }
 
 void check_options(const LayerOptions& o) {
@@ -172,7 +149,17 @@ Vec3 LayerBuilder::step(Index c, bool* ok) {
     }
   }
   MostNormal mn = most_normal(normals, count);
-  if (!mn.ok) mn = mean_normal_step(normals, count);
+  if (!mn.ok && count == 0 && columns_[c].size() >= 2) {
+    // Every face of the column collapsed (its other columns merged): keep
+    // going along its last step.
+    const Index* col = columns_[c].data() + columns_[c].size() - 2;
+    const Vec3 d = sub(m_.point(col[1]), m_.point(col[0]));
+    const double l = norm(d);
+    if (l > 0) {
+      mn.x = scale(d, 1 / l);
+      mn.ok = true;
+    }
+  }
   *ok = mn.ok;
   if (!mn.ok) return {0, 0, 0};
   Vec3 x = mn.x;
@@ -180,6 +167,12 @@ Vec3 LayerBuilder::step(Index c, bool* ok) {
     *ok = false;
     return {0, 0, 0};
   }
+  // In a sliding plane: lengthened so every face plane still moves by the
+  // layer height (the projection shortened it).
+  double low = INFINITY;
+  for (int i = 0; i < count; ++i) low = std::min(low, dot(normals[i], x));
+  if (low > 0 && low < 1)
+    for (auto& v : x) v /= low;
   const double len = norm(x);
   if (len > opt_.max_stretch)
     for (auto& v : x) v *= opt_.max_stretch / len;

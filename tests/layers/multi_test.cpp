@@ -473,6 +473,36 @@ TEST(MultiNormals, SweptBladeTipCornerIsStructured) {
   EXPECT_TRUE(make_layer_report(m, b, o).valid);
 }
 
+// Columns sliding in the symmetry plane (the blade's root): the step is
+// projected into the plane, then lengthened so that every incident face
+// plane still moves by the layer height (projected only, the root leading
+// edge got 0.69 h0).
+TEST(MultiNormals, SymmetryPlaneColumnsKeepTheirHeight) {
+  Mesh m = gmsh_case("bl_tip");
+  LayerOptions o;
+  o.layers = 3;
+  o.first_height = 0.08 / 500;
+  o.growth = 1.2;
+  o.wall_tags = {1};
+  o.slide_tags = {3};
+  LayerBuilder b(m, o);
+  for (int k = 0; k < o.layers; ++k) {
+    b.next_layer();
+    const ValidityReport v = check_mesh(m);
+    ASSERT_TRUE(v.ok()) << "layer " << k << ": " << v.summary();
+  }
+  Index root = 0;
+  for (Index c = 0; c < static_cast<Index>(b.wall_verts().size()); ++c) {
+    const Vec3 p = m.point(b.wall_verts()[c]);
+    if (std::abs(p[1]) > 1e-9) continue;
+    ++root;
+    ASSERT_GE(b.column_layers()[c], 1) << "column " << c;
+    EXPECT_NEAR(m.point(b.column_vertex(c, 1))[1], 0.0, 1e-12) << "column " << c << " left the plane";
+    EXPECT_GE(first_height_ratio(m, b, c, o.first_height), 0.95) << "column " << c;
+  }
+  EXPECT_GT(root, 10);
+}
+
 // An open ridge ending between two closed ones (the block's vertical edge at
 // its foot): one sector, whose column would lean 54.7 deg. It is split
 // along a floor edge into two sectors leaning 45 deg each (the block's
