@@ -27,6 +27,18 @@ namespace {
 constexpr Index kMaxGroup = 6;
 
 
+// The six cuts of the identity prism (0..5), in the order predicted_valid
+// tries them (rotation 0..2, diagonal 1-5 first).
+struct PrismCuts {
+  Index tets[6][3][4];
+  PrismCuts() {
+    const Index ids[6] = {0, 1, 2, 3, 4, 5};
+    int k = 0;
+    for (int rotation = 0; rotation < 3; ++rotation)
+      for (bool diag15 : {true, false}) prism_split(ids, rotation, diag15, tets[k++]);
+  }
+};
+
 // The predicted element of a face with bottoms b and tops q (tops may
 // coincide where columns are merged) is valid when some cut of the prism
 // into three tets (the insertion order decides which) has every tet that
@@ -35,23 +47,20 @@ bool predicted_valid(const Vec3 b[3], const Vec3 q[3], const bool moves[3]) {
   // Wall order points out of the domain: the prism is (b0, b2, b1 / q0, q2, q1).
   const Vec3 v[6] = {b[0], b[2], b[1], q[0], q[2], q[1]};
   const bool up[6] = {false, false, false, moves[0], moves[2], moves[1]};
-  const Index ids[6] = {0, 1, 2, 3, 4, 5};
-  for (int rotation = 0; rotation < 3; ++rotation)
-    for (bool diag15 : {true, false}) {
-      Index t[3][4];
-      prism_split(ids, rotation, diag15, t);
-      bool ok = true;
-      for (auto& tet : t) {
-        bool degenerate = false;
-        for (int i = 0; i < 4 && !degenerate; ++i)
-          for (int j = i + 1; j < 4 && !degenerate; ++j) degenerate = v[tet[i]] == v[tet[j]];
-        bool any_top = false;
-        for (Index k : tet) any_top |= k >= 3 && up[k];
-        if (degenerate || !any_top) continue;
-        if (orient3d_value(v[tet[0]], v[tet[1]], v[tet[2]], v[tet[3]]) <= 0) ok = false;
-      }
-      if (ok) return true;
+  static const PrismCuts cuts;
+  for (const auto& t : cuts.tets) {
+    bool ok = true;
+    for (auto& tet : t) {
+      bool degenerate = false;
+      for (int i = 0; i < 4 && !degenerate; ++i)
+        for (int j = i + 1; j < 4 && !degenerate; ++j) degenerate = v[tet[i]] == v[tet[j]];
+      bool any_top = false;
+      for (Index k : tet) any_top |= k >= 3 && up[k];
+      if (degenerate || !any_top) continue;
+      if (orient3d_value(v[tet[0]], v[tet[1]], v[tet[2]], v[tet[3]]) <= 0) ok = false;
     }
+    if (ok) return true;
+  }
   return false;
 }
 

@@ -187,11 +187,6 @@ static void replace_pair(Mesh& m, FrozenSet& frozen, LayerElement& e1, LayerElem
 // The pair of prisms e1 < e2 sharing bottom edge (lo, hi): swap their
 // common quad's diagonal when it gets shorter and the pair's worst tet better.
 static bool try_swap(Mesh& m, FrozenSet& frozen, LayerElement& e1, LayerElement& e2, Index lo, Index hi) {
-  Split s1, s2;
-  for (int k = 0; k < 3; ++k) {
-    std::copy_n(m.tet(e1.tets[k]), 4, s1[k].begin());
-    std::copy_n(m.tet(e2.tets[k]), 4, s2[k].begin());
-  }
   // The shared quad's index in each prism; flip its diagonal in both.
   auto quad_of = [&](const LayerElement& e) {
     for (int i = 0; i < 3; ++i) {
@@ -208,7 +203,10 @@ static bool try_swap(Mesh& m, FrozenSet& frozen, LayerElement& e1, LayerElement&
       std::minmax(e2.verts[q2 + 3], e2.verts[(q2 + 1) % 3 + 3]))
     return false;
   // Only a shorter diagonal is worth a try (the paper's criterion for the
-  // insertion order); its quality is checked below.
+  // insertion order); its quality is checked below. The second prism's tets
+  // are read only past this test (most pairs stop here).
+  Split s1, s2;
+  for (int k = 0; k < 3; ++k) std::copy_n(m.tet(e1.tets[k]), 4, s1[k].begin());
   {
     const Index a = e1.verts[q1], b = e1.verts[(q1 + 1) % 3];
     const Index ta = e1.verts[q1 + 3], tb = e1.verts[(q1 + 1) % 3 + 3];
@@ -217,6 +215,7 @@ static bool try_swap(Mesh& m, FrozenSet& frozen, LayerElement& e1, LayerElement&
     const double other = norm(sub(m.point(a_tb ? b : a), m.point(a_tb ? ta : tb)));
     if (!(other < now)) return false;
   }
+  for (int k = 0; k < 3; ++k) std::copy_n(m.tet(e2.tets[k]), 4, s2[k].begin());
   auto d1 = diagonals(e1.verts, s1), d2 = diagonals(e2.verts, s2);
   d1[q1] = !d1[q1];
   d2[q2] = !d2[q2];

@@ -162,6 +162,9 @@ void Mesh::ball(Index v, std::vector<Index>& out) const {
       if (mk[n] == gen) continue;
       mk[n] = gen;
       out.push_back(n);
+      // n is walked a few steps later: start loading its arrays now.
+      __builtin_prefetch(t2v + 4 * static_cast<std::size_t>(n));
+      __builtin_prefetch(t2t + 4 * static_cast<std::size_t>(n));
     }
   }
 }
