@@ -31,6 +31,7 @@ void LayerBuilder::collect_elements(LayerStats& st) {
       if (top[i] != kInvalid && std::find(distinct, distinct + nd, top[i]) == distinct + nd) distinct[nd++] = top[i];
     LayerElement e;
     e.wall_tri = wall_tris_[f];
+    e.face = f;
     e.layer = layer_;
     std::copy_n(tets.begin(), std::min<std::size_t>(3, tets.size()), e.tets.begin());
     if (ne == 3 && nd == 3) {

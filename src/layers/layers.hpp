@@ -87,6 +87,7 @@ enum class ElementBase : std::uint8_t { Face = 0, Edge, Point };
 // than three: `gap_tets`).
 struct LayerElement {
   Index wall_tri = kInvalid;
+  Index face = kInvalid;           // its wall face (index into wall_tris()), base == Face
   ElementBase base = ElementBase::Face;
   Index gap = kInvalid;            // gap cell index (base != Face)
   std::vector<Index> gap_tets;     // all tets of a gap element
@@ -159,6 +160,7 @@ class LayerBuilder {
   std::uint32_t vertex_stamp();
   void map_column_tops();
   void reserve_for_layers();
+  void find_face_neighbours();
   void set_top_col(Index v, Index c);
   bool freeze_by_columns(Index c);
   bool keeps_height(Index c, const Vec3& x, double h) const;
@@ -226,6 +228,8 @@ class LayerBuilder {
   };
   std::vector<TopCol> top_col_;  // vertex -> column it is the bottom or new top of (see map_column_tops)
   std::uint32_t top_col_stamp_ = 0;
+  std::vector<Index> face2faces_;  // 3 per wall face: the face across edge (col e, col e+1), or kInvalid
+  std::vector<Index> face2elem_;   // swap_diagonals: wall face -> its complete prism of the layer
   std::vector<std::vector<Index>> mates_;  // column -> all active columns sharing its top (incl. itself), or empty
   int layer_ = 0;
   Index first_element_of_layer_ = 0;  // elements_ index where the current layer starts

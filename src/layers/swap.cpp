@@ -10,8 +10,8 @@
 // its links are untouched.
 #include <algorithm>
 #include <array>
+#include <cstdint>
 #include <cmath>
-#include <limits>
 #include <vector>
 
 #include "layers/layers.hpp"
@@ -227,61 +227,58 @@ static bool try_swap(Mesh& m, FrozenSet& frozen, LayerElement& e1, LayerElement&
   return true;
 }
 
-void LayerBuilder::swap_diagonals(LayerStats& st) {
-  // Complete prisms of this layer by their bottom edges (min, max), in
-  // increasing edge order, elements in increasing index within an edge:
-  // a counting sort on the smaller vertex, then a stable insertion sort of
-  // each (small) bucket on the larger one.
-  struct Use {
-    Index hi, element;
-  };
-  std::vector<Use> uses;
-  std::vector<Index> start;
-  Index lo_v = std::numeric_limits<Index>::max(), hi_v = -1;
-  const Index ne = static_cast<Index>(elements_.size());
-  auto prism = [&](Index k) {
-    const LayerElement& e = elements_[k];
-    return !e.is_tet && e.type == HybridType::Prism && e.complete;
-  };
-  for (Index k = first_element_of_layer_; k < ne; ++k)
-    if (prism(k))
-      for (int i = 0; i < 3; ++i) {
-        const Index v = std::min(elements_[k].verts[i], elements_[k].verts[(i + 1) % 3]);
-        lo_v = std::min(lo_v, v);
-        hi_v = std::max(hi_v, v);
-      }
-  if (hi_v < 0) return;
-  start.assign(static_cast<std::size_t>(hi_v - lo_v) + 2, 0);
-  for (Index k = first_element_of_layer_; k < ne; ++k)
-    if (prism(k))
-      for (int i = 0; i < 3; ++i) ++start[std::min(elements_[k].verts[i], elements_[k].verts[(i + 1) % 3]) - lo_v + 1];
-  for (std::size_t v = 1; v < start.size(); ++v) start[v] += start[v - 1];
-  uses.resize(start.back());
-  {
-    std::vector<Index> fill(start.begin(), start.end() - 1);
-    for (Index k = first_element_of_layer_; k < ne; ++k)
-      if (prism(k))
-        for (int i = 0; i < 3; ++i) {
-          const Index a = elements_[k].verts[i], b = elements_[k].verts[(i + 1) % 3];
-          uses[fill[std::min(a, b) - lo_v]++] = {std::max(a, b), k};
-        }
+// The wall faces across each face's edges, by column pair (faces of a
+// split vertex's different sectors do not share columns, so the prisms
+// beside a multi-normal gap are no neighbours); kInvalid at a wall border
+// or where more than two faces share the columns. face2cols_ is final once
+// the builder is constructed.
+void LayerBuilder::find_face_neighbours() {
+  const Index nf = static_cast<Index>(face2cols_.size());
+  std::vector<std::pair<std::uint64_t, Index>> keyed;  // (column pair, 3 f + e)
+  keyed.reserve(3 * static_cast<std::size_t>(nf));
+  for (Index f = 0; f < nf; ++f)
+    for (int e = 0; e < 3; ++e) {
+      const Index a = face2cols_[f][e], b = face2cols_[f][(e + 1) % 3];
+      const auto key = static_cast<std::uint64_t>(std::min(a, b)) << 32 | static_cast<std::uint32_t>(std::max(a, b));
+      keyed.push_back({key, 3 * f + e});
+    }
+  std::sort(keyed.begin(), keyed.end());
+  face2faces_.assign(3 * static_cast<std::size_t>(nf), kInvalid);
+  for (std::size_t x = 0; x < keyed.size();) {
+    std::size_t y = x + 1;
+    while (y < keyed.size() && keyed[y].first == keyed[x].first) ++y;
+    if (y - x == 2) {
+      face2faces_[keyed[x].second] = keyed[x + 1].second / 3;
+      face2faces_[keyed[x + 1].second] = keyed[x].second / 3;
+    }
+    x = y;
   }
-  for (std::size_t v = 0; v + 1 < start.size(); ++v)
-    for (Index x = start[v] + 1; x < start[v + 1]; ++x) {
-      const Use u = uses[x];
-      Index y = x;
-      for (; y > start[v] && uses[y - 1].hi > u.hi; --y) uses[y] = uses[y - 1];
-      uses[y] = u;
-    }
-  for (std::size_t v = 0; v + 1 < start.size(); ++v)
-    for (Index x = start[v]; x < start[v + 1];) {
-      Index y = x + 1;
-      while (y < start[v + 1] && uses[y].hi == uses[x].hi) ++y;
-      if (y - x == 2 && try_swap(m_, frozen_, elements_[uses[x].element], elements_[uses[x + 1].element],
-                                 static_cast<Index>(v) + lo_v, uses[x].hi))
+}
+
+// Each pair of complete prisms of this layer on neighbouring wall faces,
+// once, in wall-face order (the prisms were created in that order too, so
+// the walk reads them in turn).
+void LayerBuilder::swap_diagonals(LayerStats& st) {
+  const Index nf = static_cast<Index>(face2cols_.size());
+  if (face2faces_.size() != 3 * static_cast<std::size_t>(nf)) find_face_neighbours();
+  face2elem_.assign(nf, kInvalid);
+  for (Index k = first_element_of_layer_; k < static_cast<Index>(elements_.size()); ++k) {
+    const LayerElement& e = elements_[k];
+    if (e.base == ElementBase::Face && !e.is_tet && e.type == HybridType::Prism && e.complete) face2elem_[e.face] = k;
+  }
+  for (Index f = 0; f < nf; ++f) {
+    if (face2elem_[f] == kInvalid) continue;
+    for (int e = 0; e < 3; ++e) {
+      const Index g = face2faces_[3 * f + e];
+      if (g == kInvalid || g < f || face2elem_[g] == kInvalid) continue;
+      // The shared edge's bottoms: its columns' vertices below this layer's tops.
+      const Index a = face2cols_[f][e], b = face2cols_[f][(e + 1) % 3];
+      const Index va = columns_[a][columns_[a].size() - 2], vb = columns_[b][columns_[b].size() - 2];
+      if (try_swap(m_, frozen_, elements_[face2elem_[f]], elements_[face2elem_[g]], std::min(va, vb),
+                   std::max(va, vb)))
         ++st.swaps;
-      x = y;
     }
+  }
 }
 
 }  // namespace lamina
