@@ -66,6 +66,7 @@ LayerBuilder::LayerBuilder(Mesh& m, LayerOptions options) : m_(m), opt_(std::mov
   check_options(opt_);
   collect_wall();
   split_multi_columns();
+  find_face_neighbours();
 }
 
 double LayerBuilder::layer_height(int k) const { return opt_.first_height * std::pow(opt_.growth, k); }

@@ -10,7 +10,6 @@
 // its links are untouched.
 #include <algorithm>
 #include <array>
-#include <cstdint>
 #include <cmath>
 #include <vector>
 
@@ -230,29 +229,25 @@ static bool try_swap(Mesh& m, FrozenSet& frozen, LayerElement& e1, LayerElement&
 // The wall faces across each face's edges, by column pair (faces of a
 // split vertex's different sectors do not share columns, so the prisms
 // beside a multi-normal gap are no neighbours); kInvalid at a wall border
-// or where more than two faces share the columns. face2cols_ is final once
-// the builder is constructed.
+// or where more than two faces share the columns. Found from column a's
+// faces (wall2faces_), once face2cols_ is final (end of construction).
 void LayerBuilder::find_face_neighbours() {
   const Index nf = static_cast<Index>(face2cols_.size());
-  std::vector<std::pair<std::uint64_t, Index>> keyed;  // (column pair, 3 f + e)
-  keyed.reserve(3 * static_cast<std::size_t>(nf));
+  face2faces_.assign(3 * static_cast<std::size_t>(nf), kInvalid);
   for (Index f = 0; f < nf; ++f)
     for (int e = 0; e < 3; ++e) {
       const Index a = face2cols_[f][e], b = face2cols_[f][(e + 1) % 3];
-      const auto key = static_cast<std::uint64_t>(std::min(a, b)) << 32 | static_cast<std::uint32_t>(std::max(a, b));
-      keyed.push_back({key, 3 * f + e});
+      Index other = kInvalid;
+      int users = 0;
+      for (Index k = wall2faces_start_[a]; k < wall2faces_start_[a + 1]; ++k) {
+        const Index g = wall2faces_[k];
+        const auto& gc = face2cols_[g];
+        if (g == f || (gc[0] != b && gc[1] != b && gc[2] != b)) continue;
+        other = g;
+        ++users;
+      }
+      if (users == 1) face2faces_[3 * static_cast<std::size_t>(f) + e] = other;
     }
-  std::sort(keyed.begin(), keyed.end());
-  face2faces_.assign(3 * static_cast<std::size_t>(nf), kInvalid);
-  for (std::size_t x = 0; x < keyed.size();) {
-    std::size_t y = x + 1;
-    while (y < keyed.size() && keyed[y].first == keyed[x].first) ++y;
-    if (y - x == 2) {
-      face2faces_[keyed[x].second] = keyed[x + 1].second / 3;
-      face2faces_[keyed[x + 1].second] = keyed[x].second / 3;
-    }
-    x = y;
-  }
 }
 
 // Each pair of complete prisms of this layer on neighbouring wall faces,
@@ -260,7 +255,6 @@ void LayerBuilder::find_face_neighbours() {
 // the walk reads them in turn).
 void LayerBuilder::swap_diagonals(LayerStats& st) {
   const Index nf = static_cast<Index>(face2cols_.size());
-  if (face2faces_.size() != 3 * static_cast<std::size_t>(nf)) find_face_neighbours();
   face2elem_.assign(nf, kInvalid);
   for (Index k = first_element_of_layer_; k < static_cast<Index>(elements_.size()); ++k) {
     const LayerElement& e = elements_[k];
