@@ -155,6 +155,27 @@ bool cube_corner(const Vec3& p) {
   return on == 3;
 }
 
+// Columns standing on the wall vertex where at(p) holds.
+template <class At>
+Index columns_at(const Mesh& m, const LayerBuilder& b, At at) {
+  Index n = 0;
+  for (Index w : b.wall_verts()) n += at(m.point(w));
+  return n;
+}
+
+// Every layer of b, the mesh valid after each (fatal otherwise) and, when
+// all_inserted, every attempted point inserted.
+void run_valid_layers(Mesh& m, LayerBuilder& b, int layers, bool all_inserted = true) {
+  for (int k = 0; k < layers; ++k) {
+    b.next_layer();
+    const ValidityReport v = check_mesh(m);
+    ASSERT_TRUE(v.ok()) << "layer " << k << ": " << v.summary();
+    if (all_inserted) {
+      EXPECT_EQ(b.stats().back().inserted, b.stats().back().attempted) << "layer " << k;
+    }
+  }
+}
+
 }  // namespace
 
 // Paper Fig. 11: each sector of the ridge is extruded along its own normal;
@@ -395,15 +416,9 @@ TEST(MultiNormals, MixedCornerSplitsIntoVisibleSectors) {
     expect_valid(m);
     LayerOptions o = options(layers, multi, {1, 2, 3, 4, 5});
     LayerBuilder b(m, o);
-    Index corner_cols = 0;
-    for (Index w : b.wall_verts()) corner_cols += at_corner(m.point(w));
+    const Index corner_cols = columns_at(m, b, at_corner);
     EXPECT_EQ(corner_cols, multi ? 2 : 1);
-    for (int k = 0; k < layers; ++k) {
-      b.next_layer();
-      const ValidityReport v = check_mesh(m);
-      ASSERT_TRUE(v.ok()) << "layer " << k << ": " << v.summary();
-      EXPECT_EQ(b.stats().back().inserted, b.stats().back().attempted) << "layer " << k;
-    }
+    ASSERT_NO_FATAL_FAILURE(run_valid_layers(m, b, layers));
     // Skew of the prisms at the corner, top faces (normal +z) and the others.
     double top = 0, side = 0;
     Index prisms = 0;
@@ -450,15 +465,9 @@ TEST(MultiNormals, SweptBladeTipCornerIsStructured) {
   o.slide_tags = {3};
   LayerBuilder b(m, o);
   auto tip_te = [](const Vec3& p) { return dist(p, Vec3{1.4, 0.6, 0}) < 1e-9; };
-  Index tip_cols = 0;
-  for (Index w : b.wall_verts()) tip_cols += tip_te(m.point(w));
+  const Index tip_cols = columns_at(m, b, tip_te);
   EXPECT_EQ(tip_cols, 3);
-  for (int k = 0; k < o.layers; ++k) {
-    b.next_layer();
-    const ValidityReport v = check_mesh(m);
-    ASSERT_TRUE(v.ok()) << "layer " << k << ": " << v.summary();
-    EXPECT_EQ(b.stats().back().inserted, b.stats().back().attempted) << "layer " << k;
-  }
+  ASSERT_NO_FATAL_FAILURE(run_valid_layers(m, b, o.layers));
   Index off_plane = 0;
   for (Index c = 0; c < static_cast<Index>(b.wall_verts().size()); ++c) {
     EXPECT_EQ(b.column_layers()[c], o.layers) << "column " << c;
@@ -486,11 +495,7 @@ TEST(MultiNormals, SymmetryPlaneColumnsKeepTheirHeight) {
   o.wall_tags = {1};
   o.slide_tags = {3};
   LayerBuilder b(m, o);
-  for (int k = 0; k < o.layers; ++k) {
-    b.next_layer();
-    const ValidityReport v = check_mesh(m);
-    ASSERT_TRUE(v.ok()) << "layer " << k << ": " << v.summary();
-  }
+  ASSERT_NO_FATAL_FAILURE(run_valid_layers(m, b, o.layers, false));
   Index root = 0;
   for (Index c = 0; c < static_cast<Index>(b.wall_verts().size()); ++c) {
     const Vec3 p = m.point(b.wall_verts()[c]);
@@ -517,15 +522,9 @@ TEST(MultiNormals, RidgeEndingAtClosedRidgesSplitsAlongTheFloor) {
     expect_valid(m);
     LayerOptions o = options(layers, multi, {1, 2, 3, 4});
     LayerBuilder b(m, o);
-    Index foot_cols = 0;
-    for (Index w : b.wall_verts()) foot_cols += at_foot(m.point(w));
+    const Index foot_cols = columns_at(m, b, at_foot);
     EXPECT_EQ(foot_cols, multi ? 2 : 1);
-    for (int k = 0; k < layers; ++k) {
-      b.next_layer();
-      const ValidityReport v = check_mesh(m);
-      ASSERT_TRUE(v.ok()) << "layer " << k << ": " << v.summary();
-      EXPECT_EQ(b.stats().back().inserted, b.stats().back().attempted) << "layer " << k;
-    }
+    ASSERT_NO_FATAL_FAILURE(run_valid_layers(m, b, layers));
     Index prisms = 0;
     const double skew = max_skew_near(m, b, at_foot, &prisms);
     EXPECT_GT(prisms, 0);
