@@ -7,11 +7,18 @@
 // whose targets are closest are merged: they get one common target (the mean
 // of theirs) and one inserted point, so that face gives a pyramid (two
 // columns merged) or a tet (three). Merging repeats until no predicted
-// element is inverted. A merged point is inserted with the cavity seeded by
-// the union of the balls of the merged tops minus K.
+// element is inverted. The prediction follows the insertion order where it
+// is fixed (merged groups first, by first column, then single columns):
+// the cut of a face whose columns go in with different points is the one
+// that order gives. A merged point is inserted with the cavity seeded by
+// the union of the balls of the merged tops minus K; where that cavity
+// needs a frozen tet (thick layers at concave ridges and corners: the mean
+// target lies behind an earlier element of a face next to the group), it
+// is tried closer to the tops, then at the group columns' own targets.
 #include <algorithm>
 #include <cstdint>
 #include <numeric>
+#include <string>
 
 #include "base/log.hpp"
 #include "layers/layers.hpp"
@@ -26,31 +33,80 @@ namespace {
 // Most columns one merged point may serve.
 constexpr Index kMaxGroup = 6;
 
+// Fractions of the step from a group's tops to its merged target that
+// insert_group tries, in order, while the cavity needs a frozen tet.
+constexpr double kGroupShrink[] = {1.0, 0.75, 0.5};
+
+// The six orders in which a face's three tops can go in (face vertex ids).
+constexpr int kOrders[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
 
 // The six cuts of the identity prism (0..5), in the order predicted_valid
-// tries them (rotation 0..2, diagonal 1-5 first).
+// tries them (rotation 0..2, diagonal 1-5 first), and the cut each
+// insertion order of kOrders gives (-1 if none).
 struct PrismCuts {
   Index tets[6][3][4];
+  int order_cut[6];
   PrismCuts() {
     const Index ids[6] = {0, 1, 2, 3, 4, 5};
     int k = 0;
     for (int rotation = 0; rotation < 3; ++rotation)
       for (bool diag15 : {true, false}) prism_split(ids, rotation, diag15, tets[k++]);
+    for (int o = 0; o < 6; ++o) order_cut[o] = ordered_cut(kOrders[o]);
+  }
+  // Tet k of cut c as a vertex bit set (bits 0..5 of the identity prism).
+  int tet_bits(int c, int k) const {
+    int bits = 0;
+    for (Index i : tets[c][k]) bits |= 1 << i;
+    return bits;
+  }
+  // The cut that inserting the tops in the order o (face vertex ids, wall
+  // order) gives: [B, q_o0], [q_o0, q_o1, b_o1, b_o2], [q_o0, q_o1, q_o2,
+  // b_o2] (K1, K2, K3 of layers.hpp). Prism ids: bottom of face vertex i is
+  // w2p[i], its top w2p[i] + 3.
+  int ordered_cut(const int o[3]) const {
+    static const int w2p[3] = {0, 2, 1};
+    const int b0 = 1 << w2p[o[0]], b1 = 1 << w2p[o[1]], b2 = 1 << w2p[o[2]];
+    const int q0 = b0 << 3, q1 = b1 << 3, q2 = b2 << 3;
+    const int want[3] = {b0 | b1 | b2 | q0, q0 | q1 | b1 | b2, q0 | q1 | q2 | b2};
+    for (int c = 0; c < 6; ++c) {
+      int found = 0;
+      for (int k = 0; k < 3; ++k)
+        for (int w : want) found += tet_bits(c, k) == w;
+      if (found == 3) return c;
+    }
+    return -1;
   }
 };
 
 // The predicted element of a face with bottoms b and tops q (tops may
 // coincide where columns are merged) is valid when some cut of the prism
-// into three tets (the insertion order decides which) has every tet that
-// touches a moving top positive; collapsed tets of merged faces are skipped.
-bool predicted_valid(const Vec3 b[3], const Vec3 q[3], const bool moves[3]) {
+// into three tets has every tet that touches a moving top positive;
+// collapsed tets of merged faces are skipped. The insertion order decides
+// the cut: rank[i] orders the face's moving tops (merged groups go in
+// first, in the order of their first column: the smaller rank first; equal
+// ranks, e.g. two single columns, in either order), so only the cuts of
+// the orders it allows count.
+bool predicted_valid(const Vec3 b[3], const Vec3 q[3], const bool moves[3], const Index rank[3]) {
   // Wall order points out of the domain: the prism is (b0, b2, b1 / q0, q2, q1).
   const Vec3 v[6] = {b[0], b[2], b[1], q[0], q[2], q[1]};
   const bool up[6] = {false, false, false, moves[0], moves[2], moves[1]};
   static const PrismCuts cuts;
-  for (const auto& t : cuts.tets) {
+  // Moving tops of one rank (the usual face: single columns) allow every order.
+  const bool one_rank = (!moves[0] || !moves[1] || rank[0] == rank[1]) && (!moves[1] || !moves[2] || rank[1] == rank[2]) &&
+                        (!moves[0] || !moves[2] || rank[0] == rank[2]);
+  bool allowed[6] = {one_rank, one_rank, one_rank, one_rank, one_rank, one_rank};
+  for (int k = 0; k < 6 && !one_rank; ++k) {
+    const int* o = kOrders[k];
+    bool fits = true;
+    for (int i = 0; i < 3 && fits; ++i)
+      for (int j = i + 1; j < 3 && fits; ++j)
+        fits = !moves[o[i]] || !moves[o[j]] || rank[o[i]] <= rank[o[j]];
+    if (fits && cuts.order_cut[k] >= 0) allowed[cuts.order_cut[k]] = true;
+  }
+  for (int c = 0; c < 6; ++c) {
+    if (!allowed[c]) continue;
     bool ok = true;
-    for (auto& tet : t) {
+    for (auto& tet : cuts.tets[c]) {
       bool degenerate = false;
       for (int i = 0; i < 4 && !degenerate; ++i)
         for (int j = i + 1; j < 4 && !degenerate; ++j) degenerate = v[tet[i]] == v[tet[j]];
@@ -62,6 +118,30 @@ bool predicted_valid(const Vec3 b[3], const Vec3 q[3], const bool moves[3]) {
     if (ok) return true;
   }
   return false;
+}
+
+// Inserts one point for the columns with tops `tops` (cavity: the union of
+// their balls minus K) at q or, while the cavity needs a frozen tet, closer
+// to the tops (kGroupShrink: the layer is locally thinner there; the
+// inserter keeps the mesh valid or declines). Returns its last status.
+Status group_point(Mesh& m, Reinserter& inserter, const FrozenSet& frozen, const std::vector<Index>& tops,
+                   const Vec3& q, const MoveConstraint& mc, std::vector<Index>& seed, std::vector<Index>& ball,
+                   Index* nv) {
+  seed.clear();
+  Vec3 base{0, 0, 0};
+  for (Index v : tops) {
+    base = add(base, m.point(v));
+    m.ball(v, ball);
+    for (Index t : ball)
+      if (!frozen.contains(t) && std::find(seed.begin(), seed.end(), t) == seed.end()) seed.push_back(t);
+  }
+  base = scale(base, 1.0 / static_cast<double>(tops.size()));
+  Status s = Status::InvalidInput;
+  for (double t : kGroupShrink) {
+    s = inserter.insert_seeded(seed, add(base, scale(sub(q, base), t)), mc, &frozen, nv);
+    if (s != Status::Frozen) break;
+  }
+  return s;
 }
 
 }  // namespace
@@ -97,6 +177,14 @@ std::vector<std::vector<Index>> LayerBuilder::merge_groups(const std::vector<Ind
   }
   std::vector<Index> size(nc, 0);  // columns per group (at roots)
   for (Index c : todo) ++size[groups.find(c)];
+  // Insertion rank of a group (at roots): its first column; single columns
+  // go in after every group, in any order among themselves.
+  std::vector<Index> first(nc, nc);
+  for (Index c : todo) first[groups.find(c)] = std::min(first[groups.find(c)], c);
+  auto rank_of = [&](Index c) {
+    const Index r = groups.find(c);
+    return size[r] >= 2 ? first[r] : nc;
+  };
   bool changed = opt_.merge_normals;
   // A face's outcome depends only on the groups (root, size, target) of its
   // columns: it is evaluated again only when one of them changed since its
@@ -115,14 +203,16 @@ std::vector<std::vector<Index>> LayerBuilder::merge_groups(const std::vector<Ind
       seen_at[f] = clock;
       Vec3 b[3], q[3];
       bool moves[3];
+      Index rank[3];
       for (int i = 0; i < 3; ++i) {
         b[i] = m_.point(columns_[cols[i]].back());
         moves[i] = moving[cols[i]] != 0;
+        rank[i] = moves[i] ? rank_of(cols[i]) : nc;
         q[i] = moves[i] ? target[groups.find(cols[i])] : b[i];
       }
       // A face whose bottom collapsed (columns merged before) has no element.
       if (b[0] == b[1] || b[1] == b[2] || b[2] == b[0]) continue;
-      if (!(moves[0] || moves[1] || moves[2]) || predicted_valid(b, q, moves)) continue;
+      if (!(moves[0] || moves[1] || moves[2]) || predicted_valid(b, q, moves, rank)) continue;
       // Merge the closest pair of moving, not yet merged columns of the face.
       int bi = -1, bj = -1;
       double best = INFINITY;
@@ -143,6 +233,7 @@ std::vector<std::vector<Index>> LayerBuilder::merge_groups(const std::vector<Ind
       groups.unite(ri, rj);
       const Index r = groups.find(ri);
       size[r] = total;
+      first[r] = std::min(first[ri], first[rj]);
       target[r] = scale(add(target[ri], target[rj]), 0.5);
       root_mod[r] = ++clock;
       changed = true;
@@ -203,19 +294,35 @@ void LayerBuilder::find_mates() {
       for (std::size_t i = 1; i < mates_[c].size(); ++i) mates_[mates_[c][i]] = mates_[c];
 }
 
-// One point for a group of merged columns: cavity = union of their top
-// balls minus K.
+// One point for a group of merged columns (group_point) at q, the mean of
+// their targets. Where that needs a frozen tet (the mean lies behind an
+// earlier layer element of a face next to the group, typically across a
+// convex edge or corner the group straddles), the point is tried at the
+// group columns' own targets, the closest to q first.
 bool LayerBuilder::insert_group(const std::vector<Index>& group, const Vec3& q) {
-  seed_.clear();
-  for (Index c : group) {
-    m_.ball(columns_[c].back(), ball_);
-    for (Index t : ball_)
-      if (!frozen_.contains(t) && std::find(seed_.begin(), seed_.end(), t) == seed_.end()) seed_.push_back(t);
-  }
+  std::vector<Index> tops;  // a few columns, a few groups per layer
+  for (Index c : group) tops.push_back(columns_[c].back());
+  const MoveConstraint mc = slide_constraint(group[0]);
   Index nv = kInvalid;
-  const Status s = inserter_.insert_seeded(seed_, q, slide_constraint(group[0]), &frozen_, &nv);
+  Status s = group_point(m_, inserter_, frozen_, tops, q, mc, seed_, ball_, &nv);
+  if (s == Status::Frozen) {
+    const double h = layer_height(layer_);
+    std::vector<std::pair<double, Vec3>> own;
+    for (Index c : group) {
+      bool ok = false;
+      const Vec3 x = step(c, &ok);
+      const Vec3 p = add(m_.point(columns_[c].back()), scale(x, h));
+      if (ok) own.push_back({norm(sub(p, q)), p});
+    }
+    std::sort(own.begin(), own.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    for (std::size_t k = 0; k < own.size() && s == Status::Frozen; ++k)
+      s = group_point(m_, inserter_, frozen_, tops, own[k].second, mc, seed_, ball_, &nv);
+  }
   for (Index c : group) column_status_[c] = s;
-  if (s != Status::Applied) return false;
+  if (s != Status::Applied) {
+    log::debug("merge: the point of ", group.size(), " columns from column ", group[0], " declined: ", to_string(s));
+    return false;
+  }
   for (Index c : group) {
     new_top_[c] = nv;
     set_top_col(nv, c);

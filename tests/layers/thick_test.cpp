@@ -1,0 +1,78 @@
+// Thick layers at concave ridges and corners (issue 5): on the L-shaped step
+// (tests/data/bl_step.geo, wall size 0.2) 20 layers at growth 1.3 are 1.26 x
+// the wall size, so the columns of the floor and the step's walls meet at
+// the concave ridges and merge. A merged point whose mean target lies
+// behind an earlier layer element is tried at its columns' own targets
+// (merge.cpp, insert_group), and the fictive extrusion predicts faces whose
+// columns go in with different merged points in their insertion order.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "layer_test_util.hpp"
+#include "layers/layers.hpp"
+#include "layers/report.hpp"
+
+using namespace lamina;
+
+namespace {
+
+struct ThickRun {
+  LayerReport report;
+  Index columns = 0, stopped = 0, merged = 0;
+  bool valid_every_layer = true;
+};
+
+ThickRun run_case(const std::string& name, double h0, std::vector<Index> slides, bool multi) {
+  Mesh m = test::gmsh_case(name);
+  LayerOptions o;
+  o.layers = 20;
+  o.growth = 1.3;
+  o.first_height = h0;
+  o.wall_tags = {1};
+  o.slide_tags = std::move(slides);
+  o.merge_normals = true;
+  o.multi_normals = multi;
+  LayerBuilder b(m, o);
+  ThickRun r;
+  while (b.next_layer()) {
+    const ValidityReport v = check_mesh(m);
+    EXPECT_TRUE(v.ok()) << "layer " << b.stats().size() << ": " << v.summary();
+    r.valid_every_layer &= v.ok();
+  }
+  const ValidityReport v = check_mesh(m);
+  EXPECT_TRUE(v.ok()) << v.summary();
+  r.report = make_layer_report(m, b, o);
+  r.columns = static_cast<Index>(b.column_stops().size());
+  for (ColumnStop s : b.column_stops()) r.stopped += s != ColumnStop::Active;
+  for (const auto& s : b.stats()) r.merged += s.merged;
+  return r;
+}
+
+}  // namespace
+
+// Merged normals: the columns meeting at the concave ridges merge, and the
+// merged points go in: at most 1 % of the columns stop (before the
+// own-target retry and the order-aware prediction, 15 of 405 did).
+TEST(ThickLayers, StepMergedPointsGoInAtConcaveRidges) {
+  const ThickRun r = run_case("bl_step", 4e-4, {3}, false);
+  EXPECT_TRUE(r.valid_every_layer);
+  EXPECT_TRUE(r.report.valid);
+  EXPECT_GT(r.merged, 0) << "the layers are thicker than the wall cells: columns must merge";
+  EXPECT_LE(r.stopped * 100, r.columns) << r.stopped << " of " << r.columns << " columns stopped";
+  // The columns that merged still have every layer: mean layers near N.
+  EXPECT_GT(r.report.coverage.at(1).mean_layers, 19.0);
+}
+
+// Multi-normals on the same case: split columns at the step's convex edges
+// and gap cells; still valid after every layer, and fewer than 5 % of the
+// columns stop (before: 45 of 465).
+TEST(ThickLayers, StepMultiNormalsStayValidAndMostColumnsFinish) {
+  const ThickRun r = run_case("bl_step", 4e-4, {3}, true);
+  EXPECT_TRUE(r.valid_every_layer);
+  EXPECT_TRUE(r.report.valid);
+  EXPECT_GT(r.merged, 0);
+  EXPECT_LT(r.stopped * 20, r.columns) << r.stopped << " of " << r.columns << " columns stopped";
+}
+
