@@ -199,7 +199,15 @@ bool LayerBuilder::insert_column(Index c, const Vec3& q) {
     seed_.clear();
     for (Index t : ball_)
       if (!frozen_.contains(t)) seed_.push_back(t);
-    s = inserter_.insert_seeded(seed_, q, mc, &frozen_, &nv);
+    // Where the cavity needs a frozen tet (the target lies behind a
+    // neighbour's element of this or an earlier layer: thick layers at
+    // concave ridges), the point is tried closer to the top, so the layer
+    // gets locally thinner there instead of the column stopping.
+    const Vec3 p = m_.point(v);
+    for (double f : {1.0, 0.75, 0.5}) {
+      s = inserter_.insert_seeded(seed_, f == 1.0 ? q : add(p, scale(sub(q, p), f)), mc, &frozen_, &nv);
+      if (s != Status::Frozen) break;
+    }
   }
   column_status_[c] = s;
   if (s != Status::Applied) return false;

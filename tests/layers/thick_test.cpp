@@ -76,3 +76,15 @@ TEST(ThickLayers, StepMultiNormalsStayValidAndMostColumnsFinish) {
   EXPECT_LT(r.stopped * 20, r.columns) << r.stopped << " of " << r.columns << " columns stopped";
 }
 
+// The cube body (tests/data/bl_cube.geo, wall size 0.25) with multi-normals:
+// at layer 19 one column's target lay behind its neighbour's element of the
+// same layer and it stopped. A column whose cavity needs a frozen tet is now
+// tried at 0.75 and 0.5 of its step (the layer gets locally thinner there):
+// every column has all 20 layers, valid after every layer.
+TEST(ThickLayers, CubeColumnsThinInsteadOfStopping) {
+  const ThickRun r = run_case("bl_cube", 5e-4, {}, true);
+  EXPECT_TRUE(r.valid_every_layer);
+  EXPECT_TRUE(r.report.valid);
+  EXPECT_EQ(r.stopped, 0) << r.stopped << " of " << r.columns << " columns stopped";
+  EXPECT_EQ(r.report.coverage.at(1).full_fraction, 1.0);
+}
