@@ -60,6 +60,18 @@ double cpu_now() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
+// Minor page faults and system CPU seconds of this thread so far (first
+// touches of new memory count in the layer's CPU time).
+struct ThreadUsage {
+  long faults = 0;
+  double sys = 0;
+};
+ThreadUsage usage_now() {
+  rusage u{};
+  getrusage(RUSAGE_THREAD, &u);
+  return {u.ru_minflt, static_cast<double>(u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_stime.tv_usec)};
+}
+
 // Runs gmsh; returns its wall time, throws when it fails. With
 // LAMINA_BENCH_REUSE=1 and the output file `out` already there, gmsh is
 // skipped (repeated timing or callgrind runs on the same input).
@@ -243,23 +255,25 @@ bool run_case(Case& c, const std::string& dir) {
   const double w0 = wall_now(), c0 = cpu_now();
   LayerBuilder b(m, c.options);
   std::printf("setup (columns, wall): %.3f s wall, %.3f s cpu\n", wall_now() - w0, cpu_now() - c0);
-  std::printf("%5s %10s %9s %9s %8s %8s %8s %6s %8s %8s %11s\n", "layer", "height", "attempted", "inserted", "prisms",
-              "pyramids", "tets", "sweeps", "wall s", "cpu s", "prisms/cpu-s");
+  std::printf("%5s %10s %9s %9s %8s %8s %8s %6s %8s %8s %11s %8s %7s\n", "layer", "height", "attempted", "inserted",
+              "prisms", "pyramids", "tets", "sweeps", "wall s", "cpu s", "prisms/cpu-s", "faults", "sys s");
   Index prisms = 0;
   double cpu_total = 0, wall_total = 0;
   bool more = true;
   while (more) {
     const double w = wall_now(), t = cpu_now();
+    const ThreadUsage u0 = usage_now();
     more = b.next_layer();
     const double cpu = cpu_now() - t, wl = wall_now() - w;
+    const ThreadUsage u1 = usage_now();
     const LayerStats& s = b.stats().back();
     prisms += s.prisms;
     cpu_total += cpu;
     wall_total += wl;
-    std::printf("%5d %10.3g %9d %9d %8d %8d %8d %6d %8.3f %8.3f %11.0f\n", s.layer + 1, s.height,
+    std::printf("%5d %10.3g %9d %9d %8d %8d %8d %6d %8.3f %8.3f %11.0f %8ld %7.3f\n", s.layer + 1, s.height,
                 static_cast<int>(s.attempted), static_cast<int>(s.inserted), static_cast<int>(s.prisms),
                 static_cast<int>(s.pyramids), static_cast<int>(s.tets), s.sweeps, wl, cpu,
-                cpu > 0 ? s.prisms / cpu : 0.0);
+                cpu > 0 ? s.prisms / cpu : 0.0, u1.faults - u0.faults, u1.sys - u0.sys);
   }
   std::printf("total: %d prisms in %.3f s wall, %.3f s cpu: %.0f prisms/cpu-s, %.0f prisms/wall-s\n",
               static_cast<int>(prisms), wall_total, cpu_total, prisms / cpu_total, prisms / wall_total);
