@@ -40,6 +40,7 @@
 #include "io/mesh_io.hpp"
 #include "layers/features.hpp"
 #include "layers/layers.hpp"
+#include "layers/normals.hpp"
 #include "layers/report.hpp"
 #include "mesh/vec3.hpp"
 
@@ -139,6 +140,10 @@ struct ClassStats {
   double layers_sum = 0;
   std::map<std::string, Index> stops;
   std::vector<double> first_ratio, skew;
+  // Per column: the least skew any single direction can have on the wall
+  // faces it stands on, acos of their most-normal visibility (deg).
+  std::vector<double> skew_bound;
+  std::vector<double> skew_first;  // skew of the first layer's prisms only
 };
 
 std::string stop_reason(const LayerBuilder& b, Index c) {
@@ -193,6 +198,8 @@ void column_measures(const Mesh& m, const LayerBuilder& b, const InterfaceSurfac
     st.layers_sum += b.column_layers()[c];
     if (b.column_layers()[c] >= layers) ++st.full;
     if (b.column_stops()[c] != ColumnStop::Active) ++st.stops[stop_reason(b, c)];
+    const MostNormal mn = most_normal(col2normals[c].data(), static_cast<int>(col2normals[c].size()));
+    if (mn.ok) st.skew_bound.push_back(std::acos(std::min(1.0, mn.visibility)) * 180.0 / M_PI);
     if (b.column_layers()[c] < 1) continue;
     const Vec3 step = sub(m.point(b.column_vertex(c, 1)), m.point(w));
     double h = INFINITY;
@@ -218,7 +225,9 @@ void skew_measures(const Mesh& m, const LayerBuilder& b, const FeatureReport& f,
       const Vec3 edge = unit(sub(m.point(e.verts[i + 3]), m.point(e.verts[i])));
       const auto it = vert2class.find(e.verts[i]);
       const double deg = std::acos(std::max(-1.0, std::min(1.0, dot(edge, n)))) * 180.0 / M_PI;
-      out[it == vert2class.end() ? kSmooth : it->second].skew.push_back(deg);
+      ClassStats& st = out[it == vert2class.end() ? kSmooth : it->second];
+      st.skew.push_back(deg);
+      if (e.layer == 0) st.skew_first.push_back(deg);
     }
   }
 }
@@ -247,6 +256,8 @@ ClassStats feature_columns(const std::vector<ClassStats>& cs) {
     r.layers_sum += cs[k].layers_sum;
     r.first_ratio.insert(r.first_ratio.end(), cs[k].first_ratio.begin(), cs[k].first_ratio.end());
     r.skew.insert(r.skew.end(), cs[k].skew.begin(), cs[k].skew.end());
+    r.skew_bound.insert(r.skew_bound.end(), cs[k].skew_bound.begin(), cs[k].skew_bound.end());
+    r.skew_first.insert(r.skew_first.end(), cs[k].skew_first.begin(), cs[k].skew_first.end());
     for (const auto& [why, n] : cs[k].stops) r.stops[why] += n;
   }
   return r;
@@ -260,6 +271,8 @@ void write_class(JsonWriter& j, const char* name, const ClassStats& s, int layer
   j.key("layers_requested").value(layers);
   write_dist(j, "first_height_over_requested", s.first_ratio);
   write_dist(j, "column_skew_deg", s.skew);
+  write_dist(j, "column_skew_bound_deg", s.skew_bound);
+  write_dist(j, "column_skew_first_layer_deg", s.skew_first);
   j.key("stops").begin_object();
   for (const auto& [why, n] : s.stops) j.key(why).value(static_cast<long>(n));
   j.end_object().end_object();
@@ -279,6 +292,8 @@ void write_by_feature(const std::vector<ClassStats>& cs, int layers, std::ostrea
   all.layers_sum += sm.layers_sum;
   all.first_ratio.insert(all.first_ratio.end(), sm.first_ratio.begin(), sm.first_ratio.end());
   all.skew.insert(all.skew.end(), sm.skew.begin(), sm.skew.end());
+  all.skew_bound.insert(all.skew_bound.end(), sm.skew_bound.begin(), sm.skew_bound.end());
+  all.skew_first.insert(all.skew_first.end(), sm.skew_first.begin(), sm.skew_first.end());
   for (const auto& [why, n] : sm.stops) all.stops[why] += n;
   write_class(j, "all", all, layers);
   j.end_object();

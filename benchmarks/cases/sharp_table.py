@@ -12,7 +12,10 @@ Targets (issue 5): coverage >= 99 % of wall faces (cube, step), >= 97 % (m6);
 first-cell height within 5 % of requested at every column that has a layer;
 skew <= 45 deg at ridges and corners, <= 10 deg on smooth parts (max, with a
 0.05 deg tolerance for round-off: the bisector of two faces is 45.0000x);
-every element valid.
+every element valid. A failed skew target also shows the least skew any
+single direction could have at the worst column of the class (acos of the
+most-normal visibility of the wall faces it stands on): where that is above
+the target, no column there can meet it.
 """
 import json
 import os
@@ -38,6 +41,28 @@ def first_heights(d):
 
 def skews(d):
     return "-" if d["count"] == 0 else f"{q(d, 3):.1f} / {q(d, 5):.1f} / {d['max']:.1f}"
+
+
+def bound_max(d):
+    """Largest per-column least skew (one direction on the column's wall
+    faces: acos of their most-normal visibility), or None."""
+    bd = d.get("column_skew_bound_deg")
+    return None if not bd or bd["count"] == 0 else bd["max"]
+
+
+def with_bound(cell, d):
+    bmax = bound_max(d)
+    return cell if bmax is None else cell[:-1] + f"; least possible {bmax:.1f})"
+
+
+def first_vs_bound(d):
+    """Max skew of the first layer's prisms and the largest least-possible
+    skew of the class's columns (on the wall both depend on the normals
+    only: equal when every column takes its best direction)."""
+    fl, bmax = d.get("column_skew_first_layer_deg"), bound_max(d)
+    if not fl or fl["count"] == 0 or bmax is None:
+        return "-"
+    return f"{fl['max']:.1f} / {bmax:.1f}"
 
 
 def stops(st):
@@ -81,6 +106,10 @@ def targets(case, s, b):
     sk_s = b["smooth"]["column_skew_deg"]
     f_cell = verdict(sk_f["max"] <= 45 + SKEW_TOL, f"max {sk_f['max']:.1f}") if sk_f["count"] else "n/a"
     s_cell = verdict(sk_s["max"] <= 10 + SKEW_TOL, f"max {sk_s['max']:.1f}") if sk_s["count"] else "n/a"
+    if f_cell.startswith("**FAIL**"):
+        f_cell = with_bound(f_cell, b["features"])
+    if s_cell.startswith("**FAIL**"):
+        s_cell = with_bound(s_cell, b["smooth"])
     v_cell = verdict(s["valid"], "valid" if s["valid"] else f"{s['problems']} problems")
     return [c_cell, h_cell, f_cell, s_cell, v_cell]
 
@@ -103,8 +132,8 @@ def main():
               f"| {s['prisms_per_cpu_second'] / 1e3:.0f}k | {s['cpu_seconds']:.2f} ({s['seconds']:.2f}) |")
 
     print("\nBy column class:\n")
-    print("| case | mode | column class | columns | full N layers | first height / requested (min / 5 % / median) | skew deg (median / 95 % / max) | stops |")
-    print("| --- | --- | --- | ---: | ---: | --- | --- | --- |")
+    print("| case | mode | column class | columns | full N layers | first height / requested (min / 5 % / median) | skew deg (median / 95 % / max) | first layer: max skew / least possible (deg) | stops |")
+    print("| --- | --- | --- | ---: | ---: | --- | --- | ---: | --- |")
     for c, m, s, b, note in rows:
         if s is None:
             continue
@@ -114,7 +143,8 @@ def main():
                 continue
             st = "-" if not k["stops"] else ", ".join(f"{w} {n}" for w, n in sorted(k["stops"].items()))
             print(f"| {c} | {m} | {name} | {k['columns']} | {100 * k['full_fraction']:.1f} % "
-                  f"| {first_heights(k['first_height_over_requested'])} | {skews(k['column_skew_deg'])} | {st} |")
+                  f"| {first_heights(k['first_height_over_requested'])} | {skews(k['column_skew_deg'])} "
+                  f"| {first_vs_bound(k)} | {st} |")
 
     print("\nTargets of issue 5:\n")
     print("| case | mode | coverage (cube, step >= 99 %, m6 >= 97 %) | first height within 5 % (all columns: min-max) | skew <= 45 deg at ridges / corners | skew <= 10 deg smooth | every element valid |")
