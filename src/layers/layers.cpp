@@ -141,13 +141,25 @@ Vec3 LayerBuilder::step(Index c, bool* ok) {
   Vec3 local[32];
   std::vector<Vec3> heap(nf > 32 ? nf : 0);
   Vec3* normals = nf > 32 ? heap.data() : local;
+  // Faces next to a column that has no visible normal (a saddle vertex:
+  // it never grows) end every layer in pyramids and tets whose tops tilt
+  // layer after layer: they do not steer the column while it has other
+  // faces. (Columns stopped by a declined insertion keep steering: they
+  // stop where layers meet, and turning away from them there makes more
+  // cavities need frozen tets.)
+  auto no_normal = [&](Index u) { return column_stop_[u] == ColumnStop::NoNormal; };
   int count = 0;
-  for (Index i = 0; i < ncols; ++i) {
-    const Index col = cols_begin[i];
-    for (Index k = wall2faces_start_[col]; k < wall2faces_start_[col + 1]; ++k) {
-      const Vec3& n = face_up_[wall2faces_[k]];
-      if (n != Vec3{0, 0, 0}) normals[count++] = n;
+  for (bool skip_stopped : {true, false}) {
+    for (Index i = 0; i < ncols; ++i) {
+      const Index col = cols_begin[i];
+      for (Index k = wall2faces_start_[col]; k < wall2faces_start_[col + 1]; ++k) {
+        const auto& fc = face2cols_[wall2faces_[k]];
+        if (skip_stopped && (no_normal(fc[0]) || no_normal(fc[1]) || no_normal(fc[2]))) continue;
+        const Vec3& n = face_up_[wall2faces_[k]];
+        if (n != Vec3{0, 0, 0}) normals[count++] = n;
+      }
     }
+    if (count > 0) break;
   }
   MostNormal mn = most_normal(normals, count);
   if (!mn.ok && count == 0 && columns_[c].size() >= 2) {

@@ -403,6 +403,37 @@ TEST(MultiNormals, SaddleCornerEndsValid) {
   EXPECT_LE(skew, 45.0);
 }
 
+// The saddle body with the 20 layers: the saddle vertex's column
+// never grows, and the faces around it end every layer in pyramids and
+// tets whose tops tilt more and more. Its neighbours' steps ignore those
+// faces (they still have others), so no prism of any layer leans more than
+// the first layer's worst column must (35.1 deg, at the closed ridges'
+// bisectors). With those faces steering, later layers leaned up to 45.2
+// deg there and 17.7 deg on smooth parts.
+TEST(MultiNormals, SaddleNeighboursIgnoreTheStoppedColumnsFaces) {
+  Mesh m = gmsh_case("bl_saddle");
+  LayerOptions o;
+  o.layers = 20;
+  o.first_height = 0.3 / 500;
+  o.growth = 1.2;
+  o.wall_tags = {1};
+  LayerBuilder b(m, o);
+  ASSERT_NO_FATAL_FAILURE(run_valid_layers(m, b, o.layers, false));
+  double worst = 0;
+  Index prisms = 0;
+  for (const LayerElement& e : b.elements()) {
+    if (e.base != ElementBase::Face || e.is_tet || e.type != HybridType::Prism) continue;
+    ++prisms;
+    const Vec3 n = unit(cross(sub(m.point(e.verts[1]), m.point(e.verts[0])), sub(m.point(e.verts[2]), m.point(e.verts[0]))));
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 edge = unit(sub(m.point(e.verts[i + 3]), m.point(e.verts[i])));
+      worst = std::max(worst, std::acos(std::max(-1.0, std::min(1.0, dot(edge, n)))) * 180.0 / M_PI);
+    }
+  }
+  EXPECT_GT(prisms, 2000);
+  EXPECT_LE(worst, 36.0);
+}
+
 // A mixed corner (two open ridges, one closed) whose sectors are each
 // visible: split into two sub-columns, the top sector along its own normal,
 // the two vertical faces (across the closed ridge) along their bisector,
