@@ -26,6 +26,10 @@ std::uint32_t LayerBuilder::vertex_stamp() {
   return vslot_stamp_;
 }
 
+// The new tets of column c's last insertion that lie inside the prism (or
+// pyramid, tet) of one of its wall faces or gap cells join K (the paper's
+// K1, K2, K3): a tet lies in the first one whose vertex set holds all four
+// of its vertices.
 void LayerBuilder::freeze_new_tets(Index c) {
   if (freeze_by_columns(c)) return;
   // The vertex sets of the prisms around the column, as one bit per prism

@@ -211,15 +211,7 @@ bool LayerBuilder::insert_column(Index c, const Vec3& q) {
     seed_.clear();
     for (Index t : ball_)
       if (!frozen_.contains(t)) seed_.push_back(t);
-    // Where the cavity needs a frozen tet (the target lies behind a
-    // neighbour's element of this or an earlier layer: thick layers at
-    // concave ridges), the point is tried closer to the top, so the layer
-    // gets locally thinner there instead of the column stopping.
-    const Vec3 p = m_.point(v);
-    for (double f : {1.0, 0.75, 0.5}) {
-      s = inserter_.insert_seeded(seed_, f == 1.0 ? q : add(p, scale(sub(q, p), f)), mc, &frozen_, &nv);
-      if (s != Status::Frozen) break;
-    }
+    s = insert_thinning(m_.point(v), q, mc, &nv);
   }
   column_status_[c] = s;
   if (s != Status::Applied) return false;
@@ -230,6 +222,20 @@ bool LayerBuilder::insert_column(Index c, const Vec3& q) {
   return true;
 }
 
+// Inserts the point q (cavity seed_) stepping from base; where the cavity
+// needs a frozen tet (q lies behind a neighbour's element of this or an
+// earlier layer: thick layers at concave ridges), tries 0.75 and 0.5 of the
+// step, so the layer gets locally thinner there instead of stopping. The
+// inserter keeps the mesh valid or declines it untouched.
+Status LayerBuilder::insert_thinning(const Vec3& base, const Vec3& q, const MoveConstraint& mc, Index* nv) {
+  Status s = Status::InvalidInput;
+  for (double f : {1.0, 0.75, 0.5}) {
+    s = inserter_.insert_seeded(seed_, f == 1.0 ? q : add(base, scale(sub(q, base), f)), mc, &frozen_, nv);
+    if (s != Status::Frozen) break;
+  }
+  return s;
+}
+
 // How a new point of column c may lie: in its sliding planes, if any.
 MoveConstraint LayerBuilder::slide_constraint(Index c) const {
   const auto& slide = col_slide_[c];
@@ -238,8 +244,6 @@ MoveConstraint LayerBuilder::slide_constraint(Index c) const {
                                 : MoveConstraint::interior();
 }
 
-// New tets of q lying inside the prism (or pyramid, tet) of a wall face of
-// column c join K (the paper's K1, K2, K3).
 // Favour the shorter quad diagonals: column c before neighbour u when the
 // diagonal Q_c - top_u is shorter than Q_u - top_c.
 std::vector<Index> LayerBuilder::order_columns(const std::vector<Index>& todo, const std::vector<Vec3>& targets) const {
@@ -390,7 +394,7 @@ bool LayerBuilder::next_layer() {
   collect_elements(st);
   smooth_layer(st);
   if (opt_.swap_diagonals) swap_diagonals(st);
-  // After the swaps (they pair face prisms by their bottom edges only).
+  // Gap elements after the swaps, which re-cut face prisms only.
   collect_gap_elements(st);
   st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   log::info("layer ", layer_ + 1, "/", opt_.layers, ": inserted ", st.inserted, " of ", st.attempted, " points, ",

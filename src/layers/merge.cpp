@@ -33,9 +33,6 @@ namespace {
 // Most columns one merged point may serve.
 constexpr Index kMaxGroup = 6;
 
-// Fractions of the step from a group's tops to its merged target that
-// insert_group tries, in order, while the cavity needs a frozen tet.
-constexpr double kGroupShrink[] = {1.0, 0.75, 0.5};
 
 // The six orders in which a face's three tops can go in (face vertex ids).
 constexpr int kOrders[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
@@ -118,30 +115,6 @@ bool predicted_valid(const Vec3 b[3], const Vec3 q[3], const bool moves[3], cons
     if (ok) return true;
   }
   return false;
-}
-
-// Inserts one point for the columns with tops `tops` (cavity: the union of
-// their balls minus K) at q or, while the cavity needs a frozen tet, closer
-// to the tops (kGroupShrink: the layer is locally thinner there; the
-// inserter keeps the mesh valid or declines). Returns its last status.
-Status group_point(Mesh& m, Reinserter& inserter, const FrozenSet& frozen, const std::vector<Index>& tops,
-                   const Vec3& q, const MoveConstraint& mc, std::vector<Index>& seed, std::vector<Index>& ball,
-                   Index* nv) {
-  seed.clear();
-  Vec3 base{0, 0, 0};
-  for (Index v : tops) {
-    base = add(base, m.point(v));
-    m.ball(v, ball);
-    for (Index t : ball)
-      if (!frozen.contains(t) && std::find(seed.begin(), seed.end(), t) == seed.end()) seed.push_back(t);
-  }
-  base = scale(base, 1.0 / static_cast<double>(tops.size()));
-  Status s = Status::InvalidInput;
-  for (double t : kGroupShrink) {
-    s = inserter.insert_seeded(seed, add(base, scale(sub(q, base), t)), mc, &frozen, nv);
-    if (s != Status::Frozen) break;
-  }
-  return s;
 }
 
 }  // namespace
@@ -294,18 +267,27 @@ void LayerBuilder::find_mates() {
       for (std::size_t i = 1; i < mates_[c].size(); ++i) mates_[mates_[c][i]] = mates_[c];
 }
 
-// One point for a group of merged columns (group_point) at q, the mean of
-// their targets. Where that needs a frozen tet (the mean lies behind an
-// earlier layer element of a face next to the group, typically across a
-// convex edge or corner the group straddles), the point is tried at the
-// group columns' own targets, the closest to q first.
+// One point for a group of merged columns at q, the mean of their targets,
+// with the cavity seeded by the union of their top balls minus K. Where
+// that needs a frozen tet (the mean lies behind an earlier layer element of
+// a face next to the group, typically across a convex edge or corner the
+// group straddles), the point is tried at the group columns' own targets,
+// the closest to q first; each try may thin the layer (insert_thinning).
 bool LayerBuilder::insert_group(const std::vector<Index>& group, const Vec3& q) {
-  std::vector<Index> tops;  // a few columns, a few groups per layer
-  for (Index c : group) tops.push_back(columns_[c].back());
+  seed_.clear();
+  Vec3 base{0, 0, 0};  // the tops' centroid
+  for (Index c : group) {
+    const Index v = columns_[c].back();
+    base = add(base, m_.point(v));
+    m_.ball(v, ball_);
+    for (Index t : ball_)
+      if (!frozen_.contains(t) && std::find(seed_.begin(), seed_.end(), t) == seed_.end()) seed_.push_back(t);
+  }
+  base = scale(base, 1.0 / static_cast<double>(group.size()));
   const MoveConstraint mc = slide_constraint(group[0]);
   Index nv = kInvalid;
-  Status s = group_point(m_, inserter_, frozen_, tops, q, mc, seed_, ball_, &nv);
-  if (s == Status::Frozen) {
+  Status s = insert_thinning(base, q, mc, &nv);
+  if (s == Status::Frozen) {  // a declined try leaves the mesh, and so the seed, as it was
     const double h = layer_height(layer_);
     std::vector<std::pair<double, Vec3>> own;
     for (Index c : group) {
@@ -315,8 +297,7 @@ bool LayerBuilder::insert_group(const std::vector<Index>& group, const Vec3& q) 
       if (ok) own.push_back({norm(sub(p, q)), p});
     }
     std::sort(own.begin(), own.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
-    for (std::size_t k = 0; k < own.size() && s == Status::Frozen; ++k)
-      s = group_point(m_, inserter_, frozen_, tops, own[k].second, mc, seed_, ball_, &nv);
+    for (std::size_t k = 0; k < own.size() && s == Status::Frozen; ++k) s = insert_thinning(base, own[k].second, mc, &nv);
   }
   for (Index c : group) column_status_[c] = s;
   if (s != Status::Applied) {

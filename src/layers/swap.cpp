@@ -196,11 +196,6 @@ static bool try_swap(Mesh& m, FrozenSet& frozen, LayerElement& e1, LayerElement&
   };
   const int q1 = quad_of(e1), q2 = quad_of(e2);
   if (q1 < 0 || q2 < 0) return false;
-  // The quad is shared only if the tops over the edge are the same too (the
-  // prisms beside a multi-normal gap share the bottom edge, not the quad).
-  if (std::minmax(e1.verts[q1 + 3], e1.verts[(q1 + 1) % 3 + 3]) !=
-      std::minmax(e2.verts[q2 + 3], e2.verts[(q2 + 1) % 3 + 3]))
-    return false;
   // Only a shorter diagonal is worth a try (the paper's criterion for the
   // insertion order); its quality is checked below. The second prism's tets
   // are read only past this test (most pairs stop here).

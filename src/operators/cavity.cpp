@@ -16,7 +16,6 @@ void Cavity::reset(const Mesh& m) {
   }
 }
 
-
 void Cavity::external_faces(const Mesh& m, std::vector<FaceLink>& internal, std::vector<FaceLink>& boundary) const {
   internal.clear();
   boundary.clear();
