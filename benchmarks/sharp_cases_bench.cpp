@@ -42,6 +42,7 @@
 #include "layers/layers.hpp"
 #include "layers/normals.hpp"
 #include "layers/report.hpp"
+#include "mesh/quality.hpp"
 #include "mesh/vec3.hpp"
 
 using namespace lamina;
@@ -232,6 +233,34 @@ void skew_measures(const Mesh& m, const LayerBuilder& b, const FeatureReport& f,
   }
 }
 
+// Open-ridge gaps in the first layer: the angle at the ridge vertex between
+// the first steps of each two consecutive columns of a gap cell's end (the
+// wedge a gap element opens there), and the largest dihedral angle of each
+// gap tet.
+struct GapMeasures {
+  std::vector<double> wedge_deg, max_dihedral_deg;
+};
+
+GapMeasures gap_measures(const Mesh& m, const LayerBuilder& b) {
+  GapMeasures g;
+  auto wedge = [&](Index u, Index w) {
+    if (u == w || b.wall_verts()[u] != b.wall_verts()[w] || b.column_layers()[u] < 1 || b.column_layers()[w] < 1) return;
+    const Vec3 p = m.point(b.wall_verts()[u]);
+    const Vec3 du = unit(sub(m.point(b.column_vertex(u, 1)), p)), dw = unit(sub(m.point(b.column_vertex(w, 1)), p));
+    g.wedge_deg.push_back(std::acos(std::max(-1.0, std::min(1.0, dot(du, dw)))) * 180.0 / M_PI);
+  };
+  for (const auto& cell : b.gaps()) {
+    if (cell.base != ElementBase::Edge) continue;
+    const auto& cols = cell.cols;
+    for (std::size_t i = 0; i + 1 < cols.size(); ++i) wedge(cols[i], cols[i + 1]);
+  }
+  for (const LayerElement& e : b.elements()) {
+    if (e.base != ElementBase::Edge || e.layer != 0) continue;
+    for (Index t : e.gap_tets) g.max_dihedral_deg.push_back(tet_quality(m, t).max_dihedral_deg);
+  }
+  return g;
+}
+
 void write_dist(JsonWriter& j, const char* key, const std::vector<double>& v) {
   const Distribution d = Distribution::of(v);
   j.key(key).begin_object().key("count").value(static_cast<long long>(d.count));
@@ -363,7 +392,7 @@ Counts count_elements(const LayerBuilder& b) {
 
 // The figures the tables of sharp_cases.sh need beside the layer report.
 void write_summary(const Args& a, Index wall_faces, const LayerReport& r, const FeatureReport& f, const Counts& n,
-                   std::size_t columns, double seconds, double cpu, std::ostream& os) {
+                   const GapMeasures& gm, std::size_t columns, double seconds, double cpu, std::ostream& os) {
   JsonWriter j(os);
   j.begin_object().key("case").value(a.name).key("mode").value(a.mode);
   j.key("layers_requested").value(a.layers).key("first_height").value(a.first_height);
@@ -383,6 +412,8 @@ void write_summary(const Args& a, Index wall_faces, const LayerReport& r, const 
   j.key("prisms").value(static_cast<long>(n.prisms)).key("pyramids").value(static_cast<long>(n.pyramids));
   j.key("tets").value(static_cast<long>(n.tets)).key("merged_elements").value(static_cast<long>(n.merged));
   j.key("split_columns").value(n.split_columns);
+  write_dist(j, "gap_wedge_deg", gm.wedge_deg);
+  write_dist(j, "gap_tet_max_dihedral_deg", gm.max_dihedral_deg);
   j.key("seconds").value(seconds).key("cpu_seconds").value(cpu);
   j.key("prisms_per_cpu_second").value(cpu > 0 ? n.prisms / cpu : 0.0);
   j.key("features").begin_object().key("convex_lines").value(static_cast<long>(f.count_lines(RidgeKind::Convex)));
@@ -443,8 +474,8 @@ int run(const Args& a) {
   }
   {
     std::ofstream os(base + ".summary.json");
-    write_summary(a, static_cast<Index>(s.faces.size()), r, f, count_elements(b), b.wall_verts().size(), seconds,
-                  cpu, os);
+    write_summary(a, static_cast<Index>(s.faces.size()), r, f, count_elements(b), gap_measures(m, b),
+                  b.wall_verts().size(), seconds, cpu, os);
   }
   print_summary(a, static_cast<Index>(s.faces.size()), r, f, cs, b.wall_verts().size(), seconds);
   return 0;

@@ -146,6 +146,18 @@ def main():
                   f"| {first_heights(k['first_height_over_requested'])} | {skews(k['column_skew_deg'])} "
                   f"| {first_vs_bound(k)} | {st} |")
 
+    print("\nOpen-ridge gaps, first layer: the angle at the ridge vertex between consecutive columns of a gap"
+          " (the wedge a gap element opens) and the largest dihedral angle of the gap tets:\n")
+    print("| case | mode | gap wedges | wedge deg (median / 95 % / max) | gap tets | max dihedral deg (median / 95 % / max) |")
+    print("| --- | --- | ---: | --- | ---: | --- |")
+    for c, m, s, b, note in rows:
+        if s is None or "gap_wedge_deg" not in s:
+            continue
+        w, t = s["gap_wedge_deg"], s["gap_tet_max_dihedral_deg"]
+        if w["count"] == 0 and t["count"] == 0:
+            continue
+        print(f"| {c} | {m} | {w['count']} | {skews(w)} | {t['count']} | {skews(t)} |")
+
     print("\nTargets of issue 5:\n")
     print("| case | mode | coverage (cube, step >= 99 %, m6 >= 97 %) | first height within 5 % (all columns: min-max) | skew <= 45 deg at ridges / corners | skew <= 10 deg smooth | every element valid |")
     print("| --- | --- | --- | --- | --- | --- | --- |")
