@@ -412,17 +412,20 @@ bool LayerBuilder::next_layer() {
 // get worse (relocate_vertex), so validity is never lost.
 void LayerBuilder::smooth_layer(LayerStats& st) {
   const Index nc = static_cast<Index>(columns_.size());
+  // Each extruded column's bottom, read once (not through its column list).
+  std::vector<Index> base(nc, kInvalid);
+  for (Index c = 0; c < nc; ++c)
+    if (new_top_[c] != kInvalid) base[c] = columns_[c][columns_[c].size() - 2];
   for (int pass = 0; pass < opt_.smoothing_passes; ++pass) {
     for (Index c = 0; c < nc; ++c) {
       if (new_top_[c] == kInvalid) continue;
-      const Index bottom = columns_[c][columns_[c].size() - 2];
-      const Vec3 b = m_.point(bottom), q = m_.point(new_top_[c]);
+      const Vec3 b = m_.point(base[c]), q = m_.point(new_top_[c]);
       Vec3 own = sub(q, b), mean{0, 0, 0};
       int n = 0;
       for (Index k = wall2faces_start_[c]; k < wall2faces_start_[c + 1]; ++k)
         for (Index u : face2cols_[wall2faces_[k]]) {
           if (u == c || new_top_[u] == kInvalid) continue;
-          const Vec3 d = sub(m_.point(new_top_[u]), m_.point(columns_[u][columns_[u].size() - 2]));
+          const Vec3 d = sub(m_.point(new_top_[u]), m_.point(base[u]));
           for (int i = 0; i < 3; ++i) mean[i] += d[i];
           ++n;
         }
@@ -434,6 +437,8 @@ void LayerBuilder::smooth_layer(LayerStats& st) {
       const double xl = norm(x);
       if (!(xl > 0)) continue;
       for (auto& v : x) v *= len / xl;
+      // The neighbours step alike (a flat or evenly curved patch): no move.
+      if (norm(sub(x, own)) <= 1e-6 * len) continue;
       if (!keeps_height(c, x, st.height) || !project_to_slides(c, x)) continue;
       Vec3 target;
       for (int i = 0; i < 3; ++i) target[i] = b[i] + x[i];
