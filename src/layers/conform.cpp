@@ -161,6 +161,7 @@ Index LayerBuilder::conform_hybrids() {
     ++recut;
   }
   if (recut > 0) m_.build_adjacency();
+  sync_wall_tris();
   return recut;
 }
 

@@ -100,6 +100,8 @@ void LayerBuilder::map_column_tops() {
 
 void LayerBuilder::set_top_col(Index v, Index c) {
   if (static_cast<std::size_t>(v) >= top_col_.size()) top_col_.resize(static_cast<std::size_t>(m_.num_verts()) + 4096);
+  if (static_cast<std::size_t>(v) >= layer_vertex_.size()) layer_vertex_.resize(top_col_.size(), 0);
+  layer_vertex_[v] = 1;
   TopCol& e = top_col_[v];
   if (e.gen == top_col_stamp_ && e.col != c) {
     e.col = kSharedTop;

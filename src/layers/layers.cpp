@@ -65,8 +65,25 @@ double first_height_from_yplus(double yplus, double reynolds, double ref_length)
 LayerBuilder::LayerBuilder(Mesh& m, LayerOptions options) : m_(m), opt_(std::move(options)), inserter_(m, opt_.insert) {
   check_options(opt_);
   collect_wall();
+  m_.track_tri_renames(true);
   split_multi_columns();
   find_face_neighbours();
+}
+
+LayerBuilder::~LayerBuilder() { m_.track_tri_renames(false); }
+
+// Wall triangles are never removed, but removing other boundary triangles
+// (the fans re-cut in sliding planes, conform_hybrids) moves the mesh's
+// last triangle into the freed slot: wall_tris_ follows those renames.
+void LayerBuilder::sync_wall_tris() {
+  for (const auto& [from, to] : m_.take_tri_renames()) {
+    const Index top = std::max(from, to);
+    if (static_cast<Index>(tri2wall_.size()) <= top) tri2wall_.resize(top + 1, kInvalid);
+    const Index f = tri2wall_[from];
+    tri2wall_[from] = kInvalid;
+    tri2wall_[to] = f;
+    if (f != kInvalid) wall_tris_[f] = to;
+  }
 }
 
 double LayerBuilder::layer_height(int k) const { return opt_.first_height * std::pow(opt_.growth, k); }
@@ -89,6 +106,8 @@ void LayerBuilder::collect_wall() {
     }
     wall_tris_.push_back(k);
     face2cols_.push_back(cols);
+    if (static_cast<Index>(tri2wall_.size()) <= k) tri2wall_.resize(m_.num_tris(), kInvalid);
+    tri2wall_[k] = static_cast<Index>(wall_tris_.size()) - 1;
   }
   const Index nc = static_cast<Index>(wall_verts_.size());
   columns_.assign(nc, {});
@@ -206,6 +225,7 @@ bool LayerBuilder::insert_column(Index c, const Vec3& q) {
       if (!seed_.empty()) s = inserter_.insert_seeded(seed_, q, mc, &frozen_, &nv);
       if (s == Status::Applied) break;
     }
+    sync_wall_tris();
   } else {
     m_.ball(v, ball_);
     seed_.clear();
@@ -219,6 +239,7 @@ bool LayerBuilder::insert_column(Index c, const Vec3& q) {
   new_top_[c] = nv;
   set_top_col(nv, c);
   freeze_new_tets(c);
+  record_clearance(c, m_.point(v), q);
   return true;
 }
 
@@ -233,6 +254,7 @@ Status LayerBuilder::insert_thinning(const Vec3& base, const Vec3& q, const Move
     s = inserter_.insert_seeded(seed_, f == 1.0 ? q : add(base, scale(sub(q, base), f)), mc, &frozen_, nv);
     if (s != Status::Frozen) break;
   }
+  sync_wall_tris();
   return s;
 }
 
@@ -343,6 +365,11 @@ bool LayerBuilder::next_layer() {
     todo.push_back(c);
   }
   st.attempted = static_cast<Index>(todo.size());
+  // Volume vertices the layer would reach move out of its way first.
+  cleared_ = 0;
+  clearance_.resize(nc, 0.0);
+  for (Index c : todo)
+    if (clearance_[c] < 3 * norm(sub(targets[c], m_.point(columns_[c].back())))) clear_column(c, targets[c]);
   // Columns sharing a top (merged before) and, with merge_normals, columns
   // whose predicted elements invert go in as one point each, first
   // (Algorithm 2's order: merged normals, then mono-normals).
@@ -391,6 +418,7 @@ bool LayerBuilder::next_layer() {
       ++st.inserted;
     }
   for (Index c : multi_cols) st.multi += columns_[c].size() > 1 && columns_[c].back() == new_top_[c];
+  st.cleared = cleared_;
   collect_elements(st);
   smooth_layer(st);
   if (opt_.swap_diagonals) swap_diagonals(st);
@@ -399,7 +427,7 @@ bool LayerBuilder::next_layer() {
   st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   log::info("layer ", layer_ + 1, "/", opt_.layers, ": inserted ", st.inserted, " of ", st.attempted, " points, ",
             st.prisms, " prisms, ", st.pyramids, " pyramids, ", st.tets, " tets, ", st.edge_elements, " edge- and ",
-            st.point_elements, " point-based elements, ", st.seconds, " s");
+            st.point_elements, " point-based elements, ", st.cleared, " volume vertices moved out of the way, ", st.seconds, " s");
   stats_.push_back(st);
   ++layer_;
   return st.inserted > 0 && layer_ < opt_.layers;

@@ -72,6 +72,7 @@ struct LayerStats {
   Index swaps = 0;        // quad diagonals swapped by the optimisation
   Index merged = 0;       // points inserted along merged normals (each for 2+ columns)
   Index multi = 0;        // points inserted along multi-normals (sub-columns of a split wall vertex)
+  Index cleared = 0;      // volume vertices moved out of the layer's way first (clear_band)
   Index edge_elements = 0;   // gap elements between the sub-columns of a ridge edge
   Index point_elements = 0;  // gap elements between the sub-columns of a corner
   double seconds = 0;
@@ -104,6 +105,9 @@ class LayerBuilder {
  public:
   // Throws Error when a wall tag has no triangle or options are out of range.
   LayerBuilder(Mesh& m, LayerOptions options);
+  ~LayerBuilder();
+  LayerBuilder(const LayerBuilder&) = delete;
+  LayerBuilder& operator=(const LayerBuilder&) = delete;
 
   // Inserts the next layer; returns false when every column has stopped
   // or all N layers are done.
@@ -146,6 +150,7 @@ class LayerBuilder {
 
  private:
   void collect_wall();
+  void sync_wall_tris();
   Vec3 step(Index w, bool* ok);
   bool insert_column(Index w, const Vec3& q);
   MoveConstraint slide_constraint(Index c) const;
@@ -165,6 +170,14 @@ class LayerBuilder {
   void set_top_col(Index v, Index c);
   bool freeze_by_columns(Index c);
   bool keeps_height(Index c, const Vec3& x, double h) const;
+  // clear.cpp
+  Index clear_column(Index c, const Vec3& q);
+  void record_clearance(Index c, const Vec3& base, const Vec3& q);
+  Index cleared_ = 0;  // volume vertices moved by clear_column in the current layer
+  std::vector<double> clearance_;  // column -> height of the nearest volume vertex over its top when extruded
+  bool volume_vertex_constraint(Index w, const std::vector<Index>& ball_of_w, MoveConstraint* mc,
+                                Vec3* plane_normal) const;
+  bool is_layer_vertex(Index v) const { return v < static_cast<Index>(layer_vertex_.size()) && layer_vertex_[v]; }
   bool project_to_slides(Index c, Vec3& x) const;
   std::vector<Index> order_columns(const std::vector<Index>& todo, const std::vector<Vec3>& targets) const;
   // multi.cpp
@@ -196,7 +209,8 @@ class LayerBuilder {
   LayerOptions opt_;
   Reinserter inserter_;
   FrozenSet frozen_;
-  std::vector<Index> wall_tris_;       // triangle ids of the wall
+  std::vector<Index> wall_tris_;       // triangle ids of the wall (followed through renames: sync_wall_tris)
+  std::vector<Index> tri2wall_;        // triangle id -> its index in wall_tris_, or kInvalid
   std::vector<Index> wall_verts_;      // distinct wall vertices (column ids)
   std::vector<Index> vert2wall_;       // mesh vertex -> column id of its wall vertex, or kInvalid
   std::vector<Index> wall2faces_, wall2faces_start_;  // CSR column -> wall faces (index into wall_tris_)
@@ -227,6 +241,7 @@ class LayerBuilder {
     std::uint32_t gen = 0;  // valid when == top_col_stamp_
     Index col = kInvalid;
   };
+  std::vector<char> layer_vertex_;  // vertex -> a column's (wall vertex or inserted point)
   std::vector<TopCol> top_col_;  // vertex -> column it is the bottom or new top of (see map_column_tops)
   std::uint32_t top_col_stamp_ = 0;
   std::vector<Index> face2faces_;  // 3 per wall face: the face across edge (col e, col e+1), or kInvalid

@@ -106,6 +106,7 @@ void Mesh::remove_tri(Index k) {
     tri2face[k] = tri2face[last];
     FaceLink g = tri2face[k];
     if (link_is_tet(g) && tet2tets[g] == link_tri(last)) tet2tets[g] = link_tri(k);
+    if (track_tri_renames_) tri_renames_.push_back({last, k});
   }
   tri2verts.resize(3 * static_cast<std::size_t>(last));
   tri2tag.resize(last);

@@ -143,6 +143,20 @@ class Mesh {
   // (its tet link follows it); the tet face k lay on is left kNoLink. Quad
   // records covering either triangle are not updated (drop_broken_hybrids).
   void remove_tri(Index k);
+  // While on, remove_tri records each triangle it renumbers: {old id, new
+  // id} (the last triangle moved into the freed slot), so a caller that
+  // keeps triangle ids (LayerBuilder's wall faces) can follow them.
+  // Turning it on or off clears the record.
+  void track_tri_renames(bool on) {
+    track_tri_renames_ = on;
+    tri_renames_.clear();
+  }
+  // The renames recorded since the last call, in order; clears them.
+  std::vector<std::array<Index, 2>> take_tri_renames() {
+    std::vector<std::array<Index, 2>> out;
+    out.swap(tri_renames_);
+    return out;
+  }
   // Marks a vertex no live tet uses any more as Dead (compact() drops it).
   void kill_vertex(Index v);
 
@@ -193,6 +207,8 @@ class Mesh {
 
  private:
   std::vector<Index> free_tets_;
+  bool track_tri_renames_ = false;
+  std::vector<std::array<Index, 2>> tri_renames_;
   mutable std::vector<std::uint32_t> mark_;
   mutable std::uint32_t generation_ = 0;
 };

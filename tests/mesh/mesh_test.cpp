@@ -193,3 +193,28 @@ TEST(Mesh, GenerationsDoNotLeakBetweenWalks) {
   EXPECT_FALSE(m.marked(3, g2));
   EXPECT_TRUE(m.marked(3, g1));
 }
+
+// remove_tri moves the last triangle into the freed slot; with tracking on
+// it says so, in order, and take_tri_renames empties the record.
+TEST(Mesh, RemoveTriRecordsRenamesWhenTracking) {
+  Mesh m;
+  for (int i = 0; i < 5; ++i) m.add_vertex({static_cast<double>(i), 0, 0});
+  m.add_tri(0, 1, 2, 1);
+  m.add_tri(1, 2, 3, 2);
+  m.add_tri(2, 3, 4, 3);
+  m.remove_tri(0);  // not tracking: nothing recorded
+  EXPECT_TRUE(m.take_tri_renames().empty());
+  EXPECT_EQ(m.tri2tag[0], 3);  // the last triangle moved to slot 0
+  m.add_tri(0, 1, 4, 4);
+  m.track_tri_renames(true);
+  m.remove_tri(0);  // tri 2 (tag 4) -> 0
+  m.remove_tri(1);  // the last one: no rename
+  const auto renames = m.take_tri_renames();
+  ASSERT_EQ(renames.size(), 1u);
+  EXPECT_EQ(renames[0][0], 2);
+  EXPECT_EQ(renames[0][1], 0);
+  EXPECT_EQ(m.num_tris(), 1);
+  EXPECT_EQ(m.tri2tag[0], 4);
+  EXPECT_TRUE(m.take_tri_renames().empty());
+}
+

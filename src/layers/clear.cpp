@@ -1,0 +1,102 @@
+// Room for the next layer: volume vertices it would reach are moved out of
+// its way first (the point reinsertion operator, Algorithm 1).
+//
+// Once the layers are as thick as the first volume cells off the wall, a
+// volume vertex can lie below the next layer's top. The cavity of the first
+// column point above it must then swallow its whole ball; when the
+// neighbours went first, their new prisms border that ball, and the point
+// would have to see their tops from below (declined: frozen). So before a
+// layer's points go in, such vertices move up, to twice the layer step
+// above the column top; next_layer looks only where a column's last
+// insertion found volume vertices within 3 steps (record_clearance). The
+// vertices ride ahead of the layers and end just above the last one.
+#include <algorithm>
+#include <limits>
+
+#include "layers/layers.hpp"
+#include "mesh/vec3.hpp"
+
+namespace lamina {
+
+// The slide tags of the boundary triangles at vertex w (ball ball_of_w):
+// false when w lies on a surface that is not a sliding one, or on more than
+// one (it stays).
+bool LayerBuilder::volume_vertex_constraint(Index w, const std::vector<Index>& ball_of_w, MoveConstraint* mc,
+                                            Vec3* plane_normal) const {
+  Index tag = kInvalid;
+  for (Index t : ball_of_w)
+    for (int i = 0; i < 4; ++i) {
+      const FaceLink l = m_.tet2tets[4 * t + i];
+      if (!link_is_tri(l) || m_.tet(t)[i] == w) continue;  // the face opposite w does not hold it
+      const Index tri = link_tri_index(l), tg = m_.tri2tag[tri];
+      if (std::find(opt_.slide_tags.begin(), opt_.slide_tags.end(), tg) == opt_.slide_tags.end()) return false;
+      if (tag != kInvalid && tag != tg) return false;
+      tag = tg;
+      const Index* v = m_.tri(tri);
+      *plane_normal = unit(cross(sub(m_.point(v[1]), m_.point(v[0])), sub(m_.point(v[2]), m_.point(v[0]))));
+    }
+  *mc = tag == kInvalid ? MoveConstraint::interior() : MoveConstraint::surface(tag);
+  return true;
+}
+
+// The volume vertices of the unfrozen tets around column c's top that lie
+// ahead of it but less than 1.5 steps along its step (to q) go to 2 steps
+// ahead of it
+// (in their sliding plane, if on one). A declined move leaves the vertex
+// where it was. Returns the number of vertices moved.
+Index LayerBuilder::clear_column(Index c, const Vec3& q) {
+  const Index v = columns_[c].back();
+  const Vec3 p = m_.point(v), d = sub(q, p);
+  const double len = norm(d);
+  if (!(len > 0)) return 0;
+  const Vec3 n = scale(d, 1 / len);
+  std::vector<Index> near;  // usually stays empty (no allocation)
+  m_.ball(v, ball_);
+  for (Index t : ball_) {
+    if (frozen_.contains(t)) continue;
+    for (int i = 0; i < 4; ++i) {
+      const Index w = m_.tet(t)[i];
+      if (w == v || is_layer_vertex(w) || std::find(near.begin(), near.end(), w) != near.end()) continue;
+      const double s = dot(sub(m_.point(w), p), n);
+      if (s > 0 && s < 1.5 * len) near.push_back(w);  // ahead of the top, below the layer's reach
+    }
+  }
+  Index moved = 0;
+  for (Index w : near) {
+    if (!m_.vert_alive(w)) continue;  // swallowed by an earlier move
+    const Vec3 pw = m_.point(w);
+    const double s = dot(sub(pw, p), n);
+    if (s >= 1.5 * len) continue;  // an earlier move took it far enough
+    m_.ball(w, seed_);
+    MoveConstraint mc;
+    Vec3 plane{0, 0, 0};
+    if (!volume_vertex_constraint(w, seed_, &mc, &plane)) continue;
+    Vec3 step = scale(n, 2 * len - s);
+    if (mc.motion == Motion::Surface) step = sub(step, scale(plane, dot(step, plane)));
+    if (inserter_.move(w, add(pw, step), mc, &frozen_) == Status::Applied) ++moved;
+    sync_wall_tris();
+  }
+  cleared_ += moved;
+  return moved;
+}
+
+// After column c's point went in (from base to q): how far its new ball's
+// volume vertices lie above it along the step (infinity: none), so the
+// next layer looks for volume vertices in its way (clear_column) only where
+// the layers come near them. Columns of merged points keep 0 (looked at
+// every layer).
+void LayerBuilder::record_clearance(Index c, const Vec3& base, const Vec3& q) {
+  const Vec3 d = sub(q, base);
+  const double len = norm(d);
+  double low = std::numeric_limits<double>::infinity();
+  if (len > 0)
+    for (Index t : inserter_.last_new_tets()) {
+      if (frozen_.contains(t)) continue;  // the column's prisms: layer vertices only
+      const Index* tv = m_.tet(t);
+      for (int i = 0; i < 4; ++i)
+        if (!is_layer_vertex(tv[i])) low = std::min(low, dot(sub(m_.point(tv[i]), q), d) / len);
+    }
+  clearance_[c] = len > 0 ? low : 0.0;
+}
+
+}  // namespace lamina
