@@ -7,8 +7,10 @@
 // neighbours went first, their new prisms border that ball, and the point
 // would have to see their tops from below (declined: frozen). So before a
 // layer's points go in, such vertices move up, to twice the layer step
-// above the column top; next_layer looks only where a column's last
-// insertion found volume vertices within 3 steps (record_clearance). The
+// above the column top. Each scan notes how far ahead of the column the
+// nearest volume vertex stays (clearance_), and each layer takes its step
+// off that, so next_layer scans a column again only once the layers come
+// within 3 steps of it (all columns in the first layer). The moved
 // vertices ride ahead of the layers and end just above the last one.
 #include <algorithm>
 #include <limits>
@@ -51,6 +53,7 @@ Index LayerBuilder::clear_column(Index c, const Vec3& q) {
   if (!(len > 0)) return 0;
   const Vec3 n = scale(d, 1 / len);
   std::vector<Index> near;  // usually stays empty (no allocation)
+  double ahead = std::numeric_limits<double>::infinity();  // nearest volume vertex ahead, left in place
   m_.ball(v, ball_);
   for (Index t : ball_) {
     if (frozen_.contains(t)) continue;
@@ -58,7 +61,10 @@ Index LayerBuilder::clear_column(Index c, const Vec3& q) {
       const Index w = m_.tet(t)[i];
       if (w == v || is_layer_vertex(w) || std::find(near.begin(), near.end(), w) != near.end()) continue;
       const double s = dot(sub(m_.point(w), p), n);
-      if (s > 0 && s < 1.5 * len) near.push_back(w);  // ahead of the top, below the layer's reach
+      if (s > 0 && s < 1.5 * len)
+        near.push_back(w);  // ahead of the top, below the layer's reach
+      else if (s > 0)
+        ahead = std::min(ahead, s);
     }
   }
   Index moved = 0;
@@ -73,30 +79,14 @@ Index LayerBuilder::clear_column(Index c, const Vec3& q) {
     if (!volume_vertex_constraint(w, seed_, &mc, &plane)) continue;
     Vec3 step = scale(n, 2 * len - s);
     if (mc.motion == Motion::Surface) step = sub(step, scale(plane, dot(step, plane)));
-    if (inserter_.move(w, add(pw, step), mc, &frozen_) == Status::Applied) ++moved;
+    const bool done = inserter_.move(w, add(pw, step), mc, &frozen_) == Status::Applied;
     sync_wall_tris();
+    moved += done;
+    ahead = std::min(ahead, done ? 2 * len : s);
   }
   cleared_ += moved;
+  clearance_[c] = ahead;
   return moved;
-}
-
-// After column c's point went in (from base to q): how far its new ball's
-// volume vertices lie above it along the step (infinity: none), so the
-// next layer looks for volume vertices in its way (clear_column) only where
-// the layers come near them. Columns of merged points keep 0 (looked at
-// every layer).
-void LayerBuilder::record_clearance(Index c, const Vec3& base, const Vec3& q) {
-  const Vec3 d = sub(q, base);
-  const double len = norm(d);
-  double low = std::numeric_limits<double>::infinity();
-  if (len > 0)
-    for (Index t : inserter_.last_new_tets()) {
-      if (frozen_.contains(t)) continue;  // the column's prisms: layer vertices only
-      const Index* tv = m_.tet(t);
-      for (int i = 0; i < 4; ++i)
-        if (!is_layer_vertex(tv[i])) low = std::min(low, dot(sub(m_.point(tv[i]), q), d) / len);
-    }
-  clearance_[c] = len > 0 ? low : 0.0;
 }
 
 }  // namespace lamina

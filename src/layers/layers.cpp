@@ -239,7 +239,6 @@ bool LayerBuilder::insert_column(Index c, const Vec3& q) {
   new_top_[c] = nv;
   set_top_col(nv, c);
   freeze_new_tets(c);
-  record_clearance(c, m_.point(v), q);
   return true;
 }
 
@@ -368,8 +367,11 @@ bool LayerBuilder::next_layer() {
   // Volume vertices the layer would reach move out of its way first.
   cleared_ = 0;
   clearance_.resize(nc, 0.0);
-  for (Index c : todo)
-    if (clearance_[c] < 3 * norm(sub(targets[c], m_.point(columns_[c].back())))) clear_column(c, targets[c]);
+  std::vector<double> step_len(nc, 0.0);
+  for (Index c : todo) {
+    step_len[c] = norm(sub(targets[c], m_.point(columns_[c].back())));
+    if (clearance_[c] < 3 * step_len[c]) clear_column(c, targets[c]);
+  }
   // Columns sharing a top (merged before) and, with merge_normals, columns
   // whose predicted elements invert go in as one point each, first
   // (Algorithm 2's order: merged normals, then mono-normals).
@@ -413,6 +415,7 @@ bool LayerBuilder::next_layer() {
   }
   for (Index c = 0; c < nc; ++c)
     if (new_top_[c] != kInvalid) {
+      clearance_[c] -= step_len[c];  // the column came that much closer to what lies ahead
       columns_[c].push_back(new_top_[c]);
       ++column_layers_[c];
       ++st.inserted;

@@ -172,9 +172,8 @@ class LayerBuilder {
   bool keeps_height(Index c, const Vec3& x, double h) const;
   // clear.cpp
   Index clear_column(Index c, const Vec3& q);
-  void record_clearance(Index c, const Vec3& base, const Vec3& q);
   Index cleared_ = 0;  // volume vertices moved by clear_column in the current layer
-  std::vector<double> clearance_;  // column -> height of the nearest volume vertex over its top when extruded
+  std::vector<double> clearance_;  // column -> how far ahead of its top the nearest volume vertex is (estimate)
   bool volume_vertex_constraint(Index w, const std::vector<Index>& ball_of_w, MoveConstraint* mc,
                                 Vec3* plane_normal) const;
   bool is_layer_vertex(Index v) const { return v < static_cast<Index>(layer_vertex_.size()) && layer_vertex_[v]; }
