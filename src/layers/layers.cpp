@@ -443,20 +443,27 @@ bool LayerBuilder::next_layer() {
 // get worse (relocate_vertex), so validity is never lost.
 void LayerBuilder::smooth_layer(LayerStats& st) {
   const Index nc = static_cast<Index>(columns_.size());
-  // Each extruded column's bottom, read once (not through its column list).
+  // Each extruded column's bottom and step, computed once and kept up to
+  // date as points move (the passes see every move made before, as when
+  // read from the mesh).
   std::vector<Index> base(nc, kInvalid);
+  std::vector<Vec3> steps(nc, Vec3{0, 0, 0});
+  auto refresh = [&](Index c) { steps[c] = sub(m_.point(new_top_[c]), m_.point(base[c])); };
   for (Index c = 0; c < nc; ++c)
-    if (new_top_[c] != kInvalid) base[c] = columns_[c][columns_[c].size() - 2];
+    if (new_top_[c] != kInvalid) {
+      base[c] = columns_[c][columns_[c].size() - 2];
+      refresh(c);
+    }
   for (int pass = 0; pass < opt_.smoothing_passes; ++pass) {
     for (Index c = 0; c < nc; ++c) {
       if (new_top_[c] == kInvalid) continue;
-      const Vec3 b = m_.point(base[c]), q = m_.point(new_top_[c]);
-      Vec3 own = sub(q, b), mean{0, 0, 0};
+      const Vec3 b = m_.point(base[c]);
+      Vec3 own = steps[c], mean{0, 0, 0};
       int n = 0;
       for (Index k = wall2faces_start_[c]; k < wall2faces_start_[c + 1]; ++k)
         for (Index u : face2cols_[wall2faces_[k]]) {
           if (u == c || new_top_[u] == kInvalid) continue;
-          const Vec3 d = sub(m_.point(new_top_[u]), m_.point(base[u]));
+          const Vec3& d = steps[u];
           for (int i = 0; i < 3; ++i) mean[i] += d[i];
           ++n;
         }
@@ -473,7 +480,16 @@ void LayerBuilder::smooth_layer(LayerStats& st) {
       if (!keeps_height(c, x, st.height) || !project_to_slides(c, x)) continue;
       Vec3 target;
       for (int i = 0; i < 3; ++i) target[i] = b[i] + x[i];
-      if (relocate_vertex(m_, new_top_[c], target) == Status::Applied) ++st.smoothed;
+      if (relocate_vertex(m_, new_top_[c], target) != Status::Applied) continue;
+      ++st.smoothed;
+      // The moved point may be the top of merged columns too.
+      const TopCol& tc = top_col_[new_top_[c]];
+      if (tc.gen == top_col_stamp_ && tc.col == c) {
+        refresh(c);
+      } else {
+        for (Index u = 0; u < nc; ++u)
+          if (new_top_[u] == new_top_[c]) refresh(u);
+      }
     }
   }
 }
