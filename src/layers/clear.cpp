@@ -43,9 +43,9 @@ bool LayerBuilder::volume_vertex_constraint(Index w, const std::vector<Index>& b
 
 // The volume vertices of the unfrozen tets around column c's top that lie
 // ahead of it but less than 1.5 steps along its step (to q) go to 2 steps
-// ahead of it
-// (in their sliding plane, if on one). A declined move leaves the vertex
-// where it was. Returns the number of vertices moved.
+// ahead of it (in their sliding plane, if on one); a declined move leaves
+// the vertex where it was. clearance_[c] becomes how far ahead the nearest
+// volume vertex of the ball now is. Returns the number of vertices moved.
 Index LayerBuilder::clear_column(Index c, const Vec3& q) {
   const Index v = columns_[c].back();
   const Vec3 p = m_.point(v), d = sub(q, p);
@@ -72,6 +72,7 @@ Index LayerBuilder::clear_column(Index c, const Vec3& q) {
     if (!m_.vert_alive(w)) continue;  // swallowed by an earlier move
     const Vec3 pw = m_.point(w);
     const double s = dot(sub(pw, p), n);
+    ahead = std::min(ahead, s);  // where it stays unless moved below
     if (s >= 1.5 * len) continue;  // an earlier move took it far enough
     m_.ball(w, seed_);
     MoveConstraint mc;
@@ -82,7 +83,17 @@ Index LayerBuilder::clear_column(Index c, const Vec3& q) {
     const bool done = inserter_.move(w, add(pw, step), mc, &frozen_) == Status::Applied;
     sync_wall_tris();
     moved += done;
-    ahead = std::min(ahead, done ? 2 * len : s);
+  }
+  if (moved > 0) {  // recount: the moves changed the ball
+    ahead = std::numeric_limits<double>::infinity();
+    m_.ball(v, ball_);
+    for (Index t : ball_)
+      if (!frozen_.contains(t))
+        for (int i = 0; i < 4; ++i) {
+          const Index w = m_.tet(t)[i];
+          const double s = dot(sub(m_.point(w), p), n);
+          if (w != v && !is_layer_vertex(w) && s > 0) ahead = std::min(ahead, s);
+        }
   }
   cleared_ += moved;
   clearance_[c] = ahead;
