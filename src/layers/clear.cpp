@@ -52,27 +52,31 @@ Index LayerBuilder::clear_column(Index c, const Vec3& q) {
   const double len = norm(d);
   if (!(len > 0)) return 0;
   const Vec3 n = scale(d, 1 / len);
-  std::vector<Index> near;  // usually stays empty (no allocation)
-  double ahead = std::numeric_limits<double>::infinity();  // nearest volume vertex ahead, left in place
-  m_.ball(v, ball_);
-  for (Index t : ball_) {
-    if (frozen_.contains(t)) continue;
-    for (int i = 0; i < 4; ++i) {
-      const Index w = m_.tet(t)[i];
-      if (w == v || is_layer_vertex(w) || std::find(near.begin(), near.end(), w) != near.end()) continue;
-      const double s = dot(sub(m_.point(w), p), n);
-      if (s > 0 && s < 1.5 * len)
-        near.push_back(w);  // ahead of the top, below the layer's reach
-      else if (s > 0)
+  // How far ahead the nearest volume vertex of the unfrozen ball of v is;
+  // those within 1.5 steps go to `near` when given.
+  auto scan = [&](std::vector<Index>* near) {
+    double ahead = std::numeric_limits<double>::infinity();
+    m_.ball(v, ball_);
+    for (Index t : ball_) {
+      if (frozen_.contains(t)) continue;
+      for (int i = 0; i < 4; ++i) {
+        const Index w = m_.tet(t)[i];
+        if (w == v || is_layer_vertex(w)) continue;
+        const double s = dot(sub(m_.point(w), p), n);
+        if (!(s > 0)) continue;
         ahead = std::min(ahead, s);
+        if (near && s < 1.5 * len && std::find(near->begin(), near->end(), w) == near->end()) near->push_back(w);
+      }
     }
-  }
+    return ahead;
+  };
+  std::vector<Index> near;  // usually stays empty (no allocation)
+  double ahead = scan(&near);
   Index moved = 0;
   for (Index w : near) {
     if (!m_.vert_alive(w)) continue;  // swallowed by an earlier move
     const Vec3 pw = m_.point(w);
     const double s = dot(sub(pw, p), n);
-    ahead = std::min(ahead, s);  // where it stays unless moved below
     if (s >= 1.5 * len) continue;  // an earlier move took it far enough
     m_.ball(w, seed_);
     MoveConstraint mc;
@@ -80,21 +84,10 @@ Index LayerBuilder::clear_column(Index c, const Vec3& q) {
     if (!volume_vertex_constraint(w, seed_, &mc, &plane)) continue;
     Vec3 step = scale(n, 2 * len - s);
     if (mc.motion == Motion::Surface) step = sub(step, scale(plane, dot(step, plane)));
-    const bool done = inserter_.move(w, add(pw, step), mc, &frozen_) == Status::Applied;
+    moved += inserter_.move(w, add(pw, step), mc, &frozen_) == Status::Applied;
     sync_wall_tris();
-    moved += done;
   }
-  if (moved > 0) {  // recount: the moves changed the ball
-    ahead = std::numeric_limits<double>::infinity();
-    m_.ball(v, ball_);
-    for (Index t : ball_)
-      if (!frozen_.contains(t))
-        for (int i = 0; i < 4; ++i) {
-          const Index w = m_.tet(t)[i];
-          const double s = dot(sub(m_.point(w), p), n);
-          if (w != v && !is_layer_vertex(w) && s > 0) ahead = std::min(ahead, s);
-        }
-  }
+  if (moved > 0) ahead = scan(nullptr);  // the moves changed the ball
   cleared_ += moved;
   clearance_[c] = ahead;
   return moved;

@@ -72,7 +72,7 @@ struct LayerStats {
   Index swaps = 0;        // quad diagonals swapped by the optimisation
   Index merged = 0;       // points inserted along merged normals (each for 2+ columns)
   Index multi = 0;        // points inserted along multi-normals (sub-columns of a split wall vertex)
-  Index cleared = 0;      // volume vertices moved out of the layer's way first (clear_band)
+  Index cleared = 0;      // volume vertices moved out of the layer's way first (clear_column)
   Index edge_elements = 0;   // gap elements between the sub-columns of a ridge edge
   Index point_elements = 0;  // gap elements between the sub-columns of a corner
   double seconds = 0;
