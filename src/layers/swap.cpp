@@ -17,13 +17,13 @@
 #include "mesh/hybrid.hpp"
 #include "mesh/predicates.hpp"
 #include "mesh/vec3.hpp"
+#include "operators/swap.hpp"
 
 namespace lamina {
 namespace {
 
 using Tet = std::array<Index, 4>;
 using Split = std::array<Tet, 3>;
-using Triple = std::array<Index, 3>;
 
 bool has(const Tet& t, Index v) { return t[0] == v || t[1] == v || t[2] == v || t[3] == v; }
 
@@ -107,80 +107,27 @@ bool all_positive(const Mesh& m, const Split& s) {
   return true;
 }
 
-Triple key(Index a, Index b, Index c) {
-  if (a > b) std::swap(a, b);
-  if (b > c) std::swap(b, c);
-  if (a > b) std::swap(a, b);
-  return {a, b, c};
-}
-
 }  // namespace
 
-// Replaces the tets of two prisms by new splits, relinking their faces.
-// The pair has 6 tets: its external faces (at most 24) and the new tets'
-// internal faces are matched in small flat tables (first match wins, as
-// the faces of a valid pair are distinct).
+// Replaces the tets of two prisms by new splits (replace_tets relinks
+// their faces), keeping them in K.
 static void replace_pair(Mesh& m, FrozenSet& frozen, LayerElement& e1, LayerElement& e2, const Split& s1,
                          const Split& s2) {
-  Index old[6];
-  int nold = 0;
+  thread_local std::vector<Index> old, created;
+  thread_local std::vector<std::array<Index, 4>> fresh;
+  old.clear();
+  fresh.clear();
   for (LayerElement* e : {&e1, &e2})
-    for (Index t : e->tets) old[nold++] = t;
-  const Index tag = m.tet2tag[old[0]];
-  Triple out_key[24];
-  FaceLink out_link[24];
-  int nout = 0;
-  for (Index t : old)
-    for (int i = 0; i < 4; ++i) {
-      const FaceLink l = m.mirror(t, i);
-      if (link_is_tet(l) && std::find(old, old + nold, link_tet(l)) != old + nold) continue;
-      auto f = m.face_verts(t, i);
-      const Triple k = key(f[0], f[1], f[2]);
-      int at = 0;
-      while (at < nout && out_key[at] != k) ++at;
-      if (at == nout) out_key[nout++] = k;
-      out_link[at] = l;  // the last one, as a map assignment
-    }
-  for (Index t : old) {
-    frozen.erase(t);
-    m.remove_tet(t);
+    for (Index t : e->tets) old.push_back(t);
+  for (const Split* s : {&s1, &s2})
+    for (const Tet& t : *s) fresh.push_back(t);
+  for (Index t : old) frozen.erase(t);
+  replace_tets(m, old, fresh, &created);
+  for (int k = 0; k < 3; ++k) {
+    e1.tets[k] = created[k];
+    e2.tets[k] = created[3 + k];
   }
-  Triple open_key[24];
-  Index open_tet[24];
-  int open_face[24];
-  bool open_used[24];
-  int nopen = 0;
-  auto place = [&](const Split& s, LayerElement& e) {
-    for (int k = 0; k < 3; ++k) {
-      const Index nt = m.add_tet(s[k][0], s[k][1], s[k][2], s[k][3], tag);
-      frozen.insert(nt);
-      e.tets[k] = nt;
-      for (int j = 0; j < 4; ++j) {
-        auto f = m.face_verts(nt, j);
-        const Triple kf = key(f[0], f[1], f[2]);
-        int o = 0;
-        while (o < nout && out_key[o] != kf) ++o;
-        if (o < nout) {
-          if (link_is_tet(out_link[o]))
-            m.set_adjacency(nt, j, link_tet(out_link[o]), link_face(out_link[o]));
-          else if (link_is_tri(out_link[o]))
-            m.link_boundary(nt, j, link_tri_index(out_link[o]));
-          continue;
-        }
-        int it = 0;
-        while (it < nopen && (open_used[it] || open_key[it] != kf)) ++it;
-        if (it == nopen) {
-          open_key[nopen] = kf, open_tet[nopen] = nt, open_face[nopen] = j, open_used[nopen] = false;
-          ++nopen;
-        } else {
-          m.set_adjacency(nt, j, open_tet[it], open_face[it]);
-          open_used[it] = true;
-        }
-      }
-    }
-  };
-  place(s1, e1);
-  place(s2, e2);
+  for (Index t : created) frozen.insert(t);
 }
 
 // The pair of prisms e1 < e2 sharing bottom edge (lo, hi): swap their

@@ -51,13 +51,17 @@ double mean_ratio_of(double volume, double sum_l2) {
 
 double tet_mean_ratio(const Mesh& m, Index t) {
   const Index* v = m.tet(t);
-  const Vec3 p[4] = {m.point(v[0]), m.point(v[1]), m.point(v[2]), m.point(v[3])};
+  return tet_mean_ratio(m.point(v[0]), m.point(v[1]), m.point(v[2]), m.point(v[3]));
+}
+
+double tet_mean_ratio(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  const Vec3 p[4] = {a, b, c, d};
   double sum_l2 = 0;
   for (const auto& e : kEdgeVerts) {
-    const Vec3 d = sub(p[e[1]], p[e[0]]);
-    sum_l2 += dot(d, d);
+    const Vec3 dv = sub(p[e[1]], p[e[0]]);
+    sum_l2 += dot(dv, dv);
   }
-  return mean_ratio_of(orient3d_value(p[0], p[1], p[2], p[3]) / 6.0, sum_l2);
+  return mean_ratio_of(orient3d_value(a, b, c, d) / 6.0, sum_l2);
 }
 
 TetQuality tet_quality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {

@@ -24,6 +24,8 @@ TetQuality tet_quality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& 
 TetQuality tet_quality(const Mesh& m, Index t);
 // tet_quality(m, t).mean_ratio alone (the same value, without the angles).
 double tet_mean_ratio(const Mesh& m, Index t);
+// The mean ratio of the tet (a, b, c, d), for tets not in a mesh yet.
+double tet_mean_ratio(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 
 struct Histogram {
   double lo = 0, hi = 1;                // range of the bins; values outside go to the end bins

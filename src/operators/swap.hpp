@@ -1,0 +1,46 @@
+// Topological swaps outside a frozen set: the face swap (2 tets -> 3) and
+// edge removal (the n tets of an edge's shell -> 2 (n - 2), the 3 -> 2 swap
+// for n = 3), and the relinking every local re-triangulation needs.
+//
+// A swap is applied only when every new tet is positive (exact orientation)
+// and the worst mean ratio of the re-triangulated region gets strictly
+// better; otherwise it declines with a Status and the mesh is bit-identical.
+// Swaps never touch a frozen tet, a boundary triangle or a region interface.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "mesh/mesh.hpp"
+#include "operators/frozen.hpp"
+#include "operators/status.hpp"
+
+namespace lamina {
+
+// Replaces the live tets `old` by tets with the vertices `fresh` (each
+// positive) that fill the same region: each external face of `old` must be
+// a face of exactly one new tet and the new tets' other faces must pair up.
+// Links to the outside (tets or boundary triangles) and vert2tet follow;
+// the new tets get the tag of old[0]. `created` (if not null) receives the
+// new tet ids in the order of `fresh`.
+void replace_tets(Mesh& m, const std::vector<Index>& old, const std::vector<std::array<Index, 4>>& fresh,
+                  std::vector<Index>* created = nullptr);
+
+// Largest shell remove_edge re-triangulates (its 2 (n - 2) new tets are
+// chosen by dynamic programming over the ring's triangulations).
+constexpr int kMaxEdgeRemovalShell = 7;
+
+// Removes interior edge (a, b): its shell's ring polygon is triangulated so
+// that the worst new tet is best, and each ring triangle joined to a and to
+// b. Declines with Frozen (a shell tet is frozen), ConstrainedFace (the edge
+// lies on a boundary or region interface), NoGain (no better
+// triangulation, or a shell larger than kMaxEdgeRemovalShell), Inverted.
+Status remove_edge(Mesh& m, Index a, Index b, const FrozenSet* frozen = nullptr);
+
+// Swaps face `face` of tet t with the tet across it (2 -> 3): the new edge
+// joins their opposite vertices. Declines with ConstrainedFace (a boundary
+// triangle or region interface), Frozen, Inverted (the pair is not convex
+// across the face), NoGain.
+Status swap_face(Mesh& m, Index t, int face, const FrozenSet* frozen = nullptr);
+
+}  // namespace lamina
