@@ -1,0 +1,151 @@
+#include "operators/improve.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+#include <vector>
+
+#include "base/error.hpp"
+#include "mesh/quality.hpp"
+#include "mesh/vec3.hpp"
+#include "operators/relocate.hpp"
+#include "operators/swap.hpp"
+
+namespace lamina {
+namespace {
+
+class Improver {
+ public:
+  Improver(Mesh& m, const FrozenSet* frozen, const ImproveOptions& o) : m_(m), frozen_(frozen), o_(o) {}
+
+  // The unfrozen tets below the target, worst first; returns the smallest
+  // mean ratio of an unfrozen tet (1 when there is none).
+  double scan(std::vector<std::pair<double, Index>>& bad) const {
+    bad.clear();
+    double worst = 1;
+    for (Index t = 0; t < m_.num_tet_slots(); ++t) {
+      if (!m_.tet_alive(t) || is_frozen(t)) continue;
+      const double q = tet_mean_ratio(m_, t);
+      worst = std::min(worst, q);
+      if (q < o_.target_mean_ratio) bad.emplace_back(q, t);
+    }
+    std::sort(bad.begin(), bad.end());
+    return worst;
+  }
+
+  // One step on tet t: the first of its edges, faces and free vertices whose
+  // change is applied.
+  bool attack(Index t, ImproveStats& st) {
+    const std::array<Index, 4> tv{m_.tet(t)[0], m_.tet(t)[1], m_.tet(t)[2], m_.tet(t)[3]};
+    for (const auto& e : kEdgeVerts)
+      if (remove_edge(m_, tv[e[0]], tv[e[1]], frozen_) == Status::Applied) {
+        ++st.edge_removals;
+        return true;
+      }
+    for (int i = 0; i < 4; ++i)
+      if (swap_face(m_, t, i, frozen_) == Status::Applied) {
+        ++st.face_swaps;
+        return true;
+      }
+    for (Index v : tv)
+      if (move_free_vertex(v)) {
+        ++st.moves;
+        return true;
+      }
+    return false;
+  }
+
+ private:
+  bool is_frozen(Index t) const { return frozen_ && frozen_->contains(t); }
+
+  // v is free when no tet of its ball is frozen and every face through it is
+  // interior or a triangle of one sliding surface, all in one plane (its
+  // unit normal goes to *plane); false otherwise.
+  bool free_vertex(Index v, Vec3* plane) const {
+    Index tag = kInvalid;
+    for (Index t : ball_) {
+      if (is_frozen(t)) return false;
+      const Index* tv = m_.tet(t);
+      for (int j = 0; j < 4; ++j) {
+        const FaceLink l = m_.mirror(t, j);
+        if (tv[j] == v || link_is_tet(l)) continue;
+        if (!link_is_tri(l)) return false;
+        const Index tri = link_tri_index(l), tg = m_.tri2tag[tri];
+        if ((tag != kInvalid && tg != tag) ||
+            std::find(o_.slide_tags.begin(), o_.slide_tags.end(), tg) == o_.slide_tags.end())
+          return false;
+        const Index* k = m_.tri(tri);
+        const Vec3 n = unit(cross(sub(m_.point(k[1]), m_.point(k[0])), sub(m_.point(k[2]), m_.point(k[0]))));
+        if (tag != kInvalid && !(dot(n, *plane) > 1 - 1e-12)) return false;  // not one plane
+        tag = tg;
+        *plane = n;
+      }
+    }
+    return true;
+  }
+
+  // A free vertex moves towards the mean of the points that would make each
+  // tet of its ball regular over its opposite face (in its plane if on a
+  // sliding one; half way if the whole step does not pay).
+  bool move_free_vertex(Index v) {
+    m_.ball(v, ball_);
+    Vec3 plane{0, 0, 0};
+    if (ball_.empty() || !free_vertex(v, &plane)) return false;
+    Vec3 sum{0, 0, 0};
+    for (Index t : ball_) {
+      const Index* tv = m_.tet(t);
+      const int i = static_cast<int>(std::find(tv, tv + 4, v) - tv);
+      const auto f = m_.face_verts(t, i);  // its normal points away from v
+      const Vec3 a = m_.point(f[0]), b = m_.point(f[1]), c = m_.point(f[2]);
+      const Vec3 n = cross(sub(b, a), sub(c, a));
+      const double len = norm(n);
+      if (!(len > 0)) return false;
+      const double edge = (norm(sub(b, a)) + norm(sub(c, b)) + norm(sub(a, c))) / 3;
+      const double h = edge * std::sqrt(2.0 / 3.0);
+      for (int k = 0; k < 3; ++k) sum[k] += (a[k] + b[k] + c[k]) / 3 - n[k] / len * h;
+    }
+    const double inv = 1.0 / static_cast<double>(ball_.size());
+    const Vec3 p = m_.point(v);
+    Vec3 step{sum[0] * inv - p[0], sum[1] * inv - p[1], sum[2] * inv - p[2]};
+    step = sub(step, scale(plane, dot(step, plane)));
+    for (double s : {1.0, 0.5, 0.25}) {
+      const Vec3 target = add(p, scale(step, s));
+      if (relocate_vertex(m_, v, target) == Status::Applied) return true;
+    }
+    return false;
+  }
+
+  Mesh& m_;
+  const FrozenSet* frozen_;
+  ImproveOptions o_;
+  std::vector<Index> ball_;
+};
+
+}  // namespace
+
+ImproveStats improve_unfrozen(Mesh& m, const FrozenSet* frozen, const ImproveOptions& options) {
+  if (!(options.target_mean_ratio > 0 && options.target_mean_ratio <= 1))
+    throw_error("improve_unfrozen: target mean ratio ", options.target_mean_ratio, " is not in (0, 1]");
+  if (options.max_passes < 0) throw_error("improve_unfrozen: max_passes ", options.max_passes, " is negative");
+  Improver im(m, frozen, options);
+  ImproveStats st;
+  std::vector<std::pair<double, Index>> bad;
+  st.worst_before = st.worst_after = im.scan(bad);
+  st.below_before = st.below_after = static_cast<Index>(bad.size());
+  while (st.passes < options.max_passes && !bad.empty()) {
+    Index changed = 0;
+    for (const auto& [q, t] : bad) {
+      // Earlier steps of this pass may have removed t or reused its slot.
+      if (!m.tet_alive(t) || (frozen && frozen->contains(t)) || tet_mean_ratio(m, t) >= options.target_mean_ratio)
+        continue;
+      changed += im.attack(t, st);
+    }
+    ++st.passes;
+    st.worst_after = im.scan(bad);
+    st.below_after = static_cast<Index>(bad.size());
+    if (changed == 0) break;
+  }
+  return st;
+}
+
+}  // namespace lamina
