@@ -76,6 +76,11 @@ void print_summary(const LayerReport& r) {
   std::cout << "  first height reached / requested: min " << r.first_height_ratio.min << ", mean "
             << r.first_height_ratio.mean << ", max " << r.first_height_ratio.max << "\n";
   for (const auto& [why, n] : r.column_stops) std::cout << "  columns stopped (" << why << "): " << n << "\n";
+  const ImproveStats& vi = r.volume_improvement;
+  std::cout << "  volume outside the layers: " << r.volume_mean_ratio.count << " tets, min dihedral "
+            << r.volume_min_dihedral_deg.min << " deg, min mean ratio " << r.volume_mean_ratio.min << " (before "
+            << "improvement " << vi.worst_before << "; " << vi.edge_removals << " edge removals, " << vi.face_swaps
+            << " face swaps, " << vi.moves << " vertex moves)\n";
 }
 
 }  // namespace

@@ -277,6 +277,15 @@ bool run_case(Case& c, const std::string& dir) {
   }
   std::printf("total: %d prisms in %.3f s wall, %.3f s cpu: %.0f prisms/cpu-s, %.0f prisms/wall-s\n",
               static_cast<int>(prisms), wall_total, cpu_total, prisms / cpu_total, prisms / wall_total);
+  const unsigned long long layers_digest = mesh_digest(m);
+  const double wi = wall_now(), ci = cpu_now();
+  b.improve_volume();
+  const ImproveStats& vi = b.volume_stats();
+  std::printf("volume improvement outside K: %.3f s wall, %.3f s cpu; tets below mean ratio %.2f: %d -> %d, worst "
+              "%.3g -> %.3g; %d edge removals, %d face swaps, %d vertex moves, %d passes\n",
+              wall_now() - wi, cpu_now() - ci, c.options.volume_target_mean_ratio, static_cast<int>(vi.below_before),
+              static_cast<int>(vi.below_after), vi.worst_before, vi.worst_after, static_cast<int>(vi.edge_removals),
+              static_cast<int>(vi.face_swaps), static_cast<int>(vi.moves), vi.passes);
   const LayerReport r = make_layer_report(m, b, c.options);
   for (const auto& [tag, cov] : r.coverage)
     std::printf("  coverage tag %d: %d faces, %.2f%% with all layers, mean layers %.2f\n", static_cast<int>(tag),
@@ -288,8 +297,10 @@ bool run_case(Case& c, const std::string& dir) {
   print_lowest_first_heights(m, b, c.options.first_height, 5);
   for (const auto& [why, n] : r.column_stops) std::printf("  stopped columns: %s: %d\n", why.c_str(), static_cast<int>(n));
   std::printf("  valid: %s (%zu problems)\n", r.valid ? "yes" : "NO", r.problems);
-  std::printf("  mesh digest: %016llx (%d tets, %d vertices)\n", static_cast<unsigned long long>(mesh_digest(m)),
-              static_cast<int>(m.num_live_tets()), static_cast<int>(m.num_verts()));
+  print_distribution("min dihedral (deg), volume tets outside K", r.volume_min_dihedral_deg);
+  std::printf("  mesh digest: %016llx after the layers, %016llx after the volume improvement (%d tets, %d vertices)\n",
+              layers_digest, static_cast<unsigned long long>(mesh_digest(m)), static_cast<int>(m.num_live_tets()),
+              static_cast<int>(m.num_verts()));
   const std::string json = dir + "/lamina_layers_" + c.name + "_report.json";
   std::ofstream os(json);
   write_layer_report_json(r, os);

@@ -37,6 +37,8 @@ void check_options(const LayerOptions& o) {
   if (o.wall_tags.empty()) throw_error("layers: no wall surface given");
   if (!(o.feature_angle_deg > 0 && o.feature_angle_deg < 180))
     throw_error("layers: feature angle must be in (0, 180) degrees, got ", o.feature_angle_deg);
+  if (!(o.volume_target_mean_ratio >= 0 && o.volume_target_mean_ratio <= 1))
+    throw_error("layers: volume target mean ratio must be in [0, 1], got ", o.volume_target_mean_ratio);
   for (Index t : o.wall_tags)
     if (has(o.slide_tags, t)) throw_error("layers: surface ", t, " is both a wall and a sliding surface");
 }
@@ -539,6 +541,19 @@ void LayerBuilder::reserve_for_layers() {
 void LayerBuilder::run() {
   while (next_layer()) {
   }
+  improve_volume();
+}
+
+void LayerBuilder::improve_volume() {
+  if (opt_.volume_target_mean_ratio == 0) return;
+  ImproveOptions io;
+  io.target_mean_ratio = opt_.volume_target_mean_ratio;
+  io.slide_tags = opt_.slide_tags;
+  volume_stats_ = improve_unfrozen(m_, &frozen_, io);
+  log::info("volume outside the layers: ", volume_stats_.below_before, " -> ", volume_stats_.below_after,
+            " tets below mean ratio ", io.target_mean_ratio, ", worst ", volume_stats_.worst_before, " -> ",
+            volume_stats_.worst_after, " (", volume_stats_.edge_removals, " edge removals, ", volume_stats_.face_swaps,
+            " face swaps, ", volume_stats_.moves, " vertex moves)");
 }
 
 }  // namespace lamina

@@ -22,6 +22,7 @@
 
 #include "mesh/mesh.hpp"
 #include "operators/frozen.hpp"
+#include "operators/improve.hpp"
 #include "operators/reinsert.hpp"
 
 namespace lamina {
@@ -49,6 +50,9 @@ struct LayerOptions {
   // planes are as thin as the layer (angles ~ h / edge), so no minimum angle
   // is imposed here, only orientation; no Steiner points.
   ReinsertOptions insert{0.0, 50000, 64, false};
+  // After the last layer (run()): improve the tets outside K below this
+  // mean ratio (operators/improve.hpp); 0 turns it off.
+  double volume_target_mean_ratio = 0.2;
 };
 
 // Why a column stopped (or kActive).
@@ -112,8 +116,12 @@ class LayerBuilder {
   // Inserts the next layer; returns false when every column has stopped
   // or all N layers are done.
   bool next_layer();
-  // All N layers.
+  // All N layers, then the volume outside K improved (improve_volume).
   void run();
+  // Swaps and moves outside K where tets are below
+  // options.volume_target_mean_ratio (no-op when that is 0).
+  void improve_volume();
+  const ImproveStats& volume_stats() const { return volume_stats_; }
 
   const std::vector<LayerStats>& stats() const { return stats_; }
   const FrozenSet& frozen() const { return frozen_; }
@@ -247,7 +255,8 @@ class LayerBuilder {
   std::vector<Index> face2elem_;   // swap_diagonals: wall face -> its complete prism of the layer
   std::vector<std::vector<Index>> mates_;  // column -> all active columns sharing its top (incl. itself), or empty
   int layer_ = 0;
-  Index first_element_of_layer_ = 0;  // elements_ index where the current layer starts
+  Index first_element_of_layer_ = 0;
+  ImproveStats volume_stats_;  // elements_ index where the current layer starts
 };
 
 // y+ based first height (documented in layers.cpp): flat-plate skin friction

@@ -73,11 +73,15 @@ void coverage(const Mesh& m, const LayerBuilder& b, int layers, LayerReport& r) 
 }
 
 void element_quality(const Mesh& m, const LayerBuilder& b, LayerReport& r) {
-  std::vector<double> dihedral, aspect, skew;
-  const auto& bytes = b.frozen().bytes();
-  for (Index t = 0; t < static_cast<Index>(bytes.size()); ++t) {
-    if (!bytes[t] || !m.tet_alive(t)) continue;
+  std::vector<double> dihedral, aspect, skew, volume_dihedral, volume_ratio;
+  for (Index t = 0; t < m.num_tet_slots(); ++t) {
+    if (!m.tet_alive(t)) continue;
     const TetQuality q = tet_quality(m, t);
+    if (!b.frozen().contains(t)) {
+      volume_dihedral.push_back(q.min_dihedral_deg);
+      volume_ratio.push_back(q.mean_ratio);
+      continue;
+    }
     dihedral.push_back(q.min_dihedral_deg);
     aspect.push_back(q.aspect_ratio);
   }
@@ -92,6 +96,9 @@ void element_quality(const Mesh& m, const LayerBuilder& b, LayerReport& r) {
   r.min_dihedral_deg = Distribution::of(dihedral);
   r.aspect_ratio = Distribution::of(aspect);
   r.column_skew_deg = Distribution::of(skew);
+  r.volume_min_dihedral_deg = Distribution::of(volume_dihedral);
+  r.volume_mean_ratio = Distribution::of(volume_ratio);
+  r.volume_improvement = b.volume_stats();
 }
 
 void write_distribution(JsonWriter& j, const char* name, const Distribution& d) {
@@ -175,6 +182,15 @@ void write_layer_report_json(const LayerReport& r, std::ostream& os) {
   write_distribution(j, "layer_tet_min_dihedral_deg", r.min_dihedral_deg);
   write_distribution(j, "layer_tet_aspect_ratio", r.aspect_ratio);
   write_distribution(j, "prism_column_skew_deg", r.column_skew_deg);
+  write_distribution(j, "volume_tet_min_dihedral_deg", r.volume_min_dihedral_deg);
+  write_distribution(j, "volume_tet_mean_ratio", r.volume_mean_ratio);
+  const ImproveStats& vi = r.volume_improvement;
+  j.key("volume_improvement").begin_object();
+  j.key("below_before").value(vi.below_before).key("below_after").value(vi.below_after);
+  j.key("worst_mean_ratio_before").value(vi.worst_before).key("worst_mean_ratio_after").value(vi.worst_after);
+  j.key("edge_removals").value(vi.edge_removals).key("face_swaps").value(vi.face_swaps).key("moves").value(vi.moves);
+  j.key("passes").value(vi.passes);
+  j.end_object();
   j.key("column_stops").begin_object();
   for (const auto& [why, n] : r.column_stops) j.key(why).value(n);
   j.end_object();

@@ -32,6 +32,9 @@ struct LayerReport {
   Distribution min_dihedral_deg;          // tets of K
   Distribution aspect_ratio;              // tets of K
   Distribution column_skew_deg;           // angle of lateral edges to the base normal (prisms)
+  Distribution volume_min_dihedral_deg;   // tets outside K (the volume mesh around the layers)
+  Distribution volume_mean_ratio;         // the same, mean ratio
+  ImproveStats volume_improvement;        // what LayerBuilder::improve_volume did
   std::map<std::string, Index> column_stops;  // reason -> columns
   bool valid = false;
   std::size_t problems = 0;

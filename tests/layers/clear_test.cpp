@@ -119,3 +119,47 @@ TEST(ClearBand, WallFacesFollowTriangleRenames) {
   expect_wall_faces_consistent(m, b, 5);
   test::expect_valid(m);
 }
+
+// Vertices moved in the symmetry plane keep their order ahead of the
+// layers: moved all to one offset, they fell on one line of the plane, and
+// the volume outside K had tets of no volume (mean ratio 3.5e-21 on this
+// case). Then the volume improvement (improve_volume, after the last layer)
+// raises the worst tet outside K and leaves K as it was.
+TEST(ClearBand, VolumeOutsideTheLayersHasNoFlatTetsAndGetsImproved) {
+  const Mesh input = test::gmsh_case("bl_cyl");
+  LayerOptions o = cylinder_options();
+  o.volume_target_mean_ratio = 0;  // no improvement
+  Mesh plain = input;
+  LayerBuilder bp(plain, o);
+  bp.run();
+  const LayerReport rp = make_layer_report(plain, bp, o);
+  EXPECT_TRUE(rp.valid);
+  EXPECT_EQ(rp.volume_improvement.passes, 0);
+  EXPECT_GT(rp.volume_mean_ratio.min, 1e-3);
+
+  o.volume_target_mean_ratio = 0.2;
+  Mesh improved = input;
+  LayerBuilder bi(improved, o);
+  bi.run();
+  const LayerReport ri = make_layer_report(improved, bi, o);
+  EXPECT_TRUE(ri.valid);
+  const ImproveStats& st = ri.volume_improvement;
+  EXPECT_DOUBLE_EQ(st.worst_before, rp.volume_mean_ratio.min);
+  EXPECT_DOUBLE_EQ(st.worst_after, ri.volume_mean_ratio.min);
+  EXPECT_GT(ri.volume_mean_ratio.min, 10 * rp.volume_mean_ratio.min);
+  EXPECT_GT(ri.volume_min_dihedral_deg.min, 2.0);
+  EXPECT_LT(st.below_after * 10, st.below_before);
+  // K is the same: every layer element has the same tets with the same vertices and points.
+  ASSERT_EQ(bi.elements().size(), bp.elements().size());
+  for (std::size_t e = 0; e < bi.elements().size(); ++e)
+    for (int k = 0; k < 3; ++k) {
+      const Index t = bi.elements()[e].tets[k];
+      ASSERT_EQ(t, bp.elements()[e].tets[k]) << "element " << e;
+      if (t == kInvalid) continue;
+      for (int i = 0; i < 4; ++i) {
+        ASSERT_EQ(improved.tet(t)[i], plain.tet(t)[i]) << "element " << e;
+        EXPECT_EQ(improved.point(improved.tet(t)[i]), plain.point(plain.tet(t)[i])) << "element " << e;
+      }
+    }
+  EXPECT_EQ(ri.coverage.at(1).full_fraction, rp.coverage.at(1).full_fraction);
+}
