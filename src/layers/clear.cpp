@@ -7,8 +7,7 @@
 // neighbours went first, their new prisms border that ball, and the point
 // would have to see their tops from below (declined: frozen). So before a
 // layer's points go in, such vertices move up, to twice the layer step
-// above the column top (in a sliding plane, two to three steps, keeping
-// their order). Each scan notes how far ahead of the column the
+// above the column top. Each scan notes how far ahead of the column the
 // nearest volume vertex stays (clearance_), and each layer takes its step
 // off that, so next_layer scans a column again only once the layers come
 // within 3 steps of it (all columns in the first layer). The moved
@@ -44,7 +43,7 @@ bool LayerBuilder::volume_vertex_constraint(Index w, const std::vector<Index>& b
 
 // The volume vertices of the unfrozen tets around column c's top that lie
 // ahead of it but less than 1.5 steps along its step (to q) go to 2 steps
-// ahead of it (2 to 3 in a sliding plane) (in their sliding plane, if on one); a declined move leaves
+// ahead of it (in their sliding plane, if on one); a declined move leaves
 // the vertex where it was. clearance_[c] becomes how far ahead the nearest
 // volume vertex of the ball now is. Returns the number of vertices moved.
 Index LayerBuilder::clear_column(Index c, const Vec3& q) {
@@ -83,15 +82,8 @@ Index LayerBuilder::clear_column(Index c, const Vec3& q) {
     MoveConstraint mc;
     Vec3 plane{0, 0, 0};
     if (!volume_vertex_constraint(w, seed_, &mc, &plane)) continue;
-    // To 2 steps ahead; in a sliding plane, s in (0, 1.5 len) goes to
-    // 2 len + 2 s / 3 instead, keeping the vertices' order along n: moved to
-    // one offset, several of them would land on one line of the plane
-    // (boundary triangles of no area, flat tets).
     Vec3 step = scale(n, 2 * len - s);
-    if (mc.motion == Motion::Surface) {
-      step = scale(n, 2 * len - s / 3);
-      step = sub(step, scale(plane, dot(step, plane)));
-    }
+    if (mc.motion == Motion::Surface) step = sub(step, scale(plane, dot(step, plane)));
     moved += inserter_.move(w, add(pw, step), mc, &frozen_) == Status::Applied;
     sync_wall_tris();
   }
