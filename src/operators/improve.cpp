@@ -108,11 +108,20 @@ class Improver {
     const Vec3 p = m_.point(v);
     Vec3 step{sum[0] * inv - p[0], sum[1] * inv - p[1], sum[2] * inv - p[2]};
     step = sub(step, scale(plane, dot(step, plane)));
+    const double before = worst_of_ball();
     for (double s : {1.0, 0.5, 0.25}) {
       const Vec3 target = add(p, scale(step, s));
-      if (relocate_vertex(m_, v, target) == Status::Applied) return true;
+      if (relocate_vertex(m_, v, target) != Status::Applied) continue;
+      if (worst_of_ball() > before) return true;
+      m_.set_point(v, p);  // relocate_vertex also takes a move that only keeps the worst: no churn here
     }
     return false;
+  }
+
+  double worst_of_ball() const {
+    double w = INFINITY;
+    for (Index t : ball_) w = std::min(w, tet_mean_ratio(m_, t));
+    return w;
   }
 
   Mesh& m_;
