@@ -7,7 +7,10 @@
 // neighbours went first, their new prisms border that ball, and the point
 // would have to see their tops from below (declined: frozen). So before a
 // layer's points go in, such vertices move up, to twice the layer step
-// above the column top. Each scan notes how far ahead of the column the
+// above the column top. In a sliding plane the move must keep the plane's
+// new triangles above 1 degree (clear_inserter_): moved to one offset,
+// several vertices of the plane could land on one line of it, leaving
+// boundary triangles of no area and tets of no volume. Each scan notes how far ahead of the column the
 // nearest volume vertex stays (clearance_), and each layer takes its step
 // off that, so next_layer scans a column again only once the layers come
 // within 3 steps of it (all columns in the first layer). The moved
@@ -84,7 +87,7 @@ Index LayerBuilder::clear_column(Index c, const Vec3& q) {
     if (!volume_vertex_constraint(w, seed_, &mc, &plane)) continue;
     Vec3 step = scale(n, 2 * len - s);
     if (mc.motion == Motion::Surface) step = sub(step, scale(plane, dot(step, plane)));
-    moved += inserter_.move(w, add(pw, step), mc, &frozen_) == Status::Applied;
+    moved += clear_inserter_.move(w, add(pw, step), mc, &frozen_) == Status::Applied;
     sync_wall_tris();
   }
   if (moved > 0) ahead = scan(nullptr);  // the moves changed the ball

@@ -25,6 +25,14 @@ Vec3 unit_normal(const Vec3& a, const Vec3& b, const Vec3& c) {
 
 bool has(const std::vector<Index>& v, Index x) { return std::find(v.begin(), v.end(), x) != v.end(); }
 
+// A volume vertex moved out of the layers' way in a sliding plane re-cuts
+// that plane's triangles: they keep at least 1 degree (without it, several
+// vertices moved to one offset could land on one line of the plane).
+ReinsertOptions clear_options(ReinsertOptions o) {
+  o.min_surface_angle_deg = std::max(o.min_surface_angle_deg, 1.0);
+  return o;
+}
+
 void check_options(const LayerOptions& o) {
   if (o.layers < 1 || o.layers > 10000) throw_error("layers: number of layers must be in [1, 10000], got ", o.layers);
   if (!(o.first_height > 0) || !std::isfinite(o.first_height))
@@ -64,7 +72,8 @@ double first_height_from_yplus(double yplus, double reynolds, double ref_length)
   return yplus * ref_length / (reynolds * std::sqrt(cf / 2.0));
 }
 
-LayerBuilder::LayerBuilder(Mesh& m, LayerOptions options) : m_(m), opt_(std::move(options)), inserter_(m, opt_.insert) {
+LayerBuilder::LayerBuilder(Mesh& m, LayerOptions options)
+    : m_(m), opt_(std::move(options)), inserter_(m, opt_.insert), clear_inserter_(m, clear_options(opt_.insert)) {
   check_options(opt_);
   collect_wall();
   m_.track_tri_renames(true);

@@ -215,6 +215,7 @@ class LayerBuilder {
   Mesh& m_;
   LayerOptions opt_;
   Reinserter inserter_;
+  Reinserter clear_inserter_;  // clear_column's moves: opt_.insert with a minimum angle for new boundary triangles
   FrozenSet frozen_;
   std::vector<Index> wall_tris_;       // triangle ids of the wall (followed through renames: sync_wall_tris)
   std::vector<Index> tri2wall_;        // triangle id -> its index in wall_tris_, or kInvalid

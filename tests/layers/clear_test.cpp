@@ -120,12 +120,12 @@ TEST(ClearBand, WallFacesFollowTriangleRenames) {
   test::expect_valid(m);
 }
 
-// The volume improvement after the last layer (improve_volume) raises the
-// worst tet outside K, takes most tets off the list below its bound, and
-// leaves K as it was. (Vertices moved in the symmetry plane to one offset
-// can fall on one line of it: a few tets of almost no volume stay there,
-// mean ratio ~1e-20; see LayerBuilder::clear_column.)
-TEST(ClearBand, VolumeOutsideTheLayersGetsImprovedAndKStays) {
+// Vertices moved in the symmetry plane keep its new triangles above 1
+// degree: without that, several fell on one line of the plane and the volume
+// outside K had tets of no volume (mean ratio 3.5e-21 on this case). Then
+// the volume improvement after the last layer (improve_volume) raises the
+// worst tet outside K and leaves K as it was.
+TEST(ClearBand, VolumeOutsideTheLayersHasNoFlatTetsAndGetsImproved) {
   const Mesh input = test::gmsh_case("bl_cyl");
   LayerOptions o = cylinder_options();
   o.volume_target_mean_ratio = 0;  // no improvement
@@ -135,6 +135,7 @@ TEST(ClearBand, VolumeOutsideTheLayersGetsImprovedAndKStays) {
   const LayerReport rp = make_layer_report(plain, bp, o);
   EXPECT_TRUE(rp.valid);
   EXPECT_EQ(rp.volume_improvement.passes, 0);
+  EXPECT_GT(rp.volume_mean_ratio.min, 1e-4);
 
   o.volume_target_mean_ratio = 0.2;
   Mesh improved = input;
@@ -145,9 +146,9 @@ TEST(ClearBand, VolumeOutsideTheLayersGetsImprovedAndKStays) {
   const ImproveStats& st = ri.volume_improvement;
   EXPECT_DOUBLE_EQ(st.worst_before, rp.volume_mean_ratio.min);
   EXPECT_DOUBLE_EQ(st.worst_after, ri.volume_mean_ratio.min);
-  EXPECT_GT(ri.volume_mean_ratio.min, rp.volume_mean_ratio.min);
+  EXPECT_GT(ri.volume_mean_ratio.min, 10 * rp.volume_mean_ratio.min);
+  EXPECT_GT(ri.volume_min_dihedral_deg.min, 2.0);
   EXPECT_LT(st.below_after * 10, st.below_before);
-  EXPECT_GT(ri.volume_min_dihedral_deg.quantiles[1], rp.volume_min_dihedral_deg.quantiles[1]);
   // K is the same: every layer element has the same tets with the same vertices and points.
   ASSERT_EQ(bi.elements().size(), bp.elements().size());
   for (std::size_t e = 0; e < bi.elements().size(); ++e)
