@@ -45,6 +45,8 @@ void check_options(const LayerOptions& o) {
   if (o.wall_tags.empty()) throw_error("layers: no wall surface given");
   if (!(o.feature_angle_deg > 0 && o.feature_angle_deg < 180))
     throw_error("layers: feature angle must be in (0, 180) degrees, got ", o.feature_angle_deg);
+  if (!(o.merge_min_top_area >= 0 && o.merge_min_top_area < 1))
+    throw_error("layers: merge top-area fraction must be in [0, 1), got ", o.merge_min_top_area);
   if (!(o.volume_target_mean_ratio >= 0 && o.volume_target_mean_ratio <= 1))
     throw_error("layers: volume target mean ratio must be in [0, 1], got ", o.volume_target_mean_ratio);
   for (Index t : o.wall_tags)

@@ -39,6 +39,7 @@ struct LayerOptions {
   int smoothing_passes = 2;        // layer optimisation: direction smoothing passes (0: none)
   bool swap_diagonals = true;      // layer optimisation: quad diagonal swaps
   bool merge_normals = true;       // fictive extrusion: merge normals where predicted elements invert
+  double merge_min_top_area = 0.2; // ... or where a face's top would shrink below this fraction of its bottom (0: off)
   // Multi-normals (multi.cpp): a wall vertex on an open (convex) ridge or
   // corner, where the wall turns by more than feature_angle_deg, gets one
   // column per smooth sector of its faces; edge- and point-based elements

@@ -3,11 +3,14 @@
 // Before a layer is inserted, the element every wall face would get is
 // predicted from the columns' tops and targets (a prism cut into three tets
 // by the smallest-vertex rule). Where a predicted tet is not positive (the
-// normals cross, typically at closed ridges), the two columns of that face
-// whose targets are closest are merged: they get one common target (the mean
-// of theirs) and one inserted point, so that face gives a pyramid (two
-// columns merged) or a tet (three). Merging repeats until no predicted
-// element is inverted. The prediction follows the insertion order where it
+// normals cross, typically at closed ridges), or where a face's top would
+// shrink below LayerOptions::merge_min_top_area of its bottom (so that it
+// would collapse in the next layer: thick layers closing in at concave
+// ridges and corners), the two columns of that face whose targets are
+// closest are merged: they get one common target (the mean of theirs) and
+// one inserted point, so that face gives a pyramid (two columns merged) or
+// a tet (three). Merging repeats until no predicted element is inverted or
+// collapsing. The prediction follows the insertion order where it
 // is fixed (merged groups first, by first column, then single columns):
 // the cut of a face whose columns go in with different points is the one
 // that order gives. A merged point is inserted with the cavity seeded by
@@ -74,6 +77,18 @@ struct PrismCuts {
     return -1;
   }
 };
+
+// Whether a face whose three tops move apart from each other would have
+// its top shrink below min_top_area of its bottom: it would collapse in the
+// next layer (thick layers closing in at concave ridges and corners), and
+// merging one layer early leaves its neighbours less bent.
+bool shrinks(const Vec3 b[3], const Vec3 q[3], const bool moves[3], double min_top_area) {
+  if (!(min_top_area > 0) || !moves[0] || !moves[1] || !moves[2] || q[0] == q[1] || q[1] == q[2] || q[0] == q[2])
+    return false;
+  const double top = norm(cross(sub(q[1], q[0]), sub(q[2], q[0])));
+  const double bottom = norm(cross(sub(b[1], b[0]), sub(b[2], b[0])));
+  return top < min_top_area * bottom;
+}
 
 // The predicted element of a face with bottoms b and tops q (tops may
 // coincide where columns are merged) is valid when some cut of the prism
@@ -185,7 +200,8 @@ std::vector<std::vector<Index>> LayerBuilder::merge_groups(const std::vector<Ind
       }
       // A face whose bottom collapsed (columns merged before) has no element.
       if (b[0] == b[1] || b[1] == b[2] || b[2] == b[0]) continue;
-      if (!(moves[0] || moves[1] || moves[2]) || predicted_valid(b, q, moves, rank)) continue;
+      if (!(moves[0] || moves[1] || moves[2])) continue;
+      if (predicted_valid(b, q, moves, rank) && !shrinks(b, q, moves, opt_.merge_min_top_area)) continue;
       // Merge the closest pair of moving, not yet merged columns of the face.
       int bi = -1, bj = -1;
       double best = INFINITY;

@@ -132,6 +132,14 @@ TEST(Layers, RejectsBadOptions) {
   o = planar_options(3, 0.01, 1.2);
   o.wall_tags = {42};
   EXPECT_THROW(LayerBuilder(m, o), Error);
+  for (double bad : {-0.1, 1.0, std::nan("")}) {
+    o = planar_options(3, 0.01, 1.2);
+    o.merge_min_top_area = bad;
+    EXPECT_THROW(LayerBuilder(m, o), Error) << "merge_min_top_area " << bad;
+    o = planar_options(3, 0.01, 1.2);
+    o.volume_target_mean_ratio = bad == 1.0 ? 1.5 : bad;
+    EXPECT_THROW(LayerBuilder(m, o), Error) << "volume_target_mean_ratio " << bad;
+  }
 }
 
 TEST(Layers, YPlusEstimate) {
