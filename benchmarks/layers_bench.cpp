@@ -189,14 +189,13 @@ Case m6_case(const std::string& cases, const std::string& dir, double hw, int la
 // normal), with their position, to see where they are.
 void print_lowest_first_heights(const Mesh& m, const LayerBuilder& b, double h0, int count) {
   const Index nc = static_cast<Index>(b.wall_verts().size());
-  std::vector<Index> vert2col(m.num_verts(), kInvalid);
-  for (Index c = 0; c < nc; ++c) vert2col[b.wall_verts()[c]] = c;
   std::vector<double> ratio(nc, 1e300);
-  for (Index k : b.wall_tris()) {
+  // Each wall face against its own three columns (a split vertex has one per sector).
+  for (std::size_t f = 0; f < b.wall_tris().size(); ++f) {
+    const Index k = b.wall_tris()[f];
     const Vec3 a = m.point(m.tri(k)[0]), p = m.point(m.tri(k)[1]), q = m.point(m.tri(k)[2]);
     const Vec3 n = unit(cross(sub(q, a), sub(p, a)));
-    for (int i = 0; i < 3; ++i) {
-      const Index c = vert2col[m.tri(k)[i]];
+    for (Index c : b.face_columns()[f]) {
       if (b.column_layers()[c] < 1) continue;
       const Vec3 step = sub(m.point(b.column_vertex(c, 1)), m.point(b.column_vertex(c, 0)));
       ratio[c] = std::min(ratio[c], dot(step, n) / h0);
