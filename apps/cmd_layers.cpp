@@ -17,7 +17,7 @@ namespace {
 const char* kLayersUsage =
     "usage: lamina layers MESH --wall TAGS --layers N (--first-height H | --yplus Y --reynolds RE --ref-length L)\n"
     "                     [--growth R] [--slide TAGS] [--thickness T] [--normals KIND] [--feature-angle DEG]\n"
-    "                     [--hybrid] -o OUT [--report R.json]\n"
+    "                     [--volume-quality Q] [--hybrid] -o OUT [--report R.json]\n"
     "\n"
     "Inserts N boundary layers on the wall surfaces inside the existing mesh,\n"
     "layer by layer, with the constrained point inserter (no remeshing of the\n"
@@ -39,6 +39,9 @@ const char* kLayersUsage =
     "                      merged: no multi-normals; mono: one smoothed normal\n"
     "                      per vertex, no merging\n"
     "  --feature-angle DEG turn above which an open edge splits normals (default 30)\n"
+    "  --volume-quality Q  after the layers, improve the tets outside them whose\n"
+    "                      mean ratio is below Q by swaps and vertex moves\n"
+    "                      (default 0.2; 0: off; layer elements are never touched)\n"
     "  --hybrid            write prisms and pyramids (default: tets only)\n"
     "  -o, --output OUT    output mesh (.msh .mesh .meshb .vtu .h5)\n"
     "  --report R.json     write the layer report as JSON\n"
@@ -90,7 +93,8 @@ int cmd_layers(const Context& ctx, const std::vector<std::string>& argv) {
                                       {"--growth", true, ""}, {"--yplus", true, ""}, {"--reynolds", true, ""},
                                       {"--ref-length", true, ""}, {"--slide", true, ""}, {"--thickness", true, ""},
                                       {"--hybrid", false, ""}, {"--output", true, "-o"}, {"--report", true, ""},
-                                      {"--normals", true, ""}, {"--feature-angle", true, ""}});
+                                      {"--normals", true, ""}, {"--feature-angle", true, ""},
+                                      {"--volume-quality", true, ""}});
   if (args.help) {
     std::cout << kLayersUsage;
     return kExitOk;
@@ -124,6 +128,11 @@ int cmd_layers(const Context& ctx, const std::vector<std::string>& argv) {
     o.feature_angle_deg = parse_double(args.get("--feature-angle"), "--feature-angle");
     if (!(o.feature_angle_deg > 0 && o.feature_angle_deg < 180))
       throw UsageError("--feature-angle: expected a value in (0, 180) degrees, got " + args.get("--feature-angle"));
+  }
+  if (args.has("--volume-quality")) {
+    o.volume_target_mean_ratio = parse_double(args.get("--volume-quality"), "--volume-quality");
+    if (!(o.volume_target_mean_ratio >= 0 && o.volume_target_mean_ratio <= 1))
+      throw UsageError("--volume-quality: expected a mean ratio in [0, 1], got " + args.get("--volume-quality"));
   }
   if (yplus)
     o.first_height = first_height_from_yplus(parse_double(args.get("--yplus"), "--yplus"),

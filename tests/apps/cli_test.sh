@@ -312,7 +312,19 @@ assert all(l["prisms"] > 0 and l["inserted"] == l["attempted"] for l in r["per_l
 assert r["coverage"]["7"]["full_fraction"] == 1.0
 q = r["first_height_reached_over_requested"]
 assert abs(q["min"] - 1) < 1e-9 and abs(q["max"] - 1) < 1e-9, q
+v, d, i = r["volume_tet_mean_ratio"], r["volume_tet_min_dihedral_deg"], r["volume_improvement"]
+assert v["count"] > 0 and v["count"] == d["count"], (v, d)
+assert abs(i["worst_mean_ratio_after"] - v["min"]) < 1e-12, (i, v)
+assert i["worst_mean_ratio_after"] >= i["worst_mean_ratio_before"], i
 PY
+  expect_grep 'volume outside the layers: [0-9]+ tets, min dihedral' layers.out
+  # --volume-quality: 0 turns the improvement off; out of [0, 1] is bad usage.
+  expect_exit 0 vq0.out "$lamina" layers s.msh --wall sphere --layers 2 --first-height 1e-3 --volume-quality 0 \
+    -o vq0.msh --report vq0.json
+  python3 -c 'import json,sys; i=json.load(open("vq0.json"))["volume_improvement"]; assert i["passes"] == 0 and i["edge_removals"] == 0, i' \
+    || fail "--volume-quality 0 still improved the volume"
+  expect_exit 2 bad-vq.out "$lamina" layers s.msh --wall sphere --layers 2 --first-height 1e-3 --volume-quality 2 -o x.msh
+  expect_grep 'volume-quality' bad-vq.out
   # Simplicial output and the y+ route.
   expect_exit 0 yplus.out "$lamina" layers s.msh --wall 7 --layers 2 --yplus 1 --reynolds 1e6 --ref-length 1 -o t.vtu
   expect_grep 'first height 2\.35[0-9]*e-05' yplus.out  # cf = 0.026 Re^(-1/7): 2.353e-5
