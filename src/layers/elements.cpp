@@ -1,6 +1,7 @@
 // Layer elements recovered from K: prisms, pyramids and tets per wall face.
 #include <algorithm>
 
+#include "base/log.hpp"
 #include "layers/layers.hpp"
 #include "mesh/hybrid.hpp"
 #include "mesh/predicates.hpp"
@@ -76,8 +77,9 @@ void LayerBuilder::collect_elements(LayerStats& st) {
   }
 }
 
-void LayerBuilder::record_hybrids() {
+Index LayerBuilder::record_hybrids() {
   conform_hybrids();
+  Index sheared = 0;
   for (const LayerElement& e : elements_) {
     if (e.is_tet || !e.complete) continue;
     bool alive = true;
@@ -86,8 +88,16 @@ void LayerBuilder::record_hybrids() {
     // prism written as one element is cut again on reading (smallest-vertex
     // rule), and another cut would not conform with its neighbours' tets.
     if (!alive || !split_matches(m_, e.type, e.verts.data(), e.tets.data())) continue;
+    // A solver that takes the element whole must see no inverted corner
+    // (thick layers can shear a prism that far while its tets stay positive).
+    if (!hybrid_corners_consistent(m_, e.type, e.verts.data())) {
+      ++sheared;
+      continue;
+    }
     record_hybrid(m_, e.type, e.verts.data(), e.tets.data(), m_.tet2tag[e.tets[0]], e.layer);
   }
+  if (sheared > 0) log::info("hybrid output: ", sheared, " layer elements with an inverted corner are written as their tets");
+  return sheared;
 }
 
 }  // namespace lamina

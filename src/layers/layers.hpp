@@ -151,8 +151,10 @@ class LayerBuilder {
   // Records the layer elements as HybridElement (prisms, pyramids) in the
   // mesh, tagged with their layer: first every element that can is re-cut
   // to the smallest-vertex rule readers use (conform_hybrids), so writing and
-  // reading it back gives the same tets; the others stay tets.
-  void record_hybrids();
+  // reading it back gives the same tets; the others stay tets, and so do
+  // elements with an inverted corner (hybrid_corners_consistent). Returns
+  // how many complete elements stayed tets for that reason.
+  Index record_hybrids();
   // Returns how many elements were re-cut.
   Index conform_hybrids();
   double layer_height(int k) const;

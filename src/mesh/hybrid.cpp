@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "base/error.hpp"
+#include "mesh/predicates.hpp"
 
 namespace lamina {
 namespace {
@@ -97,6 +98,22 @@ int canonical_split(HybridType type, const Index* verts, Index out[3][4]) {
     return 2;
   }
   return 0;
+}
+
+bool hybrid_corners_consistent(const Mesh& m, HybridType type, const Index* verts) {
+  static const int prism[6][4] = {{0, 1, 2, 3}, {1, 2, 0, 4}, {2, 0, 1, 5}, {3, 5, 4, 0}, {4, 3, 5, 1}, {5, 4, 3, 2}};
+  static const int pyramid[4][4] = {{0, 1, 3, 4}, {1, 2, 0, 4}, {2, 3, 1, 4}, {3, 0, 2, 4}};
+  const int(*corners)[4] = type == HybridType::Prism ? prism : pyramid;
+  const int n = type == HybridType::Prism ? 6 : type == HybridType::Pyramid ? 4 : 0;
+  if (n == 0) return false;
+  int first = 0;
+  for (int k = 0; k < n; ++k) {
+    const int* c = corners[k];
+    const int s = orient3d_sign(m.point(verts[c[0]]), m.point(verts[c[1]]), m.point(verts[c[2]]), m.point(verts[c[3]]));
+    if (s == 0 || (first != 0 && s != first)) return false;
+    first = s;
+  }
+  return true;
 }
 
 bool split_matches(const Mesh& m, HybridType type, const Index* verts, const Index* parts) {

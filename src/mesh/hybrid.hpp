@@ -35,6 +35,13 @@ int canonical_split(HybridType type, const Index* verts, Index out[3][4]);
 // reading it back then gives the same tets.
 bool split_matches(const Mesh& m, HybridType type, const Index* verts, const Index* parts);
 
+// True when every corner of the prism or pyramid (a vertex and its three
+// neighbours in the element; the base corners of a pyramid with its apex)
+// makes a tet of the same, nonzero orientation (exact predicate): a solver
+// that takes the element whole then sees no inverted corner, which a valid
+// split alone does not promise for a sheared element. False for a quad.
+bool hybrid_corners_consistent(const Mesh& m, HybridType type, const Index* verts);
+
 // True when record h still matches live parts with the recorded vertices.
 bool hybrid_intact(const Mesh& m, Index h);
 // Drops records whose parts changed; returns how many were dropped.

@@ -13,6 +13,7 @@
 #include "layer_test_util.hpp"
 #include "layers/layers.hpp"
 #include "layers/report.hpp"
+#include "mesh/hybrid.hpp"
 
 using namespace lamina;
 
@@ -21,6 +22,7 @@ namespace {
 struct ThickRun {
   LayerReport report;
   Index columns = 0, stopped = 0, merged = 0;
+  Index sheared = 0;  // complete layer elements record_hybrids kept as tets (an inverted corner)
   bool valid_every_layer = true;
 };
 
@@ -46,6 +48,13 @@ ThickRun run_case(const std::string& name, double h0, std::vector<Index> slides,
   const ValidityReport v = check_mesh(m);
   EXPECT_TRUE(v.ok()) << v.summary();
   r.report = make_layer_report(m, b, o);
+  // The hybrid output: every element written whole has no inverted corner.
+  r.sheared = b.record_hybrids();
+  for (const HybridElement& h : m.hybrids) {
+    if (h.type == HybridType::Quad) continue;
+    EXPECT_TRUE(hybrid_corners_consistent(m, h.type, h.verts.data())) << "layer " << h.layer;
+  }
+  EXPECT_TRUE(check_mesh(m).ok());
   r.columns = static_cast<Index>(b.column_stops().size());
   for (ColumnStop s : b.column_stops()) r.stopped += s != ColumnStop::Active;
   for (const auto& s : b.stats()) r.merged += s.merged;
@@ -107,4 +116,7 @@ TEST(ThickLayers, FinJunctionsLoseFewerColumnsWhenCollapsingFacesMergeEarly) {
   EXPECT_GT(late.stopped, 20);
   EXPECT_LT(early.stopped * 3, late.stopped * 2) << early.stopped << " against " << late.stopped;
   EXPECT_GE(early.report.coverage.at(1).full_fraction, late.report.coverage.at(1).full_fraction);
+  // Layers this thick shear a few prisms until a corner inverts (their tets
+  // stay positive): those are written as tets (14 here).
+  EXPECT_GT(early.sheared, 0);
 }

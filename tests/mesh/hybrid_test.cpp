@@ -6,8 +6,10 @@
 #include <algorithm>
 #include <numeric>
 #include <set>
+#include <vector>
 
 #include "base/error.hpp"
+#include "mesh/predicates.hpp"
 
 using namespace lamina;
 
@@ -139,4 +141,42 @@ TEST(Hybrid, NeighbouringPrismsAgreeOnSharedQuad) {
   // 2 internal faces per prism (8 half-faces) + the 2 triangles of the shared
   // quad (4 half-faces); a non-conforming split would leave those 4 open.
   EXPECT_EQ(internal, 12);
+}
+
+// A sheared prism can have a positive split and still an inverted corner:
+// its top vertex over vertex 0 moved to (0, 0.9, 0.5), under the top face's
+// other corner. Readers taking the prism whole would see that corner.
+TEST(Hybrid, CornerCheckFindsShearedPrismsWithAPositiveSplit) {
+  Mesh m = prism_vertices();
+  const Index v[6] = {0, 1, 2, 3, 4, 5};
+  EXPECT_TRUE(hybrid_corners_consistent(m, HybridType::Prism, v));
+  m.set_point(3, {0, 0.9, 0.5});
+  bool some_split_positive = false;
+  for (int rotation = 0; rotation < 6; ++rotation)
+    for (bool diag15 : {false, true}) {
+      Index t[3][4];
+      prism_split(v, rotation, diag15, t);
+      bool positive = true;
+      for (auto& tet : t)
+        positive = positive && orient3d_sign(m.point(tet[0]), m.point(tet[1]), m.point(tet[2]), m.point(tet[3])) > 0;
+      some_split_positive |= positive;
+    }
+  EXPECT_TRUE(some_split_positive);
+  EXPECT_FALSE(hybrid_corners_consistent(m, HybridType::Prism, v));
+
+  // Pyramid: unit square base, apex above; on the base plane it has no volume.
+  Mesh p;
+  for (const Vec3& x : std::vector<Vec3>{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0.5, 0.5, 0.7}}) p.add_vertex(x);
+  const Index q[5] = {0, 1, 2, 3, 4};
+  EXPECT_TRUE(hybrid_corners_consistent(p, HybridType::Pyramid, q));
+  p.set_point(4, {0.5, 0.5, 0});
+  EXPECT_FALSE(hybrid_corners_consistent(p, HybridType::Pyramid, q));
+  // A base folded so far (corner 2 lifted above the apex) that corners 1 and
+  // 3 see the apex on the wrong side.
+  p.set_point(4, {0.5, 0.5, 0.7});
+  p.set_point(2, {1, 1, 1.5});
+  EXPECT_FALSE(hybrid_corners_consistent(p, HybridType::Pyramid, q));
+  p.set_point(2, {1, 1, 0.5});  // folded less: still consistent
+  EXPECT_TRUE(hybrid_corners_consistent(p, HybridType::Pyramid, q));
+  EXPECT_FALSE(hybrid_corners_consistent(p, HybridType::Quad, q));
 }
