@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <sstream>
 
+#include "mesh/hybrid.hpp"
 #include "mesh/predicates.hpp"
 
 namespace lamina {
@@ -135,6 +136,13 @@ void Checker::check_orientation() {
     const Index* v = &m.tet2verts[4 * t];
     if (orient3d_sign(m.point(v[0]), m.point(v[1]), m.point(v[2]), m.point(v[3])) <= 0)
       r.nonpositive_tets.push_back(t);
+  }
+  for (Index h = 0; h < static_cast<Index>(m.hybrids.size()); ++h) {
+    const HybridElement& e = m.hybrids[h];
+    if (e.type == HybridType::Quad) continue;
+    bool in_range = true;
+    for (int i = 0; i < hybrid_num_verts(e.type); ++i) in_range = in_range && e.verts[i] >= 0 && e.verts[i] < nv;
+    if (in_range && !hybrid_corners_consistent(m, e.type, e.verts.data())) r.inverted_hybrid_corners.push_back(h);
   }
 }
 
@@ -445,7 +453,8 @@ std::vector<std::pair<std::string, std::size_t>> ValidityReport::counts() const 
           {"bad_vertex_ids", bad_vertex_ids.size()},
           {"bad_tri_vertex_ids", bad_tri_vertex_ids.size()},
           {"bad_tri_links", bad_tri_links.size()},
-          {"size_mismatches", size_mismatches.size()}};
+          {"size_mismatches", size_mismatches.size()},
+          {"inverted_hybrid_corners", inverted_hybrid_corners.size()}};
 }
 
 std::size_t ValidityReport::num_problems() const {
@@ -469,6 +478,8 @@ std::string ValidityReport::summary(std::size_t max_list) const {
   print_kind(os, "bad_vertex_ids (tets with out-of-range vertices)", bad_vertex_ids, max_list, tet);
   print_kind(os, "bad_tri_vertex_ids (triangles with out-of-range vertices)", bad_tri_vertex_ids, max_list, tri);
   print_kind(os, "nonpositive_tets", nonpositive_tets, max_list, tet);
+  print_kind(os, "inverted_hybrid_corners (prisms, pyramids)", inverted_hybrid_corners, max_list,
+             [&](Index h) { os << "hybrid element " << h; });
   print_kind(os, "duplicate_tets", duplicate_tets, max_list, [&](const std::array<Index, 2>& d) {
     print_tet(os, r, d[0]);
     os << " = ";

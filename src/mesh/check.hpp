@@ -16,7 +16,10 @@
 //  - out-of-range vertex ids and array sizes that disagree (reported, never
 //    read out of bounds);
 //  - unreferenced vertices; duplicate tets (same vertex set); dead tets still
-//    linked; vert2tet pointing at a tet not containing the vertex.
+//    linked; vert2tet pointing at a tet not containing the vertex;
+//  - prisms and pyramids (hybrid records) with an inverted corner, which a
+//    solver taking the element whole would see even when its tets are
+//    positive (hybrid_corners_consistent).
 #pragma once
 
 #include <array>
@@ -56,6 +59,7 @@ struct ValidityReport {
   std::vector<Index> bad_tri_links;            // tri2face missing or not pointing back (tri ids)
   std::vector<std::array<Index, 2>> misoriented_edges;  // boundary edge of 2 triangles in the same direction
   std::vector<std::string> size_mismatches;    // arrays whose size disagrees with the entity counts
+  std::vector<Index> inverted_hybrid_corners;  // hybrid records (prism, pyramid) with a corner of the wrong sign
   // {t, v0, v1, v2, v3} for every tet listed above (sorted by t), so that
   // summary() can print vertices without the mesh.
   std::vector<std::array<Index, 5>> tet_vertices;

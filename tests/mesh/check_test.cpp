@@ -9,8 +9,10 @@
 #include <limits>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "mesh/generate.hpp"
+#include "mesh/hybrid.hpp"
 #include "mesh/predicates.hpp"
 
 namespace lamina {
@@ -435,6 +437,39 @@ TEST(Check, SummaryListsAtMostMaxList) {
   EXPECT_NE(s.find("nonpositive_tets: 48"), std::string::npos) << s;
   EXPECT_NE(s.find("... and 45 more"), std::string::npos) << s;
   EXPECT_EQ(s.find("tet 3 "), std::string::npos) << s;
+}
+
+// A prism recorded over three positive tets, its top vertex over vertex 0
+// moved to (0, 0.9, 0.5): the tets are fine, one corner of the prism is
+// inverted. The checker names the record; the same prism unsheared passes.
+TEST(Check, HybridPrismWithAnInvertedCorner) {
+  for (bool sheared : {false, true}) {
+    Mesh m;
+    for (double z : {0.0, 1.0}) {
+      m.add_vertex({0, 0, z});
+      m.add_vertex({1, 0, z});
+      m.add_vertex({0, 1, z});
+    }
+    if (sheared) m.set_point(3, {0, 0.9, 0.5});
+    const Index parts[3][4] = {{0, 1, 2, 3}, {1, 2, 3, 4}, {2, 3, 4, 5}};
+    Index ids[3];
+    for (int k = 0; k < 3; ++k) {
+      ASSERT_GT(orient3d_sign(m.point(parts[k][0]), m.point(parts[k][1]), m.point(parts[k][2]), m.point(parts[k][3])), 0);
+      ids[k] = m.add_tet(parts[k][0], parts[k][1], parts[k][2], parts[k][3], 1);
+    }
+    m.build_adjacency();
+    close_boundary(m, [](const Vec3&) { return Index{1}; });
+    const Index verts[6] = {0, 1, 2, 3, 4, 5};
+    record_hybrid(m, HybridType::Prism, verts, ids, 1);
+    const ValidityReport r = check_mesh(m);
+    if (!sheared) {
+      EXPECT_TRUE(r.ok()) << r.summary();
+      continue;
+    }
+    EXPECT_EQ(r.inverted_hybrid_corners, std::vector<Index>{0});
+    EXPECT_EQ(r.num_problems(), 1u) << r.summary();
+    EXPECT_NE(r.summary().find("inverted_hybrid_corners"), std::string::npos) << r.summary();
+  }
 }
 
 }  // namespace
