@@ -42,6 +42,7 @@
 #include "layers/layers.hpp"
 #include "layers/normals.hpp"
 #include "layers/report.hpp"
+#include "mesh/hybrid.hpp"
 #include "mesh/quality.hpp"
 #include "mesh/vec3.hpp"
 
@@ -375,16 +376,18 @@ long split_columns(const B& b) {
 
 struct Counts {
   Index prisms = 0, pyramids = 0, tets = 0, merged = 0;
+  Index inverted_corners = 0;  // complete prisms and pyramids with a corner of the wrong sign (written as tets)
   long split_columns = -1;
 };
 
-Counts count_elements(const LayerBuilder& b) {
+Counts count_elements(const Mesh& m, const LayerBuilder& b) {
   Counts c;
   for (const LayerElement& e : b.elements()) {
     if (e.is_tet) ++c.tets;
     else if (e.type == HybridType::Prism) ++c.prisms;
     else ++c.pyramids;
     if (e.merged) ++c.merged;
+    if (!e.is_tet && e.complete && !hybrid_corners_consistent(m, e.type, e.verts.data())) ++c.inverted_corners;
   }
   c.split_columns = split_columns(b);
   return c;
@@ -412,6 +415,13 @@ void write_summary(const Args& a, Index wall_faces, const LayerReport& r, const 
   j.key("prisms").value(static_cast<long>(n.prisms)).key("pyramids").value(static_cast<long>(n.pyramids));
   j.key("tets").value(static_cast<long>(n.tets)).key("merged_elements").value(static_cast<long>(n.merged));
   j.key("split_columns").value(n.split_columns);
+  j.key("inverted_corner_elements").value(static_cast<long>(n.inverted_corners));
+  const ImproveStats& vi = r.volume_improvement;
+  j.key("volume_tets").value(static_cast<long>(r.volume_mean_ratio.count));
+  j.key("volume_mean_ratio_before").value(vi.worst_before).key("volume_mean_ratio_min").value(r.volume_mean_ratio.min);
+  j.key("volume_min_dihedral_deg").value(r.volume_min_dihedral_deg.min);
+  j.key("volume_below_before").value(static_cast<long>(vi.below_before));
+  j.key("volume_below_after").value(static_cast<long>(vi.below_after));
   write_dist(j, "gap_wedge_deg", gm.wedge_deg);
   write_dist(j, "gap_tet_max_dihedral_deg", gm.max_dihedral_deg);
   j.key("seconds").value(seconds).key("cpu_seconds").value(cpu);
@@ -474,7 +484,7 @@ int run(const Args& a) {
   }
   {
     std::ofstream os(base + ".summary.json");
-    write_summary(a, static_cast<Index>(s.faces.size()), r, f, count_elements(b), gap_measures(m, b),
+    write_summary(a, static_cast<Index>(s.faces.size()), r, f, count_elements(m, b), gap_measures(m, b),
                   b.wall_verts().size(), seconds, cpu, os);
   }
   print_summary(a, static_cast<Index>(s.faces.size()), r, f, cs, b.wall_verts().size(), seconds);

@@ -158,6 +158,17 @@ def main():
             continue
         print(f"| {c} | {m} | {w['count']} | {skews(w)} | {t['count']} | {skews(t)} |")
 
+    print("\nThe volume outside the layers (tets outside K, before / after the improvement that follows the"
+          " last layer, below mean ratio 0.2) and layer elements with an inverted corner (written as tets):\n")
+    print("| case | mode | tets outside K | worst mean ratio before / after | min dihedral after (deg) | below 0.2 before / after | prisms, pyramids with an inverted corner |")
+    print("| --- | --- | ---: | --- | ---: | --- | ---: |")
+    for c, m, s, b, note in rows:
+        if s is None or "volume_tets" not in s:
+            continue
+        print(f"| {c} | {m} | {s['volume_tets']} | {g(s['volume_mean_ratio_before'])} / {g(s['volume_mean_ratio_min'])} "
+              f"| {s['volume_min_dihedral_deg']:.2f} | {s['volume_below_before']} / {s['volume_below_after']} "
+              f"| {s['inverted_corner_elements']} |")
+
     print("\nTargets of issue 5:\n")
     print("| case | mode | coverage (cube, step >= 99 %, m6 >= 97 %) | first height within 5 % (all columns: min-max) | skew <= 45 deg at ridges / corners | skew <= 10 deg smooth | every element valid |")
     print("| --- | --- | --- | --- | --- | --- | --- |")
