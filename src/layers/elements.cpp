@@ -96,7 +96,7 @@ Index LayerBuilder::record_hybrids() {
     }
     record_hybrid(m_, e.type, e.verts.data(), e.tets.data(), m_.tet2tag[e.tets[0]], e.layer);
   }
-  if (sheared > 0) log::info("hybrid output: ", sheared, " layer elements with an inverted corner are written as their tets");
+  if (sheared > 0) log::info("hybrid output: layer elements with an inverted corner, written as their tets: ", sheared);
   return sheared;
 }
 
