@@ -114,6 +114,18 @@ def targets(case, s, b):
     return [c_cell, h_cell, f_cell, s_cell, v_cell]
 
 
+def optional_table(rows, row, title, header, align):
+    """A table of the rows whose summary has the figures (row returns None otherwise)."""
+    print("\n" + title + "\n")
+    print(header)
+    print(align)
+    for c, m, s, b, note in rows:
+        if s is not None:
+            line = row(c, m, s)
+            if line:
+                print(line)
+
+
 def main():
     dirname, cases, modes = sys.argv[1], sys.argv[2].split(), sys.argv[3].split()
     rows = [(c, m) + load(dirname, c, m) for c in cases for m in modes]
@@ -146,28 +158,31 @@ def main():
                   f"| {first_heights(k['first_height_over_requested'])} | {skews(k['column_skew_deg'])} "
                   f"| {first_vs_bound(k)} | {st} |")
 
-    print("\nOpen-ridge gaps, first layer: the angle at the ridge vertex between consecutive columns of a gap"
-          " (the wedge a gap element opens) and the largest dihedral angle of the gap tets:\n")
-    print("| case | mode | gap wedges | wedge deg (median / 95 % / max) | gap tets | max dihedral deg (median / 95 % / max) |")
-    print("| --- | --- | ---: | --- | ---: | --- |")
-    for c, m, s, b, note in rows:
-        if s is None or "gap_wedge_deg" not in s:
-            continue
+    def gap_row(c, m, s):
+        if "gap_wedge_deg" not in s:
+            return None
         w, t = s["gap_wedge_deg"], s["gap_tet_max_dihedral_deg"]
         if w["count"] == 0 and t["count"] == 0:
-            continue
-        print(f"| {c} | {m} | {w['count']} | {skews(w)} | {t['count']} | {skews(t)} |")
+            return None
+        return f"| {c} | {m} | {w['count']} | {skews(w)} | {t['count']} | {skews(t)} |"
 
-    print("\nThe volume outside the layers (tets outside K, before / after the improvement that follows the"
-          " last layer, below mean ratio 0.2) and layer elements with an inverted corner (written as tets):\n")
-    print("| case | mode | tets outside K | worst mean ratio before / after | min dihedral after (deg) | below 0.2 before / after | prisms, pyramids with an inverted corner |")
-    print("| --- | --- | ---: | --- | ---: | --- | ---: |")
-    for c, m, s, b, note in rows:
-        if s is None or "volume_tets" not in s:
-            continue
-        print(f"| {c} | {m} | {s['volume_tets']} | {g(s['volume_mean_ratio_before'])} / {g(s['volume_mean_ratio_min'])} "
-              f"| {s['volume_min_dihedral_deg']:.2f} | {s['volume_below_before']} / {s['volume_below_after']} "
-              f"| {s['inverted_corner_elements']} |")
+    def volume_row(c, m, s):
+        if "volume_tets" not in s:
+            return None
+        return (f"| {c} | {m} | {s['volume_tets']} | {g(s['volume_mean_ratio_before'])} / {g(s['volume_mean_ratio_min'])} "
+                f"| {s['volume_min_dihedral_deg']:.2f} | {s['volume_below_before']} / {s['volume_below_after']} "
+                f"| {s['inverted_corner_elements']} |")
+
+    optional_table(rows, gap_row,
+                   "Open-ridge gaps, first layer: the angle at the ridge vertex between consecutive columns of a gap"
+                   " (the wedge a gap element opens) and the largest dihedral angle of the gap tets:",
+                   "| case | mode | gap wedges | wedge deg (median / 95 % / max) | gap tets | max dihedral deg (median / 95 % / max) |",
+                   "| --- | --- | ---: | --- | ---: | --- |")
+    optional_table(rows, volume_row,
+                   "The volume outside the layers (tets outside K, before / after the improvement that follows the"
+                   " last layer, below mean ratio 0.2) and layer elements with an inverted corner (written as tets):",
+                   "| case | mode | tets outside K | worst mean ratio before / after | min dihedral after (deg) | below 0.2 before / after | prisms, pyramids with an inverted corner |",
+                   "| --- | --- | ---: | --- | ---: | --- | ---: |")
 
     print("\nTargets of issue 5:\n")
     print("| case | mode | coverage (cube, step >= 99 %, m6 >= 97 %) | first height within 5 % (all columns: min-max) | skew <= 45 deg at ridges / corners | skew <= 10 deg smooth | every element valid |")
