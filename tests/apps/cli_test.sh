@@ -318,11 +318,19 @@ assert abs(i["worst_mean_ratio_after"] - v["min"]) < 1e-12, (i, v)
 assert i["worst_mean_ratio_after"] >= i["worst_mean_ratio_before"], i
 PY
   expect_grep 'volume outside the layers: [0-9]+ tets, min dihedral' layers.out
-  # --volume-quality: 0 turns the improvement off; out of [0, 1] is bad usage.
-  expect_exit 0 vq0.out "$lamina" layers s.msh --wall sphere --layers 2 --first-height 1e-3 --volume-quality 0 \
-    -o vq0.msh --report vq0.json
-  python3 -c 'import json,sys; i=json.load(open("vq0.json"))["volume_improvement"]; assert i["passes"] == 0 and i["edge_removals"] == 0, i' \
-    || fail "--volume-quality 0 still improved the volume"
+  # --volume-quality: a high bound (0.9) finds tets to work on, 0 turns the
+  # improvement off; out of [0, 1] is bad usage.
+  for vq in 0.9 0; do
+    expect_exit 0 vq$vq.out "$lamina" layers s.msh --wall sphere --layers 2 --first-height 1e-3 --volume-quality $vq \
+      -o vq$vq.msh --report vq$vq.json
+  done
+  python3 - vq0.9.json vq0.json <<'PY' || fail "--volume-quality does not set the improvement's bound"
+import json, sys
+high, off = (json.load(open(p))["volume_improvement"] for p in sys.argv[1:])
+assert high["below_before"] > 0 and high["passes"] > 0, high
+assert high["edge_removals"] + high["face_swaps"] + high["moves"] > 0, high
+assert off["passes"] == 0 and off["below_before"] == 0, off
+PY
   expect_exit 2 bad-vq.out "$lamina" layers s.msh --wall sphere --layers 2 --first-height 1e-3 --volume-quality 2 -o x.msh
   expect_grep 'volume-quality' bad-vq.out
   # Simplicial output and the y+ route.
