@@ -10,11 +10,12 @@
 // above the column top. In a sliding plane the move must keep the plane's
 // new triangles above 1 degree (clear_inserter_): moved to one offset,
 // several vertices of the plane could land on one line of it, leaving
-// boundary triangles of no area and tets of no volume. Each scan notes how far ahead of the column the
-// nearest volume vertex stays (clearance_), and each layer takes its step
-// off that, so next_layer scans a column again only once the layers come
-// within 3 steps of it (all columns in the first layer). The moved
-// vertices ride ahead of the layers and end just above the last one.
+// boundary triangles of no area and tets of no volume. Each scan notes how
+// far ahead of the column the nearest volume vertex stays (clearance_), and
+// each layer takes its step off that, so next_layer scans a column again
+// only once the layers come within 3 steps of it (all columns in the first
+// layer). The moved vertices ride ahead of the layers and end just above
+// the last one.
 #include <algorithm>
 #include <limits>
 

@@ -443,7 +443,8 @@ bool LayerBuilder::next_layer() {
   st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   log::info("layer ", layer_ + 1, "/", opt_.layers, ": inserted ", st.inserted, " of ", st.attempted, " points, ",
             st.prisms, " prisms, ", st.pyramids, " pyramids, ", st.tets, " tets, ", st.edge_elements, " edge- and ",
-            st.point_elements, " point-based elements, ", st.cleared, " volume vertices moved out of the way, ", st.seconds, " s");
+            st.point_elements, " point-based elements, ", st.cleared, " volume vertices moved out of the way, ",
+            st.seconds, " s");
   stats_.push_back(st);
   ++layer_;
   return st.inserted > 0 && layer_ < opt_.layers;

@@ -259,8 +259,8 @@ class LayerBuilder {
   std::vector<Index> face2elem_;   // swap_diagonals: wall face -> its complete prism of the layer
   std::vector<std::vector<Index>> mates_;  // column -> all active columns sharing its top (incl. itself), or empty
   int layer_ = 0;
-  Index first_element_of_layer_ = 0;
-  ImproveStats volume_stats_;  // elements_ index where the current layer starts
+  Index first_element_of_layer_ = 0;  // elements_ index where the current layer starts
+  ImproveStats volume_stats_;         // what improve_volume did
 };
 
 // y+ based first height (documented in layers.cpp): flat-plate skin friction
