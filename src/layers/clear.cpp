@@ -21,29 +21,9 @@
 
 #include "layers/layers.hpp"
 #include "mesh/vec3.hpp"
+#include "operators/slide.hpp"
 
 namespace lamina {
-
-// The slide tags of the boundary triangles at vertex w (ball ball_of_w):
-// false when w lies on a surface that is not a sliding one, or on more than
-// one (it stays).
-bool LayerBuilder::volume_vertex_constraint(Index w, const std::vector<Index>& ball_of_w, MoveConstraint* mc,
-                                            Vec3* plane_normal) const {
-  Index tag = kInvalid;
-  for (Index t : ball_of_w)
-    for (int i = 0; i < 4; ++i) {
-      const FaceLink l = m_.tet2tets[4 * t + i];
-      if (!link_is_tri(l) || m_.tet(t)[i] == w) continue;  // the face opposite w does not hold it
-      const Index tri = link_tri_index(l), tg = m_.tri2tag[tri];
-      if (std::find(opt_.slide_tags.begin(), opt_.slide_tags.end(), tg) == opt_.slide_tags.end()) return false;
-      if (tag != kInvalid && tag != tg) return false;
-      tag = tg;
-      const Index* v = m_.tri(tri);
-      *plane_normal = unit(cross(sub(m_.point(v[1]), m_.point(v[0])), sub(m_.point(v[2]), m_.point(v[0]))));
-    }
-  *mc = tag == kInvalid ? MoveConstraint::interior() : MoveConstraint::surface(tag);
-  return true;
-}
 
 // The volume vertices of the unfrozen tets around column c's top that lie
 // ahead of it but less than 1.5 steps along its step (to q) go to 2 steps
@@ -83,11 +63,12 @@ Index LayerBuilder::clear_column(Index c, const Vec3& q) {
     const double s = dot(sub(pw, p), n);
     if (s >= 1.5 * len) continue;  // an earlier move took it far enough
     m_.ball(w, seed_);
-    MoveConstraint mc;
+    Index tag = kInvalid;
     Vec3 plane{0, 0, 0};
-    if (!volume_vertex_constraint(w, seed_, &mc, &plane)) continue;
+    if (!vertex_slide_plane(m_, w, seed_, opt_.slide_tags, &tag, &plane)) continue;
+    const MoveConstraint mc = tag == kInvalid ? MoveConstraint::interior() : MoveConstraint::surface(tag);
     Vec3 step = scale(n, 2 * len - s);
-    if (mc.motion == Motion::Surface) step = sub(step, scale(plane, dot(step, plane)));
+    if (tag != kInvalid) step = sub(step, scale(plane, dot(step, plane)));
     moved += clear_inserter_.move(w, add(pw, step), mc, &frozen_) == Status::Applied;
     sync_wall_tris();
   }

@@ -185,8 +185,6 @@ class LayerBuilder {
   Index clear_column(Index c, const Vec3& q);
   Index cleared_ = 0;  // volume vertices moved by clear_column in the current layer
   std::vector<double> clearance_;  // column -> how far ahead of its top the nearest volume vertex is (estimate)
-  bool volume_vertex_constraint(Index w, const std::vector<Index>& ball_of_w, MoveConstraint* mc,
-                                Vec3* plane_normal) const;
   bool is_layer_vertex(Index v) const { return v < static_cast<Index>(layer_vertex_.size()) && layer_vertex_[v]; }
   bool project_to_slides(Index c, Vec3& x) const;
   std::vector<Index> order_columns(const std::vector<Index>& todo, const std::vector<Vec3>& targets) const;

@@ -9,6 +9,7 @@
 #include "mesh/quality.hpp"
 #include "mesh/vec3.hpp"
 #include "operators/relocate.hpp"
+#include "operators/slide.hpp"
 #include "operators/swap.hpp"
 
 namespace lamina {
@@ -58,30 +59,14 @@ class Improver {
  private:
   bool is_frozen(Index t) const { return frozen_ && frozen_->contains(t); }
 
-  // v is free when no tet of its ball is frozen and every face through it is
-  // interior or a triangle of one sliding surface, all in one plane (its
-  // unit normal goes to *plane); false otherwise.
+  // v is free when no tet of its ball is frozen and it may slide
+  // (vertex_slide_plane: a volume vertex, or one in a sliding plane, whose
+  // unit normal goes to *plane).
   bool free_vertex(Index v, Vec3* plane) const {
-    Index tag = kInvalid;
-    for (Index t : ball_) {
+    for (Index t : ball_)
       if (is_frozen(t)) return false;
-      const Index* tv = m_.tet(t);
-      for (int j = 0; j < 4; ++j) {
-        const FaceLink l = m_.mirror(t, j);
-        if (tv[j] == v || link_is_tet(l)) continue;
-        if (!link_is_tri(l)) return false;
-        const Index tri = link_tri_index(l), tg = m_.tri2tag[tri];
-        if ((tag != kInvalid && tg != tag) ||
-            std::find(o_.slide_tags.begin(), o_.slide_tags.end(), tg) == o_.slide_tags.end())
-          return false;
-        const Index* k = m_.tri(tri);
-        const Vec3 n = unit(cross(sub(m_.point(k[1]), m_.point(k[0])), sub(m_.point(k[2]), m_.point(k[0]))));
-        if (tag != kInvalid && !(dot(n, *plane) > 1 - 1e-12)) return false;  // not one plane
-        tag = tg;
-        *plane = n;
-      }
-    }
-    return true;
+    Index tag = kInvalid;
+    return vertex_slide_plane(m_, v, ball_, o_.slide_tags, &tag, plane);
   }
 
   // A free vertex moves towards the mean of the points that would make each
