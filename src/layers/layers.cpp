@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <utility>
 
 #include "base/error.hpp"
 #include "base/log.hpp"
@@ -463,11 +464,17 @@ void LayerBuilder::smooth_layer(LayerStats& st) {
   std::vector<Index> base(nc, kInvalid);
   std::vector<Vec3> steps(nc, Vec3{0, 0, 0});
   auto refresh = [&](Index c) { steps[c] = sub(m_.point(new_top_[c]), m_.point(base[c])); };
+  // (new top, column) of the columns whose new top is shared (merged), so
+  // that moving it refreshes them all.
+  std::vector<std::pair<Index, Index>> shared;
   for (Index c = 0; c < nc; ++c)
     if (new_top_[c] != kInvalid) {
       base[c] = columns_[c][columns_[c].size() - 2];
       refresh(c);
+      const TopCol& tc = top_col_[new_top_[c]];
+      if (tc.gen != top_col_stamp_ || tc.col != c) shared.emplace_back(new_top_[c], c);
     }
+  std::sort(shared.begin(), shared.end());
   for (int pass = 0; pass < opt_.smoothing_passes; ++pass) {
     for (Index c = 0; c < nc; ++c) {
       if (new_top_[c] == kInvalid) continue;
@@ -497,13 +504,10 @@ void LayerBuilder::smooth_layer(LayerStats& st) {
       if (relocate_vertex(m_, new_top_[c], target) != Status::Applied) continue;
       ++st.smoothed;
       // The moved point may be the top of merged columns too.
-      const TopCol& tc = top_col_[new_top_[c]];
-      if (tc.gen == top_col_stamp_ && tc.col == c) {
-        refresh(c);
-      } else {
-        for (Index u = 0; u < nc; ++u)
-          if (new_top_[u] == new_top_[c]) refresh(u);
-      }
+      const auto group = std::equal_range(shared.begin(), shared.end(), std::make_pair(new_top_[c], Index{-1}),
+                                          [](const auto& p, const auto& q) { return p.first < q.first; });
+      if (group.first == group.second) refresh(c);
+      for (auto it = group.first; it != group.second; ++it) refresh(it->second);
     }
   }
 }
