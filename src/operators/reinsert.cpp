@@ -61,7 +61,10 @@ void ReinsertStats::add_cavity(Index tets) {
 
 Reinserter::Reinserter(Mesh& m, ReinsertOptions options) : m_(m), options_(options) {}
 
-void Reinserter::finish(Status s) { stats_.status.add(s); }
+void Reinserter::finish(Status s) {
+  stats_.status.add(s);
+  if (s != Status::Frozen) frozen_tet_ = kInvalid;
+}
 
 // The tet of face f with its opposite vertex replaced by point: positive?
 bool Reinserter::visible(FaceLink f, const Vec3& point) const {
@@ -116,7 +119,7 @@ Status Reinserter::grow(Index p, const Vec3& target, const MoveConstraint& c, co
   cavity_.reset(m_);
   m_.ball(p, walk_);
   for (Index t : walk_) {
-    if (frozen && frozen->contains(t)) return Status::Frozen;
+    if (frozen && frozen->contains(t)) return blocked_by(t);
     cavity_.add(t);
   }
   return enlarge(p, target, c, frozen, blocking);
@@ -177,7 +180,7 @@ Status Reinserter::grow_volume(Index p, const Vec3& target, const FrozenSet* fro
           auto f = m_.face_verts(t, i);
           log::debug("cavity needs frozen tet ", n, " behind face (", f[0], " ", f[1], " ", f[2], ") of tet ", t);
         }
-        return Status::Frozen;
+        return blocked_by(n);
       }
       cavity_.add(n);
       if (cavity_.size() > options_.max_cavity_tets) return Status::CavityTooLarge;
@@ -277,7 +280,7 @@ Status Reinserter::surface_part(Index p, const Vec3& target, const MoveConstrain
       m_.shell(a, b, walk_);
       bool grew = false;
       for (Index t : walk_) {
-        if (frozen && frozen->contains(t)) return Status::Frozen;
+        if (frozen && frozen->contains(t)) return blocked_by(t);
         grew |= cavity_.add(t);
       }
       if (!grew) failure = Status::SurfaceQuality;

@@ -90,6 +90,8 @@ class Reinserter {
   Index last_cavity_size() const { return last_cavity_; }
   // The tets created by the last applied call (its new ball).
   const std::vector<Index>& last_new_tets() const { return new_tets_; }
+  // The frozen tet the last call declined on (Status::Frozen), else kInvalid.
+  Index last_frozen_tet() const { return frozen_tet_; }
   const ReinsertOptions& options() const { return options_; }
 
  private:
@@ -123,6 +125,10 @@ class Reinserter {
   bool visible(FaceLink f, const Vec3& point) const;
   bool good_triangle(Index a, Index b, Index c, const Vec3& target) const;
   void finish(Status s);
+  Status blocked_by(Index frozen_tet) {
+    frozen_tet_ = frozen_tet;
+    return Status::Frozen;
+  }
 
   struct ConeFace {
     std::array<Index, 4> verts;
@@ -158,6 +164,7 @@ class Reinserter {
   std::vector<SurfaceComponent> comps_;
   Index last_cavity_ = 0;
   std::vector<Index> new_tets_;
+  Index frozen_tet_ = kInvalid;  // see last_frozen_tet
   std::vector<std::uint32_t> vmark_;  // per-vertex generation marks (plan)
   std::uint32_t vgen_ = 0;
   std::uint32_t next_vertex_generation();

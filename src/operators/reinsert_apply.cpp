@@ -285,7 +285,7 @@ Status Reinserter::insert_impl(const Vec3& point, Index seed, const FrozenSet* f
   if (!std::isfinite(point[0]) || !std::isfinite(point[1]) || !std::isfinite(point[2])) return Status::InvalidInput;
   const Index t0 = locate_point(m_, point, seed);
   if (t0 == kInvalid) return Status::Outside;
-  if (frozen && frozen->contains(t0)) return Status::Frozen;
+  if (frozen && frozen->contains(t0)) return blocked_by(t0);
   cavity_.reset(m_);
   cavity_.add(t0);
   return insert_grown(point, MoveConstraint::interior(), frozen, new_vertex);
@@ -300,7 +300,7 @@ Status Reinserter::insert_seeded(const std::vector<Index>& seed, const Vec3& poi
     s = Status::Applied;
     for (Index t : seed) {
       if (t < 0 || t >= m_.num_tet_slots() || !m_.tet_alive(t)) s = Status::InvalidInput;
-      else if (frozen && frozen->contains(t)) s = Status::Frozen;
+      else if (frozen && frozen->contains(t)) s = blocked_by(t);
       else cavity_.add(t);
     }
     if (s == Status::Applied && !cavity_.connected(m_)) s = Status::Disconnected;

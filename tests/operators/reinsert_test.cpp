@@ -144,7 +144,11 @@ TEST(Reinsert, DeclinedMovesLeaveTheMeshBitIdentical) {
   far[0] += 0.3;
   EXPECT_EQ(r.move(p, far, MoveConstraint::interior(), &frozen), Status::Frozen);
   expect_identical(m, before);
+  // The decline names the frozen tet it met, until the next call.
+  ASSERT_NE(r.last_frozen_tet(), kInvalid);
+  EXPECT_TRUE(frozen.contains(r.last_frozen_tet()));
   EXPECT_EQ(r.move(p, far, MoveConstraint::corner()), Status::Corner);
+  EXPECT_EQ(r.last_frozen_tet(), kInvalid);
   Vec3 nan = far;
   nan[1] = std::nan("");
   EXPECT_EQ(r.move(p, nan, MoveConstraint::interior()), Status::InvalidInput);
