@@ -26,6 +26,10 @@ class Bvh {
   // visit(slot) computes the primitive's squared distance and lowers best2.
   template <typename Visit>
   void closest(const Vec3& p, double& best2, Visit&& visit) const;
+  // Depth first: visits the leaf slots of every node whose box passes
+  // keep(lo, hi) (asked again as the visits tighten the caller's bounds).
+  template <typename Keep, typename Visit>
+  void visit_if(Keep&& keep, Visit&& visit) const;
 
  private:
   struct Node {
@@ -45,6 +49,25 @@ class Bvh {
   std::vector<Node> nodes_;
   std::vector<Index> order_;
 };
+
+template <typename Keep, typename Visit>
+void Bvh::visit_if(Keep&& keep, Visit&& visit) const {
+  if (nodes_.empty()) return;
+  Index stack[96];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Index id = stack[--top];
+    const Node& n = nodes_[id];
+    if (!keep(n.lo, n.hi)) continue;
+    if (n.count > 0) {
+      for (Index s = n.first; s < n.first + n.count; ++s) visit(s);
+      continue;
+    }
+    stack[top++] = n.first;  // right child
+    stack[top++] = id + 1;   // left child, popped first
+  }
+}
 
 template <typename Visit>
 void Bvh::closest(const Vec3& p, double& best2, Visit&& visit) const {
