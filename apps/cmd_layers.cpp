@@ -16,8 +16,8 @@ namespace {
 
 const char* kLayersUsage =
     "usage: lamina layers MESH --wall TAGS --layers N (--first-height H | --yplus Y --reynolds RE --ref-length L)\n"
-    "                     [--growth R] [--slide TAGS] [--thickness T] [--normals KIND] [--feature-angle DEG]\n"
-    "                     [--volume-quality Q] [--hybrid] -o OUT [--report R.json]\n"
+    "                     [--growth R] [--slide TAGS] [--thickness T] [--gap-fraction F] [--normals KIND]\n"
+    "                     [--feature-angle DEG] [--volume-quality Q] [--hybrid] -o OUT [--report R.json]\n"
     "\n"
     "Inserts N boundary layers on the wall surfaces inside the existing mesh,\n"
     "layer by layer, with the constrained point inserter (no remeshing of the\n"
@@ -34,6 +34,10 @@ const char* kLayersUsage =
     "                      cf = 0.026 Re^(-1/7), h0 = Y L / (RE sqrt(cf/2)))\n"
     "  --slide TAGS        symmetry planes: layer points on them stay in them\n"
     "  --thickness T       cap on the total layer thickness\n"
+    "  --gap-fraction F    where walls face each other closer than their two\n"
+    "                      layer stacks, each side fills at most F of the gap:\n"
+    "                      the growth is lowered there so all N layers fit\n"
+    "                      (default 0.4, at most 0.5; 0: off, the stacks meet)\n"
     "  --normals KIND      multi (default): merged normals where normals would\n"
     "                      cross, several normals at open ridges and corners;\n"
     "                      merged: no multi-normals; mono: one smoothed normal\n"
@@ -79,6 +83,12 @@ void print_summary(const LayerReport& r) {
   std::cout << "  first height reached / requested: min " << r.first_height_ratio.min << ", mean "
             << r.first_height_ratio.mean << ", max " << r.first_height_ratio.max << "\n";
   for (const auto& [why, n] : r.column_stops) std::cout << "  columns stopped (" << why << "): " << n << "\n";
+  if (r.column_stops.count(to_string(ColumnStop::FacingLayers)))
+    std::cout << "    (walls that face each other are closer there than their two layer stacks; --gap-fraction\n"
+                 "    fits the stacks into the gap, a --thickness below half the gap stops them before they meet)\n";
+  if (r.gap_columns > 0)
+    std::cout << "  gaps to facing walls: " << r.gap_columns << " columns fitted (growth down to " << r.gap_min_growth
+              << ", thickness down to " << r.gap_min_thickness_ratio << " of requested)\n";
   const ImproveStats& vi = r.volume_improvement;
   std::cout << "  volume outside the layers: " << r.volume_mean_ratio.count << " tets, min dihedral "
             << r.volume_min_dihedral_deg.min << " deg, min mean ratio " << r.volume_mean_ratio.min << " (before "
@@ -94,7 +104,7 @@ int cmd_layers(const Context& ctx, const std::vector<std::string>& argv) {
                                       {"--ref-length", true, ""}, {"--slide", true, ""}, {"--thickness", true, ""},
                                       {"--hybrid", false, ""}, {"--output", true, "-o"}, {"--report", true, ""},
                                       {"--normals", true, ""}, {"--feature-angle", true, ""},
-                                      {"--volume-quality", true, ""}});
+                                      {"--volume-quality", true, ""}, {"--gap-fraction", true, ""}});
   if (args.help) {
     std::cout << kLayersUsage;
     return kExitOk;
@@ -128,6 +138,11 @@ int cmd_layers(const Context& ctx, const std::vector<std::string>& argv) {
     o.feature_angle_deg = parse_double(args.get("--feature-angle"), "--feature-angle");
     if (!(o.feature_angle_deg > 0 && o.feature_angle_deg < 180))
       throw UsageError("--feature-angle: expected a value in (0, 180) degrees, got " + args.get("--feature-angle"));
+  }
+  if (args.has("--gap-fraction")) {
+    o.gap_fraction = parse_double(args.get("--gap-fraction"), "--gap-fraction");
+    if (!(o.gap_fraction >= 0 && o.gap_fraction <= 0.5))
+      throw UsageError("--gap-fraction: expected a fraction in [0, 0.5], got " + args.get("--gap-fraction"));
   }
   if (args.has("--volume-quality")) {
     o.volume_target_mean_ratio = parse_double(args.get("--volume-quality"), "--volume-quality");

@@ -1,1 +1,1 @@
-lamina_folder_library(lamina_layers DEPS lamina_operators lamina_mesh lamina_io)
+lamina_folder_library(lamina_layers DEPS lamina_operators lamina_geometry lamina_mesh lamina_io)

@@ -41,6 +41,8 @@ void check_options(const LayerOptions& o) {
   if (!(o.growth > 0) || !std::isfinite(o.growth) || o.growth > 100)
     throw_error("layers: growth ratio must be in (0, 100], got ", o.growth);
   if (!(o.max_thickness > 0)) throw_error("layers: thickness cap must be positive, got ", o.max_thickness);
+  if (!(o.gap_fraction >= 0 && o.gap_fraction <= 0.5))
+    throw_error("layers: gap fraction must be in [0, 0.5] (each side's share of a gap), got ", o.gap_fraction);
   if (!(o.max_stretch >= 1) || !std::isfinite(o.max_stretch))
     throw_error("layers: max stretch must be >= 1 and finite, got ", o.max_stretch);
   if (o.wall_tags.empty()) throw_error("layers: no wall surface given");
@@ -63,6 +65,8 @@ const char* to_string(ColumnStop s) {
     case ColumnStop::Insertion: return "insertion-declined";
     case ColumnStop::NonSlidingSurface: return "touches-non-sliding-surface";
     case ColumnStop::ThicknessCap: return "thickness-cap";
+    case ColumnStop::FacingLayers: return "meets-facing-layers";
+    case ColumnStop::GapLimit: return "gap-limit";
     case ColumnStop::kCount: break;
   }
   return "unknown";
@@ -82,6 +86,7 @@ LayerBuilder::LayerBuilder(Mesh& m, LayerOptions options)
   m_.track_tri_renames(true);
   split_multi_columns();
   find_face_neighbours();
+  fit_gaps();
 }
 
 LayerBuilder::~LayerBuilder() { m_.track_tri_renames(false); }
@@ -247,7 +252,7 @@ bool LayerBuilder::insert_column(Index c, const Vec3& q) {
       if (!frozen_.contains(t)) seed_.push_back(t);
     s = insert_thinning(m_.point(v), q, mc, &nv);
   }
-  column_status_[c] = s;
+  note_decline(c, s);
   if (s != Status::Applied) return false;
   if (static_cast<Index>(vert2wall_.size()) < m_.num_verts()) vert2wall_.resize(m_.num_verts(), kInvalid);
   new_top_[c] = nv;
@@ -363,8 +368,15 @@ bool LayerBuilder::next_layer() {
   map_column_tops();
   for (Index c = 0; c < nc; ++c) {
     if (column_stop_[c] != ColumnStop::Active) continue;
-    if (below + st.height > opt_.max_thickness) {
+    const bool fitted = std::isfinite(col_cap_[c]);
+    const double h = fitted ? column_height(c, layer_) : st.height;
+    const double thickness = (fitted ? column_below(c, layer_) : below) + h;
+    if (thickness > opt_.max_thickness) {
       column_stop_[c] = ColumnStop::ThicknessCap;
+      continue;
+    }
+    if (fitted && thickness > col_cap_[c] * (1 + 1e-9)) {
+      column_stop_[c] = ColumnStop::GapLimit;
       continue;
     }
     bool ok = false;
@@ -374,7 +386,7 @@ bool LayerBuilder::next_layer() {
       continue;
     }
     const Vec3 top = m_.point(columns_[c].back());
-    for (int d = 0; d < 3; ++d) targets[c][d] = top[d] + st.height * x[d];
+    for (int d = 0; d < 3; ++d) targets[c][d] = top[d] + h * x[d];
     todo.push_back(c);
   }
   st.attempted = static_cast<Index>(todo.size());
@@ -424,7 +436,8 @@ bool LayerBuilder::next_layer() {
     remaining.insert(remaining.end(), g->begin(), g->end());
   }
   for (Index c : remaining) {
-    column_stop_[c] = ColumnStop::Insertion;
+    const bool facing = c < static_cast<Index>(column_facing_.size()) && column_facing_[c];
+    column_stop_[c] = facing ? ColumnStop::FacingLayers : ColumnStop::Insertion;
     st.declines.add(column_status_[c]);
   }
   for (Index c = 0; c < nc; ++c)
@@ -498,7 +511,7 @@ void LayerBuilder::smooth_layer(LayerStats& st) {
       for (auto& v : x) v *= len / xl;
       // The neighbours step alike (a flat or evenly curved patch): no move.
       if (norm(sub(x, own)) <= 1e-6 * len) continue;
-      if (!keeps_height(c, x, st.height) || !project_to_slides(c, x)) continue;
+      if (!keeps_height(c, x, column_height(c, layer_)) || !project_to_slides(c, x)) continue;
       Vec3 target;
       for (int i = 0; i < 3; ++i) target[i] = b[i] + x[i];
       if (relocate_vertex(m_, new_top_[c], target) != Status::Applied) continue;

@@ -32,6 +32,11 @@ struct LayerOptions {
   double first_height = 1e-3;      // h0
   double growth = 1.2;             // r: h_k = h0 r^k
   double max_thickness = std::numeric_limits<double>::infinity();  // cap on the total
+  // Where two parts of the wall face each other closer than their two
+  // stacks, each column's layers fill at most this fraction of its gap: the
+  // growth is lowered per column so the N layers fit (gaps.cpp); 0: off
+  // (the stacks meet and stop: ColumnStop::FacingLayers).
+  double gap_fraction = 0.4;
   std::vector<Index> wall_tags;    // surfaces that grow layers
   std::vector<Index> slide_tags;   // symmetry planes: column points stay in them
   double max_stretch = 3.0;        // cap on |x| (the step at folds)
@@ -63,9 +68,19 @@ enum class ColumnStop : std::uint8_t {
   Insertion,       // the constrained inserter declined (see stop_status)
   NonSlidingSurface,  // the wall vertex touches a surface it may not slide on
   ThicknessCap,
+  FacingLayers,    // declined on the layers of a wall part facing it across a narrow gap (facing.cpp)
+  GapLimit,        // its gap-fitted thickness is reached with growth 1 (gaps.cpp)
   kCount
 };
 const char* to_string(ColumnStop s);
+
+// Two wall points a, b with unit normals (into the domain) face each other:
+// normals more than 120 deg apart (kWallsFacingCos), and each point within
+// 60 deg of the other's normal. A concave ridge of about 90 deg fails the
+// first; the two sides of a thin trailing edge, where one side's points lie
+// along the other's tangent plane, fail the second (facing.cpp).
+constexpr double kWallsFacingCos = -0.5;
+bool walls_face(const Vec3& wa, const Vec3& na, const Vec3& wb, const Vec3& nb);
 
 struct LayerStats {
   int layer = 0;
@@ -130,6 +145,10 @@ class LayerBuilder {
   // Per wall vertex (index into wall_verts()): number of layers reached and stop reason.
   const std::vector<Index>& wall_verts() const { return wall_verts_; }
   const std::vector<int>& column_layers() const { return column_layers_; }
+  // Per column: its growth (LayerOptions::growth unless fitted into a gap)
+  // and its gap-fitted thickness (infinity where no facing wall is near).
+  const std::vector<double>& column_growth() const { return col_growth_; }
+  const std::vector<double>& column_gap_thickness() const { return col_cap_; }
   const std::vector<ColumnStop>& column_stops() const { return column_stop_; }
   const std::vector<Status>& column_status() const { return column_status_; }
   // Column c, layer k: the vertex (k = 0: its wall vertex). With
@@ -181,6 +200,21 @@ class LayerBuilder {
   void set_top_col(Index v, Index c);
   bool freeze_by_columns(Index c);
   bool keeps_height(Index c, const Vec3& x, double h) const;
+  // facing.cpp
+  void note_decline(Index c, Status s);
+  Vec3 column_wall_normal(Index c) const;
+  Index column_of_vertex(Index v);
+  bool blocked_by_facing_layers(Index c, Index t);
+  // gaps.cpp
+  std::vector<double> facing_gaps(double radius) const;
+  void fit_gaps();
+  double column_height(Index c, int k) const;
+  double column_below(Index c, int k) const;
+  std::vector<double> col_growth_;  // column -> its growth (opt_.growth unless fitted into a gap)
+  std::vector<double> col_cap_;     // column -> its gap-fitted thickness, or infinity
+  std::vector<char> column_facing_;  // column -> its last Frozen decline met a facing wall's layers
+  std::vector<Index> vert2col_;      // column_of_vertex's map, for layer vert2col_layer_
+  int vert2col_layer_ = -1;
   // clear.cpp
   Index clear_column(Index c, const Vec3& q);
   Index cleared_ = 0;  // volume vertices moved by clear_column in the current layer
@@ -224,7 +258,6 @@ class LayerBuilder {
   std::vector<Index> vert2wall_;       // mesh vertex -> column id of its wall vertex, or kInvalid
   std::vector<Index> wall2faces_, wall2faces_start_;  // CSR column -> wall faces (index into wall_tris_)
   std::vector<std::array<Index, 3>> face2cols_;      // wall face -> its 3 columns (wall order)
-  std::vector<Vec3> face_normal0_;     // inward unit normal of each wall face
   std::vector<std::array<Index, 2>> col_slide_;  // up to two sliding planes of each column
   std::vector<std::array<Vec3, 2>> slide_normal_;  // their unit normals at the wall vertex
   std::vector<std::vector<Index>> face_tets_;  // wall face -> tets frozen for it in the current layer

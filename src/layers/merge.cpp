@@ -304,18 +304,17 @@ bool LayerBuilder::insert_group(const std::vector<Index>& group, const Vec3& q) 
   Index nv = kInvalid;
   Status s = insert_thinning(base, q, mc, &nv);
   if (s == Status::Frozen) {  // a declined try leaves the mesh, and so the seed, as it was
-    const double h = layer_height(layer_);
     std::vector<std::pair<double, Vec3>> own;
     for (Index c : group) {
       bool ok = false;
       const Vec3 x = step(c, &ok);
-      const Vec3 p = add(m_.point(columns_[c].back()), scale(x, h));
+      const Vec3 p = add(m_.point(columns_[c].back()), scale(x, column_height(c, layer_)));
       if (ok) own.push_back({norm(sub(p, q)), p});
     }
     std::sort(own.begin(), own.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
     for (std::size_t k = 0; k < own.size() && s == Status::Frozen; ++k) s = insert_thinning(base, own[k].second, mc, &nv);
   }
-  for (Index c : group) column_status_[c] = s;
+  for (Index c : group) note_decline(c, s);
   if (s != Status::Applied) {
     log::debug("merge: the point of ", group.size(), " columns from column ", group[0], " declined: ", to_string(s));
     return false;

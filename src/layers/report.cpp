@@ -110,6 +110,22 @@ void write_distribution(JsonWriter& j, const char* name, const Distribution& d) 
   j.end_array().end_object();
 }
 
+// The columns fitted into gaps (see LayerReport::gap_columns).
+void gap_fit(const LayerBuilder& b, const LayerOptions& o, LayerReport& r) {
+  double full = 0;
+  for (int k = 0; k < o.layers; ++k) full += o.first_height * std::pow(o.growth, k);
+  full = std::min(full, o.max_thickness);
+  r.gap_min_growth = o.growth;
+  r.gap_min_thickness_ratio = 1;
+  for (std::size_t c = 0; c < b.column_gap_thickness().size(); ++c) {
+    const double t = b.column_gap_thickness()[c];
+    if (!std::isfinite(t)) continue;
+    ++r.gap_columns;
+    r.gap_min_growth = std::min(r.gap_min_growth, b.column_growth()[c]);
+    r.gap_min_thickness_ratio = std::min(r.gap_min_thickness_ratio, t / full);
+  }
+}
+
 }  // namespace
 
 Distribution Distribution::of(std::vector<double> v) {
@@ -142,6 +158,7 @@ LayerReport make_layer_report(const Mesh& m, const LayerBuilder& b, const LayerO
     if (s == ColumnStop::Insertion) why += std::string(":") + to_string(b.column_status()[c]);
     ++r.column_stops[why];
   }
+  gap_fit(b, o, r);
   const ValidityReport v = check_mesh(m);
   r.valid = v.ok();
   r.problems = v.num_problems();
@@ -193,6 +210,10 @@ void write_layer_report_json(const LayerReport& r, std::ostream& os) {
   j.end_object();
   j.key("column_stops").begin_object();
   for (const auto& [why, n] : r.column_stops) j.key(why).value(n);
+  j.end_object();
+  j.key("gap_fit").begin_object();
+  j.key("columns").value(r.gap_columns).key("min_growth").value(r.gap_min_growth);
+  j.key("min_thickness_over_requested").value(r.gap_min_thickness_ratio);
   j.end_object();
   j.end_object();
   os << "\n";

@@ -36,6 +36,10 @@ struct LayerReport {
   Distribution volume_mean_ratio;         // the same, mean ratio
   ImproveStats volume_improvement;        // what LayerBuilder::improve_volume did
   std::map<std::string, Index> column_stops;  // reason -> columns
+  // Columns fitted into a gap to a facing wall (gaps.cpp): how many, their
+  // lowest growth and their lowest fitted thickness over the requested one.
+  Index gap_columns = 0;
+  double gap_min_growth = 0, gap_min_thickness_ratio = 0;
   bool valid = false;
   std::size_t problems = 0;
   double seconds = 0;

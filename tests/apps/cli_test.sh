@@ -333,6 +333,27 @@ assert off["passes"] == 0 and off["below_before"] == 0, off
 PY
   expect_exit 2 bad-vq.out "$lamina" layers s.msh --wall sphere --layers 2 --first-height 1e-3 --volume-quality 2 -o x.msh
   expect_grep 'volume-quality' bad-vq.out
+  # A channel (box walls z = 0 and z = 0.2, tags 5 and 6) thinner than the two
+  # stacks: fitted into 0.4 of the gap by default with all layers; with
+  # --gap-fraction 0 the stacks meet and say so; out of [0, 0.5] is bad usage.
+  expect_exit 0 gen-ch.out "$lamina" generate box --n 6 --lower 0,0,0 --upper 1,1,0.2 -o ch.msh
+  expect_exit 0 gap.out "$lamina" layers ch.msh --wall 5,6 --slide 1,2,3,4 --layers 20 --first-height 2e-3 \
+    -o gap.msh --report gap.json
+  expect_grep 'gaps to facing walls: [0-9]+ columns fitted' gap.out
+  expect_grep 'wall 5: .* full layers on 100%' gap.out
+  expect_exit 0 nogap.out "$lamina" layers ch.msh --wall 5,6 --slide 1,2,3,4 --layers 20 --first-height 2e-3 \
+    --gap-fraction 0 -o nogap.msh --report nogap.json
+  expect_grep 'columns stopped \(meets-facing-layers\)' nogap.out
+  python3 - gap.json nogap.json <<'PY' || fail "--gap-fraction does not fit the layers into the channel"
+import json, sys
+fit, off = (json.load(open(p)) for p in sys.argv[1:])
+assert fit["gap_fit"]["columns"] > 0 and 1 < fit["gap_fit"]["min_growth"] < 1.2, fit["gap_fit"]
+assert fit["coverage"]["5"]["full_fraction"] == 1.0 and fit["coverage"]["6"]["full_fraction"] == 1.0
+assert off["gap_fit"]["columns"] == 0 and off["coverage"]["5"]["full_fraction"] == 0.0, off
+PY
+  expect_exit 2 bad-gap.out "$lamina" layers ch.msh --wall 5,6 --layers 2 --first-height 1e-3 --gap-fraction 0.7 \
+    -o x.msh
+  expect_grep 'gap-fraction' bad-gap.out
   # Simplicial output and the y+ route.
   expect_exit 0 yplus.out "$lamina" layers s.msh --wall 7 --layers 2 --yplus 1 --reynolds 1e6 --ref-length 1 -o t.vtu
   expect_grep 'first height 2\.35[0-9]*e-05' yplus.out  # cf = 0.026 Re^(-1/7): 2.353e-5

@@ -1,0 +1,111 @@
+// Layers fitted into gaps between walls that face each other (gaps.cpp).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "base/error.hpp"
+#include "layer_test_util.hpp"
+#include "layers/layers.hpp"
+#include "layers/report.hpp"
+#include "mesh/generate.hpp"
+#include "mesh/vec3.hpp"
+
+using namespace lamina;
+
+namespace {
+
+constexpr double kGap = 0.2;  // the channel's height: walls z = 0 (tag 5) and z = kGap (tag 6)
+
+Mesh channel() { return generate_box(8, 8, 4, {0, 0, 0}, {1, 1, kGap}); }
+
+LayerOptions channel_options(double h0, std::vector<Index> walls = {5, 6}) {
+  LayerOptions o;
+  o.layers = 20;
+  o.first_height = h0;
+  o.growth = 1.2;
+  o.wall_tags = std::move(walls);
+  o.slide_tags = {1, 2, 3, 4};
+  return o;
+}
+
+// Per column: its wall vertex's distance to its top.
+struct Stack {
+  double thickness;
+  int layers;
+  ColumnStop stop;
+};
+
+std::vector<Stack> run(Mesh& m, const LayerOptions& o, LayerReport* report = nullptr) {
+  LayerBuilder b(m, o);
+  while (b.next_layer()) test::expect_valid(m);
+  test::expect_valid(m);
+  std::vector<Stack> s;
+  for (Index c = 0; c < static_cast<Index>(b.column_stops().size()); ++c) {
+    const int k = b.column_layers()[c];
+    s.push_back({dist(m.point(b.column_vertex(c, 0)), m.point(b.column_vertex(c, k))), k, b.column_stops()[c]});
+  }
+  if (report) *report = make_layer_report(m, b, o);
+  return s;
+}
+
+}  // namespace
+
+TEST(Gaps, ChannelStacksFitIntoTheirShareOfTheGapWithAllLayers) {
+  // 20 layers from 0.002 at growth 1.2 are 0.37 thick: without fitting, the
+  // two stacks meet after 13 layers (facing_test.cpp). Fitted, each side
+  // gets all 20 layers within 0.4 of the gap, the first height unchanged.
+  Mesh m = channel();
+  LayerOptions o = channel_options(0.002);
+  LayerReport r;
+  const std::vector<Stack> stacks = run(m, o, &r);
+  for (const Stack& s : stacks) {
+    EXPECT_EQ(s.layers, 20);
+    EXPECT_EQ(s.stop, ColumnStop::Active);
+    EXPECT_LE(s.thickness, o.gap_fraction * kGap * (1 + 1e-6));
+    EXPECT_GT(s.thickness, 0.9 * o.gap_fraction * kGap);  // the gap is used, not wasted
+  }
+  EXPECT_EQ(r.gap_columns, static_cast<Index>(stacks.size()));
+  EXPECT_LT(r.gap_min_growth, o.growth);
+  EXPECT_GT(r.gap_min_growth, 1.0);
+  EXPECT_NEAR(r.gap_min_thickness_ratio, o.gap_fraction * kGap / 0.3733, 0.01);
+  EXPECT_NEAR(r.first_height_ratio.min, 1.0, 1e-6);
+  EXPECT_NEAR(r.first_height_ratio.max, 1.0, 1e-6);
+  EXPECT_EQ(r.column_stops.size(), 0u);
+}
+
+TEST(Gaps, TooNarrowForNFirstHeightsStopsAtTheFittedThickness) {
+  // 20 first heights of 0.006 (0.12) exceed 0.4 of the gap (0.08): growth 1
+  // and 13 layers (0.078), then a gap-limit stop.
+  Mesh m = channel();
+  LayerReport r;
+  for (const Stack& s : run(m, channel_options(0.006), &r)) {
+    EXPECT_EQ(s.stop, ColumnStop::GapLimit);
+    EXPECT_EQ(s.layers, 13);
+    EXPECT_NEAR(s.thickness, 13 * 0.006, 1e-9);
+  }
+  EXPECT_EQ(r.gap_min_growth, 1.0);
+  EXPECT_EQ(r.column_stops.count("gap-limit"), 1u);
+}
+
+TEST(Gaps, AWallFacingNoOtherWallIsLeftAsItWas) {
+  // Only z = 0 is a wall: nothing to fit, the same mesh as with fitting off.
+  Mesh fitted = channel(), plain = channel();
+  LayerOptions o = channel_options(0.002, {5});
+  o.layers = 8;  // 0.033 thick, below the plain top boundary
+  LayerReport r;
+  run(fitted, o, &r);
+  o.gap_fraction = 0;
+  run(plain, o);
+  EXPECT_EQ(r.gap_columns, 0);
+  EXPECT_EQ(fitted.vert2coords, plain.vert2coords);
+  EXPECT_EQ(fitted.tet2verts, plain.tet2verts);
+}
+
+TEST(Gaps, RejectsAGapFractionOutOfRange) {
+  for (double f : {-0.1, 0.6, std::nan("")}) {
+    Mesh m = channel();
+    LayerOptions o = channel_options(0.002);
+    o.gap_fraction = f;
+    EXPECT_THROW(LayerBuilder(m, o), Error) << f;
+  }
+}
