@@ -37,7 +37,7 @@ const char* kLayersUsage =
     "  --gap-fraction F    where walls face each other closer than their two\n"
     "                      layer stacks, each side fills at most F of the gap:\n"
     "                      the growth is lowered there so all N layers fit\n"
-    "                      (default 0.4, at most 0.5; 0: off, the stacks meet)\n"
+    "                      (default 0.3, at most 0.5; 0: off, the stacks meet)\n"
     "  --normals KIND      multi (default): merged normals where normals would\n"
     "                      cross, several normals at open ridges and corners;\n"
     "                      merged: no multi-normals; mono: one smoothed normal\n"

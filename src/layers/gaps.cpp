@@ -22,7 +22,7 @@ namespace lamina {
 
 namespace {
 
-constexpr double kGapSlope = 0.5;
+constexpr double kGapSlope = 0.15;
 
 // Total thickness of n layers from h0 at growth r.
 double stack_thickness(double h0, double r, int n) {

@@ -36,7 +36,7 @@ struct LayerOptions {
   // stacks, each column's layers fill at most this fraction of its gap: the
   // growth is lowered per column so the N layers fit (gaps.cpp); 0: off
   // (the stacks meet and stop: ColumnStop::FacingLayers).
-  double gap_fraction = 0.4;
+  double gap_fraction = 0.3;
   std::vector<Index> wall_tags;    // surfaces that grow layers
   std::vector<Index> slide_tags;   // symmetry planes: column points stay in them
   double max_stretch = 3.0;        // cap on |x| (the step at folds)

@@ -334,7 +334,7 @@ PY
   expect_exit 2 bad-vq.out "$lamina" layers s.msh --wall sphere --layers 2 --first-height 1e-3 --volume-quality 2 -o x.msh
   expect_grep 'volume-quality' bad-vq.out
   # A channel (box walls z = 0 and z = 0.2, tags 5 and 6) thinner than the two
-  # stacks: fitted into 0.4 of the gap by default with all layers; with
+  # stacks: fitted into 0.3 of the gap by default with all layers; with
   # --gap-fraction 0 the stacks meet and say so; out of [0, 0.5] is bad usage.
   expect_exit 0 gen-ch.out "$lamina" generate box --n 6 --lower 0,0,0 --upper 1,1,0.2 -o ch.msh
   expect_exit 0 gap.out "$lamina" layers ch.msh --wall 5,6 --slide 1,2,3,4 --layers 20 --first-height 2e-3 \

@@ -25,6 +25,7 @@ LayerOptions channel_options(double h0, std::vector<Index> walls = {5, 6}) {
   o.growth = 1.2;
   o.wall_tags = std::move(walls);
   o.slide_tags = {1, 2, 3, 4};
+  o.gap_fraction = 0.4;
   return o;
 }
 
@@ -53,7 +54,7 @@ std::vector<Stack> run(Mesh& m, const LayerOptions& o, LayerReport* report = nul
 TEST(Gaps, ChannelStacksFitIntoTheirShareOfTheGapWithAllLayers) {
   // 20 layers from 0.002 at growth 1.2 are 0.37 thick: without fitting, the
   // two stacks meet after 13 layers (facing_test.cpp). Fitted, each side
-  // gets all 20 layers within 0.4 of the gap, the first height unchanged.
+  // gets all 20 layers within its 0.4 of the gap, the first height unchanged.
   Mesh m = channel();
   LayerOptions o = channel_options(0.002);
   LayerReport r;
