@@ -141,7 +141,10 @@ void LayerBuilder::collect_wall() {
   col_slide_.assign(nc, {kInvalid, kInvalid});
   slide_normal_.assign(nc, {Vec3{0, 0, 0}, Vec3{0, 0, 0}});
   // Other surfaces meeting the wall: up to two sliding planes (a column on
-  // two slides along their intersection), or the column cannot move.
+  // two slides along their intersection), or the column cannot move. A
+  // plane is a tag and a normal: one tag on two planes (a box's sides
+  // meeting at the column) is two slides, as the inserter sees them.
+  const double same_plane = std::cos(opt_.insert.max_surface_turn_deg * M_PI / 180.0);
   for (Index k = 0; k < m_.num_tris(); ++k) {
     const Index tag = m_.tri2tag[k];
     if (has(opt_.wall_tags, tag)) continue;
@@ -150,7 +153,11 @@ void LayerBuilder::collect_wall() {
       const Index c = vert2wall_[m_.tri(k)[i]];
       if (c == kInvalid) continue;
       auto& slots = col_slide_[c];
-      int slot = slots[0] == tag ? 0 : (slots[1] == tag ? 1 : (slots[0] == kInvalid ? 0 : (slots[1] == kInvalid ? 1 : -1)));
+      auto plane_of = [&](int j) {
+        return slots[j] == tag && (opt_.insert.max_surface_turn_deg >= 180.0 ||
+                                   dot(unit(slide_normal_[c][j]), n) >= same_plane);
+      };
+      int slot = plane_of(0) ? 0 : (plane_of(1) ? 1 : (slots[0] == kInvalid ? 0 : (slots[1] == kInvalid ? 1 : -1)));
       if (!has(opt_.slide_tags, tag) || slot < 0) {
         column_stop_[c] = ColumnStop::NonSlidingSurface;
         continue;
@@ -274,6 +281,15 @@ Status LayerBuilder::insert_thinning(const Vec3& base, const Vec3& q, const Move
   }
   sync_wall_tris();
   return s;
+}
+
+// Columns c and u slide in the same planes (tags and normals, slot by slot).
+bool LayerBuilder::same_slides(Index c, Index u) const {
+  if (col_slide_[c] != col_slide_[u]) return false;
+  const double same_plane = std::cos(opt_.insert.max_surface_turn_deg * M_PI / 180.0);
+  for (int k = 0; k < 2; ++k)
+    if (col_slide_[c][k] != kInvalid && dot(slide_normal_[c][k], slide_normal_[u][k]) < same_plane) return false;
+  return true;
 }
 
 // How a new point of column c may lie: in its sliding planes, if any.

@@ -54,8 +54,9 @@ struct LayerOptions {
   double smoothing_weight = 0.5;   // blend of a column's own step with its neighbours' mean
   // Options of the constrained inserter. New boundary triangles on sliding
   // planes are as thin as the layer (angles ~ h / edge), so no minimum angle
-  // is imposed here, only orientation; no Steiner points.
-  ReinsertOptions insert{0.0, 50000, 64, false};
+  // is imposed here, only orientation and at most 5 deg of turn (the planes
+  // stay planes where one tag covers several); no Steiner points.
+  ReinsertOptions insert{0.0, 50000, 64, false, 5.0};
   // After the last layer (run()): improve the tets outside K below this
   // mean ratio (operators/improve.hpp); 0 turns it off.
   double volume_target_mean_ratio = 0.2;
@@ -221,6 +222,7 @@ class LayerBuilder {
   std::vector<double> clearance_;  // column -> how far ahead of its top the nearest volume vertex is (estimate)
   bool is_layer_vertex(Index v) const { return v < static_cast<Index>(layer_vertex_.size()) && layer_vertex_[v]; }
   bool project_to_slides(Index c, Vec3& x) const;
+  bool same_slides(Index c, Index u) const;
   std::vector<Index> order_columns(const std::vector<Index>& todo, const std::vector<Vec3>& targets) const;
   // multi.cpp
   void split_multi_columns();

@@ -209,7 +209,7 @@ std::vector<std::vector<Index>> LayerBuilder::merge_groups(const std::vector<Ind
         for (int j = i + 1; j < 3; ++j) {
           if (!moves[i] || !moves[j] || groups.find(cols[i]) == groups.find(cols[j])) continue;
           // Only columns with the same sliding planes share a point (it stays in them).
-          if (col_slide_[cols[i]] != col_slide_[cols[j]]) continue;
+          if (!same_slides(cols[i], cols[j])) continue;
           const double d = norm(sub(q[i], q[j]));
           if (d < best) best = d, bi = i, bj = j;
         }

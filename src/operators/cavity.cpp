@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 
+#include "mesh/vec3.hpp"
+
 namespace lamina {
 
 void Cavity::reset(const Mesh& m) {
@@ -65,9 +67,23 @@ struct EdgeUse {
 
 }  // namespace
 
-std::vector<SurfaceComponent> surface_components(const Mesh& m, const std::vector<FaceLink>& boundary, Index p) {
+Vec3 boundary_face_normal(const Mesh& m, FaceLink f) {
+  const auto v = m.face_verts(link_tet(f), link_face(f));
+  const Vec3 a = m.point(v[0]);
+  return unit(cross(sub(m.point(v[1]), a), sub(m.point(v[2]), a)));
+}
+
+std::vector<SurfaceComponent> surface_components(const Mesh& m, const std::vector<FaceLink>& boundary, Index p,
+                                                 double split_cos, std::array<Index, 2> split_tags) {
   const int n = static_cast<int>(boundary.size());
   std::vector<Index> tag(n);
+  std::vector<Vec3> normal;
+  if (split_cos > -1)
+    for (FaceLink f : boundary) normal.push_back(boundary_face_normal(m, f));
+  auto same_plane = [&](int f, int g) {
+    const bool split = !normal.empty() && (tag[f] == split_tags[0] || tag[f] == split_tags[1]);
+    return !split || dot(normal[f], normal[g]) >= split_cos;
+  };
   std::vector<EdgeUse> uses;
   uses.reserve(3 * n);
   for (int f = 0; f < n; ++f) {
@@ -88,7 +104,8 @@ std::vector<SurfaceComponent> surface_components(const Mesh& m, const std::vecto
   };
   for (std::size_t k = 0; k + 1 < uses.size(); ++k) {
     const EdgeUse &u = uses[k], &w = uses[k + 1];
-    if (u.a == w.a && u.b == w.b && tag[u.face] == tag[w.face]) parent[find(u.face)] = find(w.face);
+    if (u.a == w.a && u.b == w.b && tag[u.face] == tag[w.face] && same_plane(u.face, w.face))
+      parent[find(u.face)] = find(w.face);
   }
   std::vector<int> root2comp(n, -1);
   std::vector<SurfaceComponent> out;

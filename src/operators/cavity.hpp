@@ -7,6 +7,7 @@
 // shell) can be used while a cavity is being grown.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -107,8 +108,15 @@ struct SurfaceComponent {
 };
 
 // Groups boundary faces (as from Cavity::external_faces) into components;
-// `p` marks components touching the moving vertex (kInvalid: none).
-std::vector<SurfaceComponent> surface_components(const Mesh& m, const std::vector<FaceLink>& boundary, Index p);
+// `p` marks components touching the moving vertex (kInvalid: none). Faces
+// sharing an edge join when their tags agree and, for the tags in
+// split_tags (kInvalid: none), their unit normals' dot is at least
+// split_cos (one sliding tag on several planes: a component per plane).
+std::vector<SurfaceComponent> surface_components(const Mesh& m, const std::vector<FaceLink>& boundary, Index p,
+                                                 double split_cos = -2.0,
+                                                 std::array<Index, 2> split_tags = {kInvalid, kInvalid});
+// The unit normal of cavity boundary face f (4*t+i) as the tet sees it.
+Vec3 boundary_face_normal(const Mesh& m, FaceLink f);
 
 // The boundary edges of a component: edges (a, b) used by exactly one of
 // its triangles, oriented as in that triangle, with c the triangle's third

@@ -71,12 +71,30 @@ bool Reinserter::visible(FaceLink f, const Vec3& point) const {
   return positive_with(m_.vert2coords.data(), m_.tet(link_tet(f)), link_face(f), point);
 }
 
+// cos(max_surface_turn_deg) when sliding components are split by plane
+// (the bound is below 180 deg), else -2.
+double Reinserter::split_cos() const {
+  return options_.max_surface_turn_deg < 180.0 ? std::cos(options_.max_surface_turn_deg * M_PI / 180.0) : -2.0;
+}
+
+// Whether q lies in the plane of the component's first triangle (within
+// 1e-6 of its longest edge), when components are split by plane; else true.
+bool Reinserter::in_plane(const SurfaceComponent& comp, const Vec3& q) const {
+  if (split_cos() <= -1 || comp.faces.empty()) return true;
+  const auto v = m_.face_verts(link_tet(comp.faces[0]), link_face(comp.faces[0]));
+  const Vec3 a = m_.point(v[0]), b = m_.point(v[1]), c = m_.point(v[2]);
+  const double len = std::max({norm(sub(b, a)), norm(sub(c, b)), norm(sub(a, c))});
+  return std::abs(dot(sub(q, a), boundary_face_normal(m_, comp.faces[0]))) <= 1e-6 * len;
+}
+
 // New boundary triangle (a, b, target) replacing (a, b, c) on the same side:
-// same orientation as the old one and no angle below the bound.
+// same orientation as the old one, turned by at most max_surface_turn_deg,
+// and no angle below the bound.
 bool Reinserter::good_triangle(Index a, Index b, Index c, const Vec3& target) const {
   const Vec3 pa = m_.point(a), pb = m_.point(b), pc = m_.point(c);
   const Vec3 n_old = cross(sub(pb, pa), sub(pc, pa)), n_new = cross(sub(pb, pa), sub(target, pa));
   if (!(dot(n_old, n_new) > 0)) return false;
+  if (split_cos() > -1 && !(dot(n_old, n_new) >= split_cos() * norm(n_old) * norm(n_new))) return false;
   const Vec3 q[3] = {pa, pb, target};
   const double min_sin = std::sin(options_.min_surface_angle_deg * M_PI / 180.0);
   const double area2 = norm(n_new);
@@ -192,23 +210,29 @@ Status Reinserter::grow_volume(Index p, const Vec3& target, const FrozenSet* fro
 // comps_ = surface_components(m_, boundary_, p), without its sorts and
 // allocations for the usual few boundary triangles (same components, same
 // order: by first face, faces in boundary order).
-void Reinserter::find_components(Index p) {
+void Reinserter::find_components(Index p, const MoveConstraint& c) {
   comps_.clear();
   const int n = static_cast<int>(boundary_.size());
   if (n == 0) return;
+  // Split by plane: the tags a new point slides on (the moving vertex's own
+  // surface is not split).
+  const double split = p == kInvalid ? split_cos() : -2.0;
+  const std::array<Index, 2> split_tags{c.motion == Motion::Interior ? kInvalid : c.tag, c.tag2};
   if (n > 32) {
-    comps_ = surface_components(m_, boundary_, p);
+    comps_ = surface_components(m_, boundary_, p, split, split_tags);
     return;
   }
   std::array<Index, 3> v[32];
   Index tag[32];
   int parent[32];
+  Vec3 normal[32];
   for (int f = 0; f < n; ++f) {
     const Index t = link_tet(boundary_[f]);
     const int i = link_face(boundary_[f]);
     v[f] = m_.face_verts(t, i);
     tag[f] = m_.tri2tag[link_tri_index(m_.mirror(t, i))];
     parent[f] = f;
+    if (split > -1 && (tag[f] == split_tags[0] || tag[f] == split_tags[1])) normal[f] = boundary_face_normal(m_, boundary_[f]);
   }
   auto find = [&](int x) {
     while (parent[x] != x) x = parent[x] = parent[parent[x]];
@@ -225,7 +249,8 @@ void Reinserter::find_components(Index p) {
       const Index a = v[f][e], b = v[f][(e + 1) % 3];
       int g = f + 1;
       while (g < n && !has(g, a, b)) ++g;
-      if (g < n && tag[f] == tag[g]) parent[find(f)] = find(g);
+      const bool split_here = split > -1 && (tag[f] == split_tags[0] || tag[f] == split_tags[1]);
+      if (g < n && tag[f] == tag[g] && (!split_here || dot(normal[f], normal[g]) >= split)) parent[find(f)] = find(g);
     }
   int root2comp[32];
   for (int f = 0; f < n; ++f) root2comp[f] = -1;
@@ -236,9 +261,9 @@ void Reinserter::find_components(Index p) {
       comps_.emplace_back();
       comps_.back().tag = tag[f];
     }
-    SurfaceComponent& c = comps_[root2comp[r]];
-    c.faces.push_back(boundary_[f]);
-    if (p != kInvalid && (v[f][0] == p || v[f][1] == p || v[f][2] == p)) c.contains_vertex = true;
+    SurfaceComponent& comp = comps_[root2comp[r]];
+    comp.faces.push_back(boundary_[f]);
+    if (p != kInvalid && (v[f][0] == p || v[f][1] == p || v[f][2] == p)) comp.contains_vertex = true;
   }
 }
 
@@ -248,15 +273,16 @@ Status Reinserter::surface_part(Index p, const Vec3& target, const MoveConstrain
                                 std::vector<FaceLink>* blocking, bool& changed) {
   if (!faces_ready_) cavity_.external_faces(m_, internal_, boundary_);
   faces_ready_ = false;  // surface_part may grow the cavity
-  find_components(p);
+  find_components(p, c);
   std::vector<FaceLink> local;
   std::vector<FaceLink>& blocked = blocking ? *blocking : local;
   blocked.clear();
   if (comps_.empty())  // no boundary triangle: nothing below applies
     return cavity_.size() > options_.max_cavity_tets ? Status::CavityTooLarge : Status::Applied;
   for (auto& comp : comps_) {
-    // Type (iii): a moving P's own surface, or the surface a new point lies on.
-    comp.slides = p != kInvalid ? comp.contains_vertex : slides_on(c, comp.tag);
+    // Type (iii): a moving P's own surface, or the surface a new point lies
+    // on (where components are split by plane: the planes through it).
+    comp.slides = p != kInvalid ? comp.contains_vertex : slides_on(c, comp.tag) && in_plane(comp, target);
     if (comp.slides) {
       if (!slides_on(c, comp.tag)) return Status::InvalidInput;  // P lies on a surface it may not leave
       continue;

@@ -55,6 +55,15 @@ struct ReinsertOptions {
   Index max_cavity_tets = 50000;       // larger cavities are declined
   int max_rounds = 64;                 // volume/surface alternations
   bool steiner = true;                 // try a Steiner point on a constrained exit
+  // Sliding surfaces as planes: below 180, a new boundary triangle may turn
+  // at most this much from the one it replaces, boundary triangles of one
+  // tag form one component per plane (they join only within this angle),
+  // and a new point slides only on the planes it lies in; the others are
+  // kept. So one tag on several planes (a box's sides, a symmetry tag at a
+  // corner) is never fanned across their edges. 180: any turn that keeps
+  // the orientation, one component per tag (a move onto a curved CAD
+  // surface needs this).
+  double max_surface_turn_deg = 180.0;
 };
 
 struct ReinsertStats {
@@ -113,7 +122,7 @@ class Reinserter {
   Status grow_volume(Index p, const Vec3& target, const FrozenSet* frozen, std::size_t& next);
   Status surface_part(Index p, const Vec3& target, const MoveConstraint& c, const FrozenSet* frozen,
                       std::vector<FaceLink>* blocking, bool& changed);
-  void find_components(Index p);
+  void find_components(Index p, const MoveConstraint& c);
   Status make_plan(Index p, const Vec3& target, const MoveConstraint& c);
   bool on_ridge_line(Index a, Index b, const Vec3& q) const;
   void commit(Index p, const Vec3& target);
@@ -124,6 +133,8 @@ class Reinserter {
   double steiner_alpha(const Vec3& from, const Vec3& target, const std::vector<FaceLink>& blocking) const;
   bool visible(FaceLink f, const Vec3& point) const;
   bool good_triangle(Index a, Index b, Index c, const Vec3& target) const;
+  double split_cos() const;
+  bool in_plane(const SurfaceComponent& comp, const Vec3& q) const;
   void finish(Status s);
   Status blocked_by(Index frozen_tet) {
     frozen_tet_ = frozen_tet;

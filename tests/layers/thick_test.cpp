@@ -7,6 +7,8 @@
 // columns go in with different merged points in their insertion order.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -119,4 +121,43 @@ TEST(ThickLayers, FinJunctionsLoseFewerColumnsWhenCollapsingFacesMergeEarly) {
   // Layers this thick shear a few prisms until a corner inverts (their tets
   // stay positive): those are written as tets (14 here).
   EXPECT_GT(early.sheared, 0);
+}
+
+// The step's four sides are one sliding tag on four planes. Mono-normal
+// layers 2.5 x the wall size thick (40 layers of growth 1.3 from 0.01) climb
+// the sides until a column's cavity on one side reaches the next side
+// across the box's vertical edge: a fan of new side triangles from its
+// point would bend across that edge, leaving an edge in three boundary
+// triangles. The inserter bounds the turn of new sliding triangles (5 deg,
+// LayerOptions::insert), so the column is declined there instead.
+TEST(ThickLayers, SidePlanesOfOneTagStayPlanesAtTheBoxEdges) {
+  Mesh m = test::gmsh_case("bl_step");
+  LayerOptions o;
+  o.layers = 40;
+  o.growth = 1.3;
+  o.first_height = 0.01;
+  o.wall_tags = {1};
+  o.slide_tags = {3};
+  o.merge_normals = false;
+  o.multi_normals = false;
+  LayerBuilder b(m, o);
+  while (b.next_layer()) {
+    const ValidityReport v = check_mesh(m);
+    ASSERT_TRUE(v.ok()) << "layer " << b.stats().size() << ": " << v.summary();
+  }
+  // Every side triangle lies in one of the four planes x, y = 0 or 4.
+  for (Index k = 0; k < m.num_tris(); ++k) {
+    if (m.tri2tag[k] != 3) continue;
+    bool planar = false;
+    for (int d = 0; d < 2; ++d)
+      for (double side : {0.0, 4.0}) {
+        bool on = true;
+        for (int i = 0; i < 3; ++i) on &= std::abs(m.point(m.tri(k)[i])[d] - side) < 1e-9;
+        planar |= on;
+      }
+    std::ostringstream where;
+    for (int i = 0; i < 3; ++i)
+      where << " (" << m.point(m.tri(k)[i])[0] << " " << m.point(m.tri(k)[i])[1] << " " << m.point(m.tri(k)[i])[2] << ")";
+    EXPECT_TRUE(planar) << "side triangle " << k << where.str();
+  }
 }

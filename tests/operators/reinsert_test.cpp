@@ -158,6 +158,37 @@ TEST(Reinsert, DeclinedMovesLeaveTheMeshBitIdentical) {
   EXPECT_EQ(r.stats().status.declined(), 5);
 }
 
+TEST(Reinsert, SlidingFanNeverBendsAcrossARidgeOfTheSameTag) {
+  // x = 1 (tag 2) retagged as y = 0 (tag 3): one tag on two planes meeting
+  // at the edge x = 1, y = 0. A point inserted on y = 0 next to that edge,
+  // its cavity the ball of an edge vertex, sees a tag-3 component on both
+  // planes; a fan from it over that component would cut the edge off (the
+  // new triangles' normals turn by 20-70 deg). Applied or declined, every
+  // tag-3 triangle stays in one of the two planes.
+  Mesh m = generate_box(4);
+  for (Index& t : m.tri2tag)
+    if (t == 2) t = 3;
+  const Mesh before = m;
+  Reinserter r(m, ReinsertOptions{0.0, 50000, 64, false, 5.0});
+  const Index v = lattice(4, 4, 0, 2);  // (1, 0, 0.5)
+  const Status s = r.insert_seeded(m.ball(v), {0.9, 0.0, 0.55}, MoveConstraint::surface(3), nullptr);
+  if (s != Status::Applied) expect_identical(m, before);
+  expect_valid(m);
+  for (Index k = 0; k < m.num_tris(); ++k) {
+    if (m.tri2tag[k] != 3) continue;
+    bool on_x = true, on_y = true;
+    for (int i = 0; i < 3; ++i) {
+      on_x &= std::abs(m.point(m.tri(k)[i])[0] - 1) < 1e-12;
+      on_y &= std::abs(m.point(m.tri(k)[i])[1]) < 1e-12;
+    }
+    EXPECT_TRUE(on_x || on_y) << "triangle " << k << " bends across the edge (" << to_string(s) << ")";
+  }
+  // Away from the edge the same bound lets a point in.
+  const Index u = lattice(4, 2, 0, 2);  // (0.5, 0, 0.5)
+  EXPECT_EQ(r.insert_seeded(m.ball(u), {0.45, 0.0, 0.55}, MoveConstraint::surface(3), nullptr), Status::Applied);
+  expect_valid(m);
+}
+
 TEST(Reinsert, InsertPointCreatesItsBall) {
   Mesh m = generate_box(3);
   const double vol = total_volume(m);
