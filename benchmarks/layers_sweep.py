@@ -1,0 +1,133 @@
+#!/usr/bin/env python3
+"""Random option sweep of `lamina layers` (robustness, never part of ctest).
+
+Meshes the layer cases of tests/data with gmsh (and the UGAWG cube-cylinder
+of ../shared/cases when present), then runs `lamina layers` N times with
+options drawn at random (layers, growth, first height from 1e-4 to 0.2 of
+the wall size, normals mode, feature angle, sliding planes on or off,
+thickness cap, gap fraction, volume quality, hybrid output). A run passes
+when it exits 0 and `lamina check` finds its output valid, or exits 1 or 2
+with a message. Anything else (a crash, a hang past the timeout, an exit 1
+without a message, an invalid output) is listed with its command line, and
+its output and stderr are kept. One line per run goes to OUT/results.tsv.
+
+  benchmarks/layers_sweep.py LAMINA OUT [--runs N] [--seed S] [--cases a,b]
+                             [--timeout SECONDS]
+
+LAMINA is the lamina binary (e.g. build-bench/bin/lamina; an ASan build
+finds more). Exit status 1 when a run failed.
+"""
+import argparse
+import os
+import random
+import subprocess
+import sys
+import time
+
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+DATA = os.path.join(REPO, "tests", "data")
+SHARED = os.path.join(os.path.dirname(REPO), "shared", "cases")
+
+# case -> (source, wall tags, slide tags, wall size)
+CASES = {
+    "cube": ("bl_cube.geo", "1", "", 0.25),
+    "step": ("bl_step.geo", "1", "3", 0.2),
+    "fins": ("bl_fins.geo", "1", "", 0.12),
+    "saddle": ("bl_saddle.geo", "1", "", 0.3),
+    "cyl": ("bl_cyl.geo", "1", "3", 0.1),
+    "channel": ("bl_channel.geo", "1", "2", 0.05),
+    "annulus": ("bl_annulus.geo", "1", "2", 0.05),
+    "ugawg-cylinder": (os.path.join(SHARED, "ugawg", "cube-cylinder.meshb"), "5", "1,2,4,7", 0.1),
+}
+
+
+def mesh_case(name, out):
+    src = CASES[name][0]
+    if src.endswith(".meshb"):
+        return src if os.path.exists(src) else None
+    msh = os.path.join(out, name + ".msh")
+    if not os.path.exists(msh):
+        log = open(msh + ".log", "w")
+        if subprocess.run(["gmsh", "-3", os.path.join(DATA, src), "-o", msh, "-format", "msh41"],
+                          stdout=log, stderr=log).returncode != 0:
+            return None
+    return msh
+
+
+def draw(rng, mesh, wall, slide, h):
+    args = ["layers", mesh, "--wall", wall, "--layers", str(rng.choice([1, 3, 10, 20, 40])),
+            "--first-height", "%g" % (h * rng.choice([1e-4, 2e-3, 1e-2, 5e-2, 0.2])),
+            "--growth", str(rng.choice([1.0, 1.1, 1.2, 1.3, 1.5])),
+            "--normals", rng.choice(["multi", "merged", "mono"]),
+            "--feature-angle", str(rng.choice([10, 30, 30, 60, 89]))]
+    if slide and rng.random() < 0.8:
+        args += ["--slide", slide]
+    if rng.random() < 0.3:
+        args += ["--thickness", "%g" % (h * rng.choice([0.05, 0.3, 1]))]
+    if rng.random() < 0.3:
+        args += ["--gap-fraction", str(rng.choice([0, 0.1, 0.25, 0.5]))]
+    if rng.random() < 0.2:
+        args += ["--volume-quality", str(rng.choice([0, 0.5, 0.9]))]
+    if rng.random() < 0.4:
+        args += ["--hybrid"]
+    return args
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("lamina")
+    ap.add_argument("out")
+    ap.add_argument("--runs", type=int, default=100)
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--cases", default=",".join(CASES))
+    ap.add_argument("--timeout", type=float, default=600)
+    a = ap.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    meshes = {}
+    for c in a.cases.split(","):
+        m = mesh_case(c, a.out)
+        if m:
+            meshes[c] = m
+        else:
+            print(f"{c}: no mesh (gmsh failed or the file is missing), left out", file=sys.stderr)
+    if not meshes:
+        sys.exit("no case to run")
+    rng = random.Random(a.seed)
+    failed = 0
+    with open(os.path.join(a.out, "results.tsv"), "a") as res:
+        for i in range(a.runs):
+            c = rng.choice(sorted(meshes))
+            _, wall, slide, h = CASES[c]
+            out = os.path.join(a.out, f"r{a.seed}_{i}.msh")
+            args = draw(rng, meshes[c], wall, slide, h) + ["-o", out, "--report", out + ".json"]
+            start = time.time()
+            try:
+                p = subprocess.run([a.lamina, "--quiet"] + args, capture_output=True, text=True, timeout=a.timeout)
+                rc, err = p.returncode, p.stderr
+            except subprocess.TimeoutExpired:
+                rc, err = "timeout", ""
+            check = "-"
+            if rc == 0:
+                q = subprocess.run([a.lamina, "--quiet", "check", out], capture_output=True, text=True)
+                check = str(q.returncode)
+                err += q.stdout + q.stderr
+            ok = (rc == 0 and check == "0") or (rc in (1, 2) and err.strip() and "INVALID" not in err)
+            line = "\t".join(map(str, [a.seed, i, c, rc, check, "%.1f" % (time.time() - start),
+                                       "ok" if ok else "FAILED", " ".join(args)]))
+            res.write(line + "\n")
+            res.flush()
+            print(line, flush=True)
+            if ok:
+                for f in (out, out + ".json"):
+                    if os.path.exists(f):
+                        os.remove(f)
+            else:
+                failed += 1
+                with open(out + ".err", "w") as f:
+                    f.write(err)
+    print(f"{a.runs - failed} of {a.runs} runs passed", file=sys.stderr)
+    sys.exit(1 if failed else 0)
+
+
+if __name__ == "__main__":
+    main()
