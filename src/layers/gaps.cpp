@@ -1,7 +1,9 @@
 // Layers in gaps: where two parts of the wall face each other (a channel, a
 // slot, a wing over a flap) closer than their two layer stacks, each
 // column's stack is fitted into LayerOptions::gap_fraction of its gap
-// before the first layer: the first height stays, the column's growth is
+// (twice that of its distance to another boundary that faces it, which
+// grows no stack: a symmetry plane over a half channel) before the first
+// layer: the first height stays, the column's growth is
 // lowered until its N layers fit (all N layers, thinner). Where even N
 // first heights do not fit, the growth is 1 and the column stops at the
 // fitted thickness (ColumnStop::GapLimit). The fitted thicknesses are
@@ -42,14 +44,18 @@ double growth_for(double h0, double r, int n, double thickness) {
 
 }  // namespace
 
-// Per column: the distance from its wall vertex to the nearest wall point
-// that faces it (walls_face), searched up to `radius` (infinity beyond).
-std::vector<double> LayerBuilder::facing_gaps(double radius) const {
-  const Index nf = static_cast<Index>(wall_tris_.size());
+// Per column: the distance from its wall vertex to the nearest point of
+// the boundary triangles `tris` that faces it (walls_face), searched up to
+// `radius` (infinity beyond).
+std::vector<double> LayerBuilder::facing_gaps(const std::vector<Index>& tris, double radius) const {
+  const Index nf = static_cast<Index>(tris.size());
+  const Index nc = static_cast<Index>(columns_.size());
+  std::vector<double> gap(nc, std::numeric_limits<double>::infinity());
+  if (nf == 0) return gap;
   std::vector<geom::Box> boxes(nf);
   std::vector<Vec3> fnormal(nf);
   for (Index f = 0; f < nf; ++f) {
-    const Index* t = m_.tri(wall_tris_[f]);
+    const Index* t = m_.tri(tris[f]);
     geom::Box& b = boxes[f];
     b.lo = b.hi = m_.point(t[0]);
     for (int i = 1; i < 3; ++i)
@@ -62,8 +68,6 @@ std::vector<double> LayerBuilder::facing_gaps(double radius) const {
   }
   geom::Bvh bvh;
   bvh.build(boxes);
-  const Index nc = static_cast<Index>(columns_.size());
-  std::vector<double> gap(nc, std::numeric_limits<double>::infinity());
   for (Index c = 0; c < nc; ++c) {
     const Index w = columns_[c][0];
     const Vec3 p = m_.point(w), n = column_wall_normal(c);
@@ -82,7 +86,7 @@ std::vector<double> LayerBuilder::facing_gaps(double radius) const {
     bvh.visit_if(keep, [&](Index slot) {
       const Index f = bvh.order()[slot];
       if (dot(n, fnormal[f]) >= kWallsFacingCos) return;
-      const Index* t = m_.tri(wall_tris_[f]);
+      const Index* t = m_.tri(tris[f]);
       if (t[0] == w || t[1] == w || t[2] == w) return;
       double x[9], bary[3];
       for (int i = 0; i < 3; ++i)
@@ -104,7 +108,18 @@ void LayerBuilder::fit_gaps() {
   col_cap_.assign(nc, std::numeric_limits<double>::infinity());
   if (!(opt_.gap_fraction > 0) || nc == 0) return;
   const double h0 = opt_.first_height, full = stack_thickness(h0, opt_.growth, opt_.layers);
-  const std::vector<double> gap = facing_gaps(std::min(full, opt_.max_thickness) / opt_.gap_fraction);
+  const double reach = std::min(full, opt_.max_thickness) / opt_.gap_fraction;
+  // Facing walls grow their own stacks: each side gets gap_fraction of the
+  // gap. Any other boundary facing the wall (a symmetry plane over a half
+  // channel, a far field too near) gets none: the stack may fill twice
+  // that fraction of the distance, leaving the same band as between two.
+  std::vector<Index> others;
+  for (Index k = 0; k < m_.num_tris(); ++k)
+    if (std::find(opt_.wall_tags.begin(), opt_.wall_tags.end(), m_.tri2tag[k]) == opt_.wall_tags.end())
+      others.push_back(k);
+  std::vector<double> gap = facing_gaps(wall_tris_, reach);
+  const std::vector<double> to_other = facing_gaps(others, reach / 2);
+  for (Index c = 0; c < nc; ++c) gap[c] = std::min(gap[c], 2 * to_other[c]);
   // Graded caps: Dijkstra from the raw caps over the wall's edges.
   std::vector<double> cap(nc);
   using Item = std::pair<double, Index>;

@@ -207,7 +207,7 @@ class LayerBuilder {
   Index column_of_vertex(Index v);
   bool blocked_by_facing_layers(Index c, Index t);
   // gaps.cpp
-  std::vector<double> facing_gaps(double radius) const;
+  std::vector<double> facing_gaps(const std::vector<Index>& tris, double radius) const;
   void fit_gaps();
   double column_height(Index c, int k) const;
   double column_below(Index c, int k) const;

@@ -88,11 +88,28 @@ TEST(Gaps, TooNarrowForNFirstHeightsStopsAtTheFittedThickness) {
   EXPECT_EQ(r.column_stops.count("gap-limit"), 1u);
 }
 
-TEST(Gaps, AWallFacingNoOtherWallIsLeftAsItWas) {
-  // Only z = 0 is a wall: nothing to fit, the same mesh as with fitting off.
+TEST(Gaps, HalfChannelUnderASymmetryPlaneFillsTwiceTheFraction) {
+  // Only z = 0 is a wall; z = kGap is a symmetry plane, which grows no
+  // stack: the wall's stack gets 2 x 0.4 of the distance, all 20 layers.
+  Mesh m = channel();
+  LayerOptions o = channel_options(0.002, {5});
+  o.slide_tags = {1, 2, 3, 4, 6};
+  LayerReport r;
+  for (const Stack& s : run(m, o, &r)) {
+    EXPECT_EQ(s.layers, 20);
+    EXPECT_LE(s.thickness, 2 * o.gap_fraction * kGap * (1 + 1e-6));
+    EXPECT_GT(s.thickness, 0.9 * 2 * o.gap_fraction * kGap);
+  }
+  EXPECT_GT(r.gap_columns, 0);
+  EXPECT_EQ(r.column_stops.size(), 0u);
+}
+
+TEST(Gaps, AWallFacingNothingWithinReachIsLeftAsItWas) {
+  // Only z = 0 is a wall and its 8 layers (0.033) are far from the top
+  // boundary: nothing to fit, the same mesh as with fitting off.
   Mesh fitted = channel(), plain = channel();
   LayerOptions o = channel_options(0.002, {5});
-  o.layers = 8;  // 0.033 thick, below the plain top boundary
+  o.layers = 8;
   LayerReport r;
   run(fitted, o, &r);
   o.gap_fraction = 0;
