@@ -6,7 +6,8 @@
 // layer: the first height stays, the column's growth is
 // lowered until its N layers fit (all N layers, thinner). Where even N
 // first heights do not fit, the growth is 1 and the column stops at the
-// fitted thickness (ColumnStop::GapLimit). The fitted thicknesses are
+// fitted thickness (ColumnStop::GapLimit); so does a column whose growth
+// is 1 or less. The fitted thicknesses are
 // graded along the wall (at most kGapSlope of thickness per unit of wall
 // distance) so the layer tops do not step between gap and open wall.
 #include <algorithm>
@@ -151,7 +152,10 @@ void LayerBuilder::fit_gaps() {
   for (Index c = 0; c < nc; ++c) {
     if (!(cap[c] < std::min(full, opt_.max_thickness))) continue;
     col_cap_[c] = cap[c];
-    col_growth_[c] = cap[c] > opt_.layers * h0 ? growth_for(h0, opt_.growth, opt_.layers, cap[c]) : 1.0;
+    // A growth of 1 or less (layers as thin or thinner away from the wall)
+    // is kept: the column stops at the cap.
+    if (opt_.growth > 1)
+      col_growth_[c] = cap[c] > opt_.layers * h0 ? growth_for(h0, opt_.growth, opt_.layers, cap[c]) : 1.0;
   }
 }
 

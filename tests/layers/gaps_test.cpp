@@ -88,6 +88,20 @@ TEST(Gaps, TooNarrowForNFirstHeightsStopsAtTheFittedThickness) {
   EXPECT_EQ(r.column_stops.count("gap-limit"), 1u);
 }
 
+TEST(Gaps, ThinningLayersStopAtTheFittedThickness) {
+  // Growth 0.95 from 0.008: 20 layers are 0.103, over 0.4 of the gap
+  // (0.08); lowering the growth further would make the layers vanish, so
+  // the columns keep it and stop after 13 layers (0.0780).
+  Mesh m = channel();
+  LayerOptions o = channel_options(0.008);
+  o.growth = 0.95;
+  for (const Stack& s : run(m, o)) {
+    EXPECT_EQ(s.stop, ColumnStop::GapLimit);
+    EXPECT_EQ(s.layers, 13);
+    EXPECT_LE(s.thickness, o.gap_fraction * kGap);
+  }
+}
+
 TEST(Gaps, HalfChannelUnderASymmetryPlaneFillsTwiceTheFraction) {
   // Only z = 0 is a wall; z = kGap is a symmetry plane, which grows no
   // stack: the wall's stack gets 2 x 0.4 of the distance, all 20 layers.
