@@ -1,9 +1,11 @@
 // Why a column was declined on a frozen tet: the layers of its own
 // neighbourhood (a concave ridge or corner closing in), or the layers of
 // another part of the wall that faces it across a gap narrower than the two
-// stacks (a channel, a slot, a wing over a flap). The second gets its own
-// stop reason, ColumnStop::FacingLayers, so the report says what a user can
-// change (a thickness cap below half the gap) instead of "frozen".
+// stacks (a channel, a slot, a wing over a flap) where the gap fitting
+// (gaps.cpp) is off or not enough. The second gets its own stop reason,
+// ColumnStop::FacingLayers, so the report says what a user can change
+// (--gap-fraction, or a thickness cap below half the gap) instead of
+// "frozen".
 #include <algorithm>
 
 #include "layers/layers.hpp"
@@ -34,7 +36,7 @@ Vec3 LayerBuilder::column_wall_normal(Index c) const {
 
 bool walls_face(const Vec3& wa, const Vec3& na, const Vec3& wb, const Vec3& nb) {
   const Vec3 ab = unit(sub(wb, wa));
-  return dot(na, nb) < kWallsFacingCos && dot(ab, na) > -kWallsFacingCos && -dot(ab, nb) > -kWallsFacingCos;
+  return dot(na, nb) < kWallsFacingCos && dot(ab, na) > kWallsFacingCone && -dot(ab, nb) > kWallsFacingCone;
 }
 
 // Vertex -> a column holding it (bottom, layer point or merged top), for

@@ -82,7 +82,7 @@ std::vector<double> LayerBuilder::facing_gaps(const std::vector<Index>& tris, do
         d2 += e * e;
         ahead += std::max(n[k] * (lo[k] - p[k]), n[k] * (hi[k] - p[k]));
       }
-      return d2 < best2 && ahead > 0 && ahead * ahead > kWallsFacingCos * kWallsFacingCos * d2;
+      return d2 < best2 && ahead > 0 && ahead * ahead > kWallsFacingCone * kWallsFacingCone * d2;
     };
     bvh.visit_if(keep, [&](Index slot) {
       const Index f = bvh.order()[slot];

@@ -77,10 +77,11 @@ const char* to_string(ColumnStop s);
 
 // Two wall points a, b with unit normals (into the domain) face each other:
 // normals more than 120 deg apart (kWallsFacingCos), and each point within
-// 60 deg of the other's normal. A concave ridge of about 90 deg fails the
+// 60 deg of the other's normal (kWallsFacingCone). A concave ridge of about 90 deg fails the
 // first; the two sides of a thin trailing edge, where one side's points lie
 // along the other's tangent plane, fail the second (facing.cpp).
-constexpr double kWallsFacingCos = -0.5;
+constexpr double kWallsFacingCos = -0.5;  // cos 120 deg: normals at least this far apart
+constexpr double kWallsFacingCone = 0.5;  // cos 60 deg: each point this near the other's normal
 bool walls_face(const Vec3& wa, const Vec3& na, const Vec3& wb, const Vec3& nb);
 
 struct LayerStats {
