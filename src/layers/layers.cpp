@@ -257,7 +257,10 @@ bool LayerBuilder::insert_column(Index c, const Vec3& q) {
     seed_.clear();
     for (Index t : ball_)
       if (!frozen_.contains(t)) seed_.push_back(t);
-    s = insert_thinning(m_.point(v), q, mc, &nv);
+    // A column of one wall face (a multi-normal sector of one face, at a
+    // trailing-edge corner) thins only its own prism: it may take a quarter
+    // step too.
+    s = insert_thinning(m_.point(v), q, mc, &nv, wall2faces_start_[c + 1] - wall2faces_start_[c] == 1);
   }
   note_decline(c, s);
   if (s != Status::Applied) return false;
@@ -271,11 +274,14 @@ bool LayerBuilder::insert_column(Index c, const Vec3& q) {
 // Inserts the point q (cavity seed_) stepping from base; where the cavity
 // needs a frozen tet (q lies behind a neighbour's element of this or an
 // earlier layer: thick layers at concave ridges), tries 0.75 and 0.5 of the
-// step, so the layer gets locally thinner there instead of stopping. The
-// inserter keeps the mesh valid or declines it untouched.
-Status LayerBuilder::insert_thinning(const Vec3& base, const Vec3& q, const MoveConstraint& mc, Index* nv) {
+// step, so the layer gets locally thinner there instead of stopping, and
+// with `quarter` 0.25 too. The inserter keeps the mesh valid or declines it
+// untouched.
+Status LayerBuilder::insert_thinning(const Vec3& base, const Vec3& q, const MoveConstraint& mc, Index* nv,
+                                     bool quarter) {
   Status s = Status::InvalidInput;
-  for (double f : {1.0, 0.75, 0.5}) {
+  for (double f : {1.0, 0.75, 0.5, 0.25}) {
+    if (f == 0.25 && !quarter) break;
     s = inserter_.insert_seeded(seed_, f == 1.0 ? q : add(base, scale(sub(q, base), f)), mc, &frozen_, nv);
     if (s != Status::Frozen) break;
   }

@@ -133,7 +133,9 @@ TEST(LayerCases, SymmetryPlaneVerticesStayInThePlane) {
 }
 
 TEST(LayerCases, NarrowGapStopsColumnsAndStaysValid) {
-  // Two walls 0.1 apart; 10 layers from each side would need 0.26.
+  // Two walls 0.1 apart; 10 layers from each side would need 0.26, and even
+  // 10 first heights (0.05) exceed each side's share of the gap (0.3 of it,
+  // gaps.cpp): the columns stop there (gap-limit), before the stacks meet.
   Mesh m = generate_box(6, 6, 2, {0, 0, 0}, {1, 1, 0.1});
   LayerOptions o;
   o.layers = 10;
@@ -149,6 +151,7 @@ TEST(LayerCases, NarrowGapStopsColumnsAndStaysValid) {
   Index stopped = 0;
   for (const auto& [why, count] : r.column_stops) stopped += count;
   EXPECT_GT(stopped, 0);
+  EXPECT_GT(r.column_stops.count("gap-limit"), 0u);
   EXPECT_LT(r.coverage.at(5).full_fraction, 1.0);
   EXPECT_GT(r.coverage.at(5).mean_layers, 1.0) << "the first layers fit";
 }
@@ -191,4 +194,29 @@ TEST(LayerCases, HybridOutputWithSlidingPlanesAndMergesReadsBackValid) {
     expect_valid(back);
     EXPECT_EQ(back.num_live_tets(), compact.num_live_tets());
   }
+}
+
+TEST(LayerCases, M6SharpTrailingEdgeEveryColumnGetsItsTwentyLayers) {
+  // Issue 5's M6 case (tests/data/bl_m6.geo, benchmarks/sharp_cases.sh):
+  // 20 layers of growth 1.2 from 8e-5, multi-normals. The single-face
+  // sub-columns at the tip's trailing-edge corner, where the wall faces are
+  // smaller than the layers, may take a quarter step (insert_thinning):
+  // no column stops, at least 97 % of the faces get all 20 prisms.
+  const std::string step = std::string(LAMINA_SOURCE_DIR) + "/../shared/cases/onera-m6-sharp-te.stp";
+  if (std::FILE* f = std::fopen(step.c_str(), "rb")) std::fclose(f);
+  else GTEST_SKIP() << "no " << step;
+  Mesh m = test::gmsh_case("bl_m6", "-setstring cad " + step);
+  LayerOptions o;
+  o.layers = 20;
+  o.first_height = 8e-5;
+  o.growth = 1.2;
+  o.wall_tags = {1};
+  o.slide_tags = {3};
+  LayerBuilder b(m, o);
+  b.run();
+  expect_valid(m);
+  const LayerReport r = make_layer_report(m, b, o);
+  EXPECT_EQ(r.column_stops.size(), 0u) << r.column_stops.begin()->first;
+  EXPECT_GE(r.coverage.at(1).full_fraction, 0.97);
+  EXPECT_NEAR(r.first_height_ratio.min, 1.0, 0.05);
 }

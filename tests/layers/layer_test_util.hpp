@@ -24,13 +24,14 @@ inline void expect_valid(const Mesh& m) {
   EXPECT_TRUE(r.ok()) << r.summary();
 }
 
-// Runs gmsh -3 on tests/data/<name>.geo into the build dir and reads the
-// mesh (adjacency built, boundary triangles oriented outward).
-inline Mesh gmsh_case(const std::string& name) {
+// Runs gmsh -3 on tests/data/<name>.geo (with gmsh arguments `args`) into
+// the build dir and reads the mesh (adjacency built, boundary triangles
+// oriented outward).
+inline Mesh gmsh_case(const std::string& name, const std::string& args = "") {
   const std::string out =
       std::string(LAMINA_BINARY_DIR) + "/tests/case_" + std::to_string(::getpid()) + "_" + name + ".msh";
-  const std::string cmd = "gmsh -3 " + std::string(LAMINA_SOURCE_DIR) + "/tests/data/" + name + ".geo -o " + out +
-                          " -format msh41 > " + out + ".log 2>&1";
+  const std::string cmd = "gmsh -3 " + std::string(LAMINA_SOURCE_DIR) + "/tests/data/" + name + ".geo " + args +
+                          " -o " + out + " -format msh41 > " + out + ".log 2>&1";
   if (std::system(cmd.c_str()) != 0) throw_error("gmsh failed: ", cmd);
   Mesh m = io::read_mesh(out);
   std::remove(out.c_str());
