@@ -260,7 +260,7 @@ bool LayerBuilder::insert_column(Index c, const Vec3& q) {
     // A column of one wall face (a multi-normal sector of one face, at a
     // trailing-edge corner) thins only its own prism: it may take a quarter
     // step too.
-    s = insert_thinning(m_.point(v), q, mc, &nv, wall2faces_start_[c + 1] - wall2faces_start_[c] == 1);
+    s = insert_thinning(m_.point(v), q, mc, &nv, wall2faces_start_[c + 1] - wall2faces_start_[c] == 1 ? c : kInvalid);
   }
   note_decline(c, s);
   if (s != Status::Applied) return false;
@@ -274,14 +274,15 @@ bool LayerBuilder::insert_column(Index c, const Vec3& q) {
 // Inserts the point q (cavity seed_) stepping from base; where the cavity
 // needs a frozen tet (q lies behind a neighbour's element of this or an
 // earlier layer: thick layers at concave ridges), tries 0.75 and 0.5 of the
-// step, so the layer gets locally thinner there instead of stopping, and
-// with `quarter` 0.25 too. The inserter keeps the mesh valid or declines it
-// untouched.
+// step, so the layer gets locally thinner there instead of stopping; for
+// column `quarter` (kInvalid: none) 0.25 too, unless what is in the way is
+// a facing wall's layers (the stacks would interleave). The inserter keeps
+// the mesh valid or declines it untouched.
 Status LayerBuilder::insert_thinning(const Vec3& base, const Vec3& q, const MoveConstraint& mc, Index* nv,
-                                     bool quarter) {
+                                     Index quarter) {
   Status s = Status::InvalidInput;
   for (double f : {1.0, 0.75, 0.5, 0.25}) {
-    if (f == 0.25 && !quarter) break;
+    if (f == 0.25 && (quarter == kInvalid || blocked_by_facing_layers(quarter, inserter_.last_frozen_tet()))) break;
     s = inserter_.insert_seeded(seed_, f == 1.0 ? q : add(base, scale(sub(q, base), f)), mc, &frozen_, nv);
     if (s != Status::Frozen) break;
   }

@@ -186,7 +186,8 @@ class LayerBuilder {
   Vec3 step(Index w, bool* ok);
   bool insert_column(Index w, const Vec3& q);
   MoveConstraint slide_constraint(Index c) const;
-  Status insert_thinning(const Vec3& base, const Vec3& q, const MoveConstraint& mc, Index* nv, bool quarter = false);
+  Status insert_thinning(const Vec3& base, const Vec3& q, const MoveConstraint& mc, Index* nv,
+                         Index quarter = kInvalid);
   void freeze_new_tets(Index w);
   void collect_elements(LayerStats& st);
   void smooth_layer(LayerStats& st);

@@ -232,7 +232,8 @@ void Reinserter::find_components(Index p, const MoveConstraint& c) {
     v[f] = m_.face_verts(t, i);
     tag[f] = m_.tri2tag[link_tri_index(m_.mirror(t, i))];
     parent[f] = f;
-    if (split > -1 && (tag[f] == split_tags[0] || tag[f] == split_tags[1])) normal[f] = boundary_face_normal(m_, boundary_[f]);
+    if (split > -1 && (tag[f] == split_tags[0] || tag[f] == split_tags[1]))
+      normal[f] = boundary_face_normal(m_, boundary_[f]);
   }
   auto find = [&](int x) {
     while (parent[x] != x) x = parent[x] = parent[parent[x]];
