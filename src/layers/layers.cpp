@@ -111,6 +111,24 @@ void LayerBuilder::collect_wall() {
   for (Index t : opt_.wall_tags)
     if (std::find(m_.tri2tag.begin(), m_.tri2tag.end(), t) == m_.tri2tag.end())
       throw_error("layers: wall surface ", t, " has no boundary triangle");
+  for (Index t : opt_.slide_tags)
+    if (std::find(m_.tri2tag.begin(), m_.tri2tag.end(), t) == m_.tri2tag.end())
+      throw_error("layers: sliding surface ", t, " has no boundary triangle");
+  // A first height the mesh cannot hold: larger than the mesh itself, or
+  // below the precision of its coordinates (1e-13 of its size).
+  Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+  for (Index v = 0; v < m_.num_verts(); ++v)
+    for (int d = 0; d < 3; ++d) {
+      lo[d] = std::min(lo[d], m_.point(v)[d]);
+      hi[d] = std::max(hi[d], m_.point(v)[d]);
+    }
+  const double size = norm(sub(hi, lo));
+  if (opt_.first_height > size)
+    throw_error("layers: first height ", opt_.first_height, " is larger than the mesh (bounding box diagonal ", size,
+                ")");
+  if (opt_.first_height < 1e-13 * size)
+    throw_error("layers: first height ", opt_.first_height, " is below the precision of the coordinates (1e-13 of the ",
+                "mesh's bounding box diagonal ", size, ")");
   vert2wall_.assign(m_.num_verts(), kInvalid);
   for (Index k = 0; k < m_.num_tris(); ++k) {
     if (!has(opt_.wall_tags, m_.tri2tag[k])) continue;

@@ -366,6 +366,10 @@ PY
   expect_exit 2 bad3.out "$lamina" layers s.msh --wall sphere --layers 2 -o x.msh
   expect_grep 'first-height' bad3.out
   expect_exit 2 bad4.out "$lamina" layers s.msh --wall sphere --layers 2 --first-height nan -o x.msh
+  expect_exit 2 bad-h0.out "$lamina" layers s.msh --wall sphere --layers 2 --first-height 1e9 -o x.msh
+  expect_grep 'first height 1e\+09 is larger than the mesh' bad-h0.out
+  expect_exit 2 bad-slide.out "$lamina" layers s.msh --wall sphere --slide 99 --layers 2 --first-height 1e-3 -o x.msh
+  expect_grep 'sliding surface 99 has no boundary triangle' bad-slide.out
   expect_exit 2 bad5.out "$lamina" layers missing.msh --wall sphere --layers 2 --first-height 1e-3 -o x.msh
   expect_grep 'missing.msh' bad5.out
   test -e x.msh && fail "x.msh written by a failed run"

@@ -132,6 +132,13 @@ TEST(Layers, RejectsBadOptions) {
   o = planar_options(3, 0.01, 1.2);
   o.wall_tags = {42};
   EXPECT_THROW(LayerBuilder(m, o), Error);
+  o = planar_options(3, 0.01, 1.2);
+  o.slide_tags = {1, 42};  // a typo in a sliding tag is not silently ignored
+  EXPECT_THROW(LayerBuilder(m, o), Error);
+  for (double h0 : {2.0, 1e-14}) {  // the box's diagonal is 1.73
+    o = planar_options(3, h0, 1.2);
+    EXPECT_THROW(LayerBuilder(m, o), Error) << "first height " << h0;
+  }
   for (double bad : {-0.1, 1.0, std::nan("")}) {
     o = planar_options(3, 0.01, 1.2);
     o.merge_min_top_area = bad;
