@@ -10,6 +10,7 @@
 #include "cli.hpp"
 #include "io/file.hpp"
 #include "layers/run.hpp"
+#include "mesh/check.hpp"
 
 namespace lamina::cli {
 namespace {
@@ -122,6 +123,16 @@ int cmd_layers(const Context& ctx, const std::vector<std::string>& argv) {
   if (!io::can_write(out) && io::extension(out) != ".h5") throw UsageError("cannot write '" + out + "': unknown extension");
 
   Mesh m = read_any(args.positional[0]);
+  // Layers need a valid mesh to start from: say what is wrong instead of
+  // inserting into it.
+  if (const ValidityReport v = check_mesh(m); !v.ok()) {
+    std::cerr << "lamina layers: error: " << args.positional[0] << ": the mesh is invalid, no layers inserted\n"
+              << v.summary() << "\n";
+    if (!v.multiply_matched_tris.empty())
+      std::cerr << "(triangles on internal faces: a wall inside the volume, a baffle, is not supported; walls must\n"
+                   "bound the domain)\n";
+    return kExitInvalid;
+  }
   LayerOptions o;
   o.wall_tags = parse_tags(args.get("--wall"), m, "--wall");
   if (args.has("--slide")) o.slide_tags = parse_tags(args.get("--slide"), m, "--slide");

@@ -370,6 +370,28 @@ PY
   expect_grep 'first height 1e\+09 is larger than the mesh' bad-h0.out
   expect_exit 2 bad-slide.out "$lamina" layers s.msh --wall sphere --slide 99 --layers 2 --first-height 1e-3 -o x.msh
   expect_grep 'sliding surface 99 has no boundary triangle' bad-slide.out
+  # An invalid input (a wall triangle on an internal face, a baffle) is
+  # refused before any layer, with the checker's report: exit 1, no output.
+  expect_exit 0 gen-baffle.out "$lamina" generate box --n 2 -o box2.mesh
+  python3 - box2.mesh baffle.mesh <<'PY' || fail "could not write baffle.mesh"
+import sys
+lines = open(sys.argv[1]).read().split("\n")
+t = lines.index("Tetrahedra")
+tets = [tuple(map(int, l.split()[:4])) for l in lines[t + 2:t + 2 + int(lines[t + 1])]]
+count = {}
+for v in tets:
+    for f in ((v[0], v[1], v[2]), (v[0], v[1], v[3]), (v[0], v[2], v[3]), (v[1], v[2], v[3])):
+        count[tuple(sorted(f))] = count.get(tuple(sorted(f)), 0) + 1
+inner = next(f for f, n in count.items() if n == 2)
+k = lines.index("Triangles")
+lines[k + 1] = str(int(lines[k + 1]) + 1)
+lines.insert(k + 2, "%d %d %d 9" % inner)
+open(sys.argv[2], "w").write("\n".join(lines))
+PY
+  expect_exit 1 baffle.out "$lamina" layers baffle.mesh --wall 9 --layers 2 --first-height 1e-3 -o baffle-out.msh
+  expect_grep 'the mesh is invalid, no layers inserted' baffle.out
+  expect_grep 'baffle, is not supported' baffle.out
+  test -e baffle-out.msh && fail "baffle-out.msh written for an invalid input"
   expect_exit 2 bad5.out "$lamina" layers missing.msh --wall sphere --layers 2 --first-height 1e-3 -o x.msh
   expect_grep 'missing.msh' bad5.out
   test -e x.msh && fail "x.msh written by a failed run"
