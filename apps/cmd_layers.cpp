@@ -129,8 +129,8 @@ int cmd_layers(const Context& ctx, const std::vector<std::string>& argv) {
     std::cerr << "lamina layers: error: " << args.positional[0] << ": the mesh is invalid, no layers inserted\n"
               << v.summary() << "\n";
     if (!v.multiply_matched_tris.empty())
-      std::cerr << "(triangles on internal faces: a wall inside the volume, a baffle, is not supported; walls must\n"
-                   "bound the domain)\n";
+      std::cerr << "(triangles on internal faces: tagged surfaces must bound the domain; a wall inside the volume\n"
+                   "(a baffle) or a tagged interface between regions is not supported)\n";
     return kExitInvalid;
   }
   LayerOptions o;

@@ -390,7 +390,7 @@ open(sys.argv[2], "w").write("\n".join(lines))
 PY
   expect_exit 1 baffle.out "$lamina" layers baffle.mesh --wall 9 --layers 2 --first-height 1e-3 -o baffle-out.msh
   expect_grep 'the mesh is invalid, no layers inserted' baffle.out
-  expect_grep 'baffle, is not supported' baffle.out
+  expect_grep 'a wall inside the volume' baffle.out
   test -e baffle-out.msh && fail "baffle-out.msh written for an invalid input"
   expect_exit 2 bad5.out "$lamina" layers missing.msh --wall sphere --layers 2 --first-height 1e-3 -o x.msh
   expect_grep 'missing.msh' bad5.out
