@@ -59,7 +59,15 @@ void ReinsertStats::add_cavity(Index tets) {
   ++cavity_log2[bin];
 }
 
-Reinserter::Reinserter(Mesh& m, ReinsertOptions options) : m_(m), options_(options) {}
+double ReinsertOptions::surface_turn_cos() const {
+  return max_surface_turn_deg < 180.0 ? std::cos(max_surface_turn_deg * M_PI / 180.0) : -2.0;
+}
+
+Reinserter::Reinserter(Mesh& m, ReinsertOptions options)
+    : m_(m),
+      options_(options),
+      turn_cos_(options.surface_turn_cos()),
+      min_sin_(std::sin(options.min_surface_angle_deg * M_PI / 180.0)) {}
 
 void Reinserter::finish(Status s) {
   stats_.status.add(s);
@@ -71,16 +79,10 @@ bool Reinserter::visible(FaceLink f, const Vec3& point) const {
   return positive_with(m_.vert2coords.data(), m_.tet(link_tet(f)), link_face(f), point);
 }
 
-// cos(max_surface_turn_deg) when sliding components are split by plane
-// (the bound is below 180 deg), else -2.
-double Reinserter::split_cos() const {
-  return options_.max_surface_turn_deg < 180.0 ? std::cos(options_.max_surface_turn_deg * M_PI / 180.0) : -2.0;
-}
-
 // Whether q lies in the plane of the component's first triangle (within
 // 1e-6 of its longest edge), when components are split by plane; else true.
 bool Reinserter::in_plane(const SurfaceComponent& comp, const Vec3& q) const {
-  if (split_cos() <= -1 || comp.faces.empty()) return true;
+  if (turn_cos_ <= -1 || comp.faces.empty()) return true;
   const auto v = m_.face_verts(link_tet(comp.faces[0]), link_face(comp.faces[0]));
   const Vec3 a = m_.point(v[0]), b = m_.point(v[1]), c = m_.point(v[2]);
   const double len = std::max({norm(sub(b, a)), norm(sub(c, b)), norm(sub(a, c))});
@@ -94,14 +96,13 @@ bool Reinserter::good_triangle(Index a, Index b, Index c, const Vec3& target) co
   const Vec3 pa = m_.point(a), pb = m_.point(b), pc = m_.point(c);
   const Vec3 n_old = cross(sub(pb, pa), sub(pc, pa)), n_new = cross(sub(pb, pa), sub(target, pa));
   if (!(dot(n_old, n_new) > 0)) return false;
-  if (split_cos() > -1 && !(dot(n_old, n_new) >= split_cos() * norm(n_old) * norm(n_new))) return false;
+  if (turn_cos_ > -1 && !(dot(n_old, n_new) >= turn_cos_ * norm(n_old) * norm(n_new))) return false;
   const Vec3 q[3] = {pa, pb, target};
-  const double min_sin = std::sin(options_.min_surface_angle_deg * M_PI / 180.0);
   const double area2 = norm(n_new);
   if (!(area2 > 0)) return false;
   for (int k = 0; k < 3; ++k) {
     const double l1 = norm(sub(q[(k + 1) % 3], q[k])), l2 = norm(sub(q[(k + 2) % 3], q[k]));
-    if (!(area2 >= min_sin * l1 * l2)) return false;  // sin(angle at k) = area2 / (l1 l2)
+    if (!(area2 >= min_sin_ * l1 * l2)) return false;  // sin(angle at k) = area2 / (l1 l2)
   }
   return true;
 }
@@ -216,7 +217,7 @@ void Reinserter::find_components(Index p, const MoveConstraint& c) {
   if (n == 0) return;
   // Split by plane: the tags a new point slides on (the moving vertex's own
   // surface is not split).
-  const double split = p == kInvalid ? split_cos() : -2.0;
+  const double split = p == kInvalid ? turn_cos_ : -2.0;
   const std::array<Index, 2> split_tags{c.motion == Motion::Interior ? kInvalid : c.tag, c.tag2};
   if (n > 32) {
     comps_ = surface_components(m_, boundary_, p, split, split_tags);

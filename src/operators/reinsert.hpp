@@ -64,6 +64,8 @@ struct ReinsertOptions {
   // the orientation, one component per tag (a move onto a curved CAD
   // surface needs this).
   double max_surface_turn_deg = 180.0;
+  // cos(max_surface_turn_deg) below 180 deg, else -2 (never binding).
+  double surface_turn_cos() const;
 };
 
 struct ReinsertStats {
@@ -133,7 +135,6 @@ class Reinserter {
   double steiner_alpha(const Vec3& from, const Vec3& target, const std::vector<FaceLink>& blocking) const;
   bool visible(FaceLink f, const Vec3& point) const;
   bool good_triangle(Index a, Index b, Index c, const Vec3& target) const;
-  double split_cos() const;
   bool in_plane(const SurfaceComponent& comp, const Vec3& q) const;
   void finish(Status s);
   Status blocked_by(Index frozen_tet) {
@@ -164,6 +165,8 @@ class Reinserter {
 
   Mesh& m_;
   ReinsertOptions options_;
+  double turn_cos_;  // options_.surface_turn_cos(), fixed with the options
+  double min_sin_;   // sin(options_.min_surface_angle_deg)
   Scratch scratch_;
   ReinsertStats stats_;
   Cavity cavity_;
