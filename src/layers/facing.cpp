@@ -17,7 +17,6 @@ namespace lamina {
 // records whether the frozen tet the inserter met is a facing wall's layer.
 void LayerBuilder::note_decline(Index c, Status s) {
   column_status_[c] = s;
-  if (column_facing_.size() < column_status_.size()) column_facing_.resize(column_status_.size(), 0);
   column_facing_[c] = s == Status::Frozen && blocked_by_facing_layers(c, inserter_.last_frozen_tet());
 }
 

@@ -108,8 +108,8 @@ void LayerBuilder::fit_gaps() {
   col_growth_.assign(nc, opt_.growth);
   col_cap_.assign(nc, std::numeric_limits<double>::infinity());
   if (!(opt_.gap_fraction > 0) || nc == 0) return;
-  const double h0 = opt_.first_height, full = stack_thickness(h0, opt_.growth, opt_.layers);
-  const double reach = std::min(full, opt_.max_thickness) / opt_.gap_fraction;
+  const double h0 = opt_.first_height, full = requested_thickness();
+  const double reach = full / opt_.gap_fraction;
   // Facing walls grow their own stacks: each side gets gap_fraction of the
   // gap. Any other boundary facing the wall (a symmetry plane over a half
   // channel, a far field too near) gets none: the stack may fill twice
@@ -150,13 +150,17 @@ void LayerBuilder::fit_gaps() {
     for (Index c = 0; c < nc; ++c) cap[c] = cap[col_sibling_[c]];
   }
   for (Index c = 0; c < nc; ++c) {
-    if (!(cap[c] < std::min(full, opt_.max_thickness))) continue;
+    if (!(cap[c] < full)) continue;
     col_cap_[c] = cap[c];
     // A growth of 1 or less (layers as thin or thinner away from the wall)
     // is kept: the column stops at the cap.
     if (opt_.growth > 1)
       col_growth_[c] = cap[c] > opt_.layers * h0 ? growth_for(h0, opt_.growth, opt_.layers, cap[c]) : 1.0;
   }
+}
+
+double LayerBuilder::requested_thickness() const {
+  return std::min(stack_thickness(opt_.first_height, opt_.growth, opt_.layers), opt_.max_thickness);
 }
 
 // Height of layer k of column c, and the thickness of its layers below k.

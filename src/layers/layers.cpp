@@ -87,6 +87,7 @@ LayerBuilder::LayerBuilder(Mesh& m, LayerOptions options)
   split_multi_columns();
   find_face_neighbours();
   fit_gaps();
+  column_facing_.assign(columns_.size(), 0);
 }
 
 LayerBuilder::~LayerBuilder() { m_.track_tri_renames(false); }
@@ -162,7 +163,7 @@ void LayerBuilder::collect_wall() {
   // two slides along their intersection), or the column cannot move. A
   // plane is a tag and a normal: one tag on two planes (a box's sides
   // meeting at the column) is two slides, as the inserter sees them.
-  const double same_plane = std::cos(opt_.insert.max_surface_turn_deg * M_PI / 180.0);
+  const double same_plane = opt_.insert.surface_turn_cos();
   for (Index k = 0; k < m_.num_tris(); ++k) {
     const Index tag = m_.tri2tag[k];
     if (has(opt_.wall_tags, tag)) continue;
@@ -171,10 +172,7 @@ void LayerBuilder::collect_wall() {
       const Index c = vert2wall_[m_.tri(k)[i]];
       if (c == kInvalid) continue;
       auto& slots = col_slide_[c];
-      auto plane_of = [&](int j) {
-        return slots[j] == tag && (opt_.insert.max_surface_turn_deg >= 180.0 ||
-                                   dot(unit(slide_normal_[c][j]), n) >= same_plane);
-      };
+      auto plane_of = [&](int j) { return slots[j] == tag && dot(unit(slide_normal_[c][j]), n) >= same_plane; };
       int slot = plane_of(0) ? 0 : (plane_of(1) ? 1 : (slots[0] == kInvalid ? 0 : (slots[1] == kInvalid ? 1 : -1)));
       if (!has(opt_.slide_tags, tag) || slot < 0) {
         column_stop_[c] = ColumnStop::NonSlidingSurface;
@@ -311,7 +309,7 @@ Status LayerBuilder::insert_thinning(const Vec3& base, const Vec3& q, const Move
 // Columns c and u slide in the same planes (tags and normals, slot by slot).
 bool LayerBuilder::same_slides(Index c, Index u) const {
   if (col_slide_[c] != col_slide_[u]) return false;
-  const double same_plane = std::cos(opt_.insert.max_surface_turn_deg * M_PI / 180.0);
+  const double same_plane = opt_.insert.surface_turn_cos();
   for (int k = 0; k < 2; ++k)
     if (col_slide_[c][k] != kInvalid && dot(slide_normal_[c][k], slide_normal_[u][k]) < same_plane) return false;
   return true;
@@ -477,8 +475,7 @@ bool LayerBuilder::next_layer() {
     remaining.insert(remaining.end(), g->begin(), g->end());
   }
   for (Index c : remaining) {
-    const bool facing = c < static_cast<Index>(column_facing_.size()) && column_facing_[c];
-    column_stop_[c] = facing ? ColumnStop::FacingLayers : ColumnStop::Insertion;
+    column_stop_[c] = column_facing_[c] ? ColumnStop::FacingLayers : ColumnStop::Insertion;
     st.declines.add(column_status_[c]);
   }
   for (Index c = 0; c < nc; ++c)

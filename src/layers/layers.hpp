@@ -77,9 +77,10 @@ const char* to_string(ColumnStop s);
 
 // Two wall points a, b with unit normals (into the domain) face each other:
 // normals more than 120 deg apart (kWallsFacingCos), and each point within
-// 60 deg of the other's normal (kWallsFacingCone). A concave ridge of about 90 deg fails the
-// first; the two sides of a thin trailing edge, where one side's points lie
-// along the other's tangent plane, fail the second (facing.cpp).
+// 60 deg of the other's normal (kWallsFacingCone). A concave ridge of about
+// 90 deg fails the first; the two sides of a thin trailing edge, where one
+// side's points lie along the other's tangent plane, fail the second
+// (facing.cpp).
 constexpr double kWallsFacingCos = -0.5;  // cos 120 deg: normals at least this far apart
 constexpr double kWallsFacingCone = 0.5;  // cos 60 deg: each point this near the other's normal
 bool walls_face(const Vec3& wa, const Vec3& na, const Vec3& wb, const Vec3& nb);
@@ -151,6 +152,9 @@ class LayerBuilder {
   // and its gap-fitted thickness (infinity where no facing wall is near).
   const std::vector<double>& column_growth() const { return col_growth_; }
   const std::vector<double>& column_gap_thickness() const { return col_cap_; }
+  // The stack the options ask for: N layers from h0 at the growth, at most
+  // the thickness cap.
+  double requested_thickness() const;
   const std::vector<ColumnStop>& column_stops() const { return column_stop_; }
   const std::vector<Status>& column_status() const { return column_status_; }
   // Column c, layer k: the vertex (k = 0: its wall vertex). With

@@ -112,9 +112,7 @@ void write_distribution(JsonWriter& j, const char* name, const Distribution& d) 
 
 // The columns fitted into gaps (see LayerReport::gap_columns).
 void gap_fit(const LayerBuilder& b, const LayerOptions& o, LayerReport& r) {
-  double full = 0;
-  for (int k = 0; k < o.layers; ++k) full += o.first_height * std::pow(o.growth, k);
-  full = std::min(full, o.max_thickness);
+  const double full = b.requested_thickness();
   r.gap_min_growth = o.growth;
   r.gap_min_thickness_ratio = 1;
   for (std::size_t c = 0; c < b.column_gap_thickness().size(); ++c) {
