@@ -382,6 +382,7 @@ bool LayerBuilder::next_layer() {
   LayerStats st;
   st.layer = layer_;
   st.height = layer_height(layer_);
+  st.height_min = st.height;
   double below = 0;
   for (int k = 0; k < layer_; ++k) below += layer_height(k);
   const Index nc = static_cast<Index>(columns_.size());
@@ -418,6 +419,7 @@ bool LayerBuilder::next_layer() {
       column_stop_[c] = ColumnStop::GapLimit;
       continue;
     }
+    st.height_min = std::min(st.height_min, h);
     bool ok = false;
     const Vec3 x = step(c, &ok);
     if (!ok) {

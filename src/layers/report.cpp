@@ -174,7 +174,7 @@ void write_layer_report_json(const LayerReport& r, std::ostream& os) {
   j.key("per_layer").begin_array();
   for (const auto& s : r.per_layer) {
     j.begin_object();
-    j.key("layer").value(s.layer + 1).key("height").value(s.height);
+    j.key("layer").value(s.layer + 1).key("height").value(s.height).key("height_min").value(s.height_min);
     j.key("attempted").value(s.attempted).key("inserted").value(s.inserted);
     j.key("prisms").value(s.prisms).key("pyramids").value(s.pyramids).key("tets").value(s.tets);
     j.key("edge_elements").value(s.edge_elements).key("point_elements").value(s.point_elements);

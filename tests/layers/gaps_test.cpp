@@ -72,6 +72,15 @@ TEST(Gaps, ChannelStacksFitIntoTheirShareOfTheGapWithAllLayers) {
   EXPECT_NEAR(r.first_height_ratio.min, 1.0, 1e-6);
   EXPECT_NEAR(r.first_height_ratio.max, 1.0, 1e-6);
   EXPECT_EQ(r.column_stops.size(), 0u);
+  // Each layer reports the fitted height its columns stepped beside the
+  // nominal one: equal in layer 1, below it from then on.
+  ASSERT_EQ(r.per_layer.size(), 20u);
+  for (const LayerStats& s : r.per_layer) {
+    EXPECT_NEAR(s.height_min, 0.002 * std::pow(r.gap_min_growth, s.layer), 1e-12);
+    if (s.layer > 0) {
+      EXPECT_LT(s.height_min, s.height);
+    }
+  }
 }
 
 TEST(Gaps, TooNarrowForNFirstHeightsStopsAtTheFittedThickness) {
@@ -129,6 +138,7 @@ TEST(Gaps, AWallFacingNothingWithinReachIsLeftAsItWas) {
   o.gap_fraction = 0;
   run(plain, o);
   EXPECT_EQ(r.gap_columns, 0);
+  for (const LayerStats& s : r.per_layer) EXPECT_EQ(s.height_min, s.height);
   EXPECT_EQ(fitted.vert2coords, plain.vert2coords);
   EXPECT_EQ(fitted.tet2verts, plain.tet2verts);
 }
