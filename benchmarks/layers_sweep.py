@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Random option sweep of `lamina layers` (robustness, never part of ctest).
 
-Meshes the layer cases of tests/data with gmsh (and the UGAWG cube-cylinder
-of ../shared/cases when present), then runs `lamina layers` N times with
+Meshes the layer cases of tests/data with gmsh (and, when ../shared/cases
+has them, the ONERA M6, uniform and curvature-refined, the hemisphere-cylinder
+and the UGAWG cube-cylinder), then runs `lamina layers` N times with
 options drawn at random (layers, growth, first height from 1e-4 to 0.2 of
 the wall size, normals mode, feature angle, sliding planes on or off,
 thickness cap, gap fraction, volume quality, hybrid output). A run passes
@@ -15,7 +16,8 @@ its output and stderr are kept. One line per run goes to OUT/results.tsv.
                              [--timeout SECONDS]
 
 LAMINA is the lamina binary (e.g. build-bench/bin/lamina; an ASan build
-finds more). Exit status 1 when a run failed.
+finds more: the runs get ASAN_OPTIONS=detect_leaks=0 unless it is set, since
+Open MPI's own leaks would fail every run). Exit status 1 when a run failed.
 """
 import argparse
 import os
@@ -28,7 +30,10 @@ REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DATA = os.path.join(REPO, "tests", "data")
 SHARED = os.path.join(os.path.dirname(REPO), "shared", "cases")
 
-# case -> (source, wall tags, slide tags, wall size)
+M6 = "-setstring cad " + os.path.join(SHARED, "onera-m6-sharp-te.stp")
+HC = "-setstring cad " + os.path.join(SHARED, "hemisph-cyl.stp")
+# case -> (source, wall tags, slide tags, wall size[, gmsh arguments, file the
+# case needs])
 CASES = {
     "cube": ("bl_cube.geo", "1", "", 0.25),
     "step": ("bl_step.geo", "1", "3", 0.2),
@@ -38,6 +43,10 @@ CASES = {
     "channel": ("bl_channel.geo", "1", "2", 0.05),
     "annulus": ("bl_annulus.geo", "1", "2", 0.05),
     "ugawg-cylinder": (os.path.join(SHARED, "ugawg", "cube-cylinder.meshb"), "5", "1,2,4,7", 0.1),
+    "m6": ("bl_m6.geo", "1", "3", 0.04, M6, M6.split()[-1]),
+    # the tip closes into the sharp trailing edge: cells down to 0.005 there
+    "m6-curv": ("bl_m6.geo", "1", "3", 0.04, M6 + " -setnumber curv 24 -setnumber hmin 0.005", M6.split()[-1]),
+    "hc": ("bl_hc.geo", "1", "3,4", 0.05, HC, HC.split()[-1]),
 }
 
 
@@ -45,10 +54,13 @@ def mesh_case(name, out):
     src = CASES[name][0]
     if src.endswith(".meshb"):
         return src if os.path.exists(src) else None
+    extra = CASES[name][4].split() if len(CASES[name]) > 4 else []
+    if len(CASES[name]) > 5 and not os.path.exists(CASES[name][5]):
+        return None
     msh = os.path.join(out, name + ".msh")
     if not os.path.exists(msh):
         log = open(msh + ".log", "w")
-        if subprocess.run(["gmsh", "-3", os.path.join(DATA, src), "-o", msh, "-format", "msh41"],
+        if subprocess.run(["gmsh", "-3", os.path.join(DATA, src)] + extra + ["-o", msh, "-format", "msh41"],
                           stdout=log, stderr=log).returncode != 0:
             return None
     return msh
@@ -92,12 +104,13 @@ def main():
             print(f"{c}: no mesh (gmsh failed or the file is missing), left out", file=sys.stderr)
     if not meshes:
         sys.exit("no case to run")
+    os.environ.setdefault("ASAN_OPTIONS", "detect_leaks=0")
     rng = random.Random(a.seed)
     failed = 0
     with open(os.path.join(a.out, "results.tsv"), "a") as res:
         for i in range(a.runs):
             c = rng.choice(sorted(meshes))
-            _, wall, slide, h = CASES[c]
+            wall, slide, h = CASES[c][1:4]
             out = os.path.join(a.out, f"r{a.seed}_{i}.msh")
             args = draw(rng, meshes[c], wall, slide, h) + ["-o", out, "--report", out + ".json"]
             start = time.time()
