@@ -143,7 +143,7 @@ struct ClassStats {
   std::map<std::string, Index> stops;
   std::vector<double> first_ratio, skew;
   // Per column: the least skew any single direction can have on the wall
-  // faces it stands on, acos of their most-normal visibility (deg).
+  // faces it stands on (deg), within its sliding planes (least_skew).
   std::vector<double> skew_bound;
   std::vector<double> skew_first;  // skew of the first layer's prisms only
 };
@@ -188,11 +188,73 @@ std::vector<std::vector<Vec3>> column_normals(const Mesh& m, const B& b, const I
   return out;
 }
 
+// Per wall vertex on a sliding tag: the distinct planes (unit normals) of
+// that tag's triangles around it, as the builder slides them (normals within
+// 5 deg are one plane).
+std::map<Index, std::vector<Vec3>> slide_planes(const Mesh& m, const std::vector<Index>& slide) {
+  const double same = std::cos(5.0 * M_PI / 180.0);
+  std::map<Index, std::vector<Vec3>> out;
+  for (Index t = 0; t < m.num_tris(); ++t) {
+    if (std::find(slide.begin(), slide.end(), m.tri2tag[t]) == slide.end()) continue;
+    const Index* v = &m.tri2verts[3 * t];
+    const Vec3 n = unit(cross(sub(m.point(v[1]), m.point(v[0])), sub(m.point(v[2]), m.point(v[0]))));
+    for (int i = 0; i < 3; ++i) {
+      std::vector<Vec3>& planes = out[v[i]];
+      const bool known = std::any_of(planes.begin(), planes.end(), [&](const Vec3& p) { return std::abs(dot(p, n)) > same; });
+      if (!known) planes.push_back(n);
+    }
+  }
+  return out;
+}
+
+double min_dot(const Vec3& d, const std::vector<Vec3>& normals) {
+  double lo = 1;
+  for (const Vec3& n : normals) lo = std::min(lo, dot(d, n));
+  return lo;
+}
+
+// The least skew (deg) a column can have on its faces' normals: acos of the
+// most-normal visibility; for a column sliding on one plane, the best
+// direction in that plane (sampled at 0.1 deg, then refined); on two planes,
+// their intersection line.
+double least_skew(const std::vector<Vec3>& normals, const std::vector<Vec3>& planes, bool* ok) {
+  auto deg = [](double c) { return std::acos(std::max(-1.0, std::min(1.0, c))) * 180.0 / M_PI; };
+  *ok = true;
+  if (planes.empty()) {
+    const MostNormal mn = most_normal(normals.data(), static_cast<int>(normals.size()));
+    *ok = mn.ok;
+    return mn.ok ? deg(mn.visibility) : 0.0;
+  }
+  if (planes.size() >= 2) {
+    const Vec3 l = unit(cross(planes[0], planes[1]));
+    return deg(std::max(min_dot(l, normals), min_dot(scale(l, -1.0), normals)));
+  }
+  const Vec3& p = planes[0];
+  const Vec3 e1 = unit(std::abs(p[0]) < 0.9 ? cross(p, Vec3{1, 0, 0}) : cross(p, Vec3{0, 1, 0}));
+  const Vec3 e2 = cross(p, e1);
+  auto at = [&](double a) { return add(scale(e1, std::cos(a)), scale(e2, std::sin(a))); };
+  const double step = M_PI / 1800;
+  double best_a = 0, best = -2;
+  for (int k = 0; k < 3600; ++k) {
+    const double v = min_dot(at(k * step), normals);
+    if (v > best) best = v, best_a = k * step;
+  }
+  double lo = best_a - step, hi = best_a + step;
+  for (int it = 0; it < 60; ++it) {
+    const double a = lo + (hi - lo) / 3, b = hi - (hi - lo) / 3;
+    if (min_dot(at(a), normals) < min_dot(at(b), normals)) lo = a;
+    else hi = b;
+  }
+  return deg(std::max(best, min_dot(at(0.5 * (lo + hi)), normals)));
+}
+
 // Per column: layers reached, why it stopped, the first height over the
 // requested one (min over the planes of the wall faces it stands on).
 void column_measures(const Mesh& m, const LayerBuilder& b, const InterfaceSurface& s, const FeatureReport& f,
-                     double h0, int layers, std::vector<ClassStats>& out) {
+                     const std::vector<Index>& slide, double h0, int layers, std::vector<ClassStats>& out) {
   const std::vector<std::vector<Vec3>> col2normals = column_normals(m, b, s);
+  const std::map<Index, std::vector<Vec3>> vert2planes = slide_planes(m, slide);
+  const std::vector<Vec3> none;
   for (Index c = 0; c < static_cast<Index>(b.wall_verts().size()); ++c) {
     const Index w = b.wall_verts()[c];
     ClassStats& st = out[class_of(f.find(w))];
@@ -200,8 +262,10 @@ void column_measures(const Mesh& m, const LayerBuilder& b, const InterfaceSurfac
     st.layers_sum += b.column_layers()[c];
     if (b.column_layers()[c] >= layers) ++st.full;
     if (b.column_stops()[c] != ColumnStop::Active) ++st.stops[stop_reason(b, c)];
-    const MostNormal mn = most_normal(col2normals[c].data(), static_cast<int>(col2normals[c].size()));
-    if (mn.ok) st.skew_bound.push_back(std::acos(std::min(1.0, mn.visibility)) * 180.0 / M_PI);
+    const auto planes = vert2planes.find(w);
+    bool ok = false;
+    const double bound = least_skew(col2normals[c], planes == vert2planes.end() ? none : planes->second, &ok);
+    if (ok) st.skew_bound.push_back(bound);
     if (b.column_layers()[c] < 1) continue;
     const Vec3 step = sub(m.point(b.column_vertex(c, 1)), m.point(w));
     double h = INFINITY;
@@ -476,7 +540,7 @@ int run(const Args& a) {
     write_layer_report_json(r, os);
   }
   std::vector<ClassStats> cs(kClasses);
-  column_measures(m, b, s, f, a.first_height, a.layers, cs);
+  column_measures(m, b, s, f, a.slide, a.first_height, a.layers, cs);
   skew_measures(m, b, f, cs);
   {
     std::ofstream os(base + ".by_feature.json");
