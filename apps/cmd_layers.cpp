@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 #include "base/error.hpp"
@@ -76,7 +77,21 @@ std::vector<Index> parse_tags(const std::string& text, const Mesh& m, const std:
   return tags;
 }
 
-void print_summary(const LayerReport& r) {
+// Which surfaces stopped touches-non-sliding-surface columns, by name when
+// the mesh has one, and what to do about it.
+void print_non_sliding(const LayerReport& r, const std::map<Index, std::string>& names) {
+  for (const auto& [tag, n] : r.non_sliding_tags) {
+    if (tag == kInvalid) {
+      std::cout << "    " << n << " at three or more sliding planes (a column slides along at most two)\n";
+      continue;
+    }
+    const auto name = names.find(tag);
+    std::cout << "    " << n << " on surface " << tag << (name == names.end() ? "" : " (" + name->second + ")")
+              << ": add it to --slide if the layers may slide along it (a symmetry or outflow plane)\n";
+  }
+}
+
+void print_summary(const LayerReport& r, const std::map<Index, std::string>& names) {
   std::cout << "layers: " << r.per_layer.size() << " of " << r.layers_requested << " inserted in " << r.seconds
             << " s, mesh " << (r.valid ? "valid" : "INVALID") << "\n";
   for (const auto& [tag, c] : r.coverage)
@@ -84,7 +99,10 @@ void print_summary(const LayerReport& r) {
               << "%, mean layers " << c.mean_layers << "\n";
   std::cout << "  first height reached / requested: min " << r.first_height_ratio.min << ", mean "
             << r.first_height_ratio.mean << ", max " << r.first_height_ratio.max << "\n";
-  for (const auto& [why, n] : r.column_stops) std::cout << "  columns stopped (" << why << "): " << n << "\n";
+  for (const auto& [why, n] : r.column_stops) {
+    std::cout << "  columns stopped (" << why << "): " << n << "\n";
+    if (why == to_string(ColumnStop::NonSlidingSurface)) print_non_sliding(r, names);
+  }
   if (r.column_stops.count(to_string(ColumnStop::FacingLayers)))
     std::cout << "    (walls that face each other are closer there than their two layer stacks; --gap-fraction\n"
                  "    fits the stacks into the gap, a --thickness below half the gap stops them before they meet)\n";
@@ -170,7 +188,7 @@ int cmd_layers(const Context& ctx, const std::vector<std::string>& argv) {
   log::info("layers on ", o.wall_tags.size(), " wall surface(s): ", o.layers, " layers, first height ",
             o.first_height, ", growth ", o.growth);
   const LayerRun run = build_layers(m, o, args.has("--hybrid"));
-  print_summary(run.report);
+  print_summary(run.report, m.surface_names);
   write_any(m, out, false, {{"layer", layer_cell_data(m, run.tet2layer)}});
   if (args.has("--report")) {
     const std::string path = args.get("--report");

@@ -158,6 +158,7 @@ void LayerBuilder::collect_wall() {
   column_stop_.assign(nc, ColumnStop::Active);
   column_status_.assign(nc, Status::Applied);
   col_slide_.assign(nc, {kInvalid, kInvalid});
+  col_block_tag_.assign(nc, kInvalid);
   slide_normal_.assign(nc, {Vec3{0, 0, 0}, Vec3{0, 0, 0}});
   // Other surfaces meeting the wall: up to two sliding planes (a column on
   // two slides along their intersection), or the column cannot move. A
@@ -176,6 +177,7 @@ void LayerBuilder::collect_wall() {
       int slot = plane_of(0) ? 0 : (plane_of(1) ? 1 : (slots[0] == kInvalid ? 0 : (slots[1] == kInvalid ? 1 : -1)));
       if (!has(opt_.slide_tags, tag) || slot < 0) {
         column_stop_[c] = ColumnStop::NonSlidingSurface;
+        if (!has(opt_.slide_tags, tag)) col_block_tag_[c] = tag;  // a tag to name beats "too many planes"
         continue;
       }
       slots[slot] = tag;

@@ -158,6 +158,10 @@ class LayerBuilder {
   double requested_thickness() const;
   const std::vector<ColumnStop>& column_stops() const { return column_stop_; }
   const std::vector<Status>& column_status() const { return column_status_; }
+  // Per column stopped as NonSlidingSurface: the surface tag it touches that
+  // is not in slide_tags, or kInvalid when it touches three or more sliding
+  // planes (a column slides along at most two); kInvalid for other columns.
+  const std::vector<Index>& column_blocking_tag() const { return col_block_tag_; }
   // Column c, layer k: the vertex (k = 0: its wall vertex). With
   // multi-normals a wall vertex has several columns (wall_verts()[c] is the
   // wall vertex of column c, repeated).
@@ -281,6 +285,7 @@ class LayerBuilder {
   std::vector<int> column_layers_;
   std::vector<ColumnStop> column_stop_;
   std::vector<Status> column_status_;
+  std::vector<Index> col_block_tag_;  // see column_blocking_tag()
   std::vector<LayerStats> stats_;
   std::vector<LayerElement> elements_;
   std::vector<Index> new_top_;         // column -> vertex inserted in the current layer

@@ -198,6 +198,7 @@ Index LayerBuilder::add_sub_column(Index c, Index v) {
   column_layers_.push_back(0);
   column_stop_.push_back(ColumnStop::Active);
   column_status_.push_back(Status::Applied);
+  col_block_tag_.push_back(kInvalid);
   col_slide_.push_back(col_slide_[c]);
   slide_normal_.push_back(slide_normal_[c]);
   col_sibling_.push_back(c);

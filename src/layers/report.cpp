@@ -155,6 +155,7 @@ LayerReport make_layer_report(const Mesh& m, const LayerBuilder& b, const LayerO
     std::string why = to_string(s);
     if (s == ColumnStop::Insertion) why += std::string(":") + to_string(b.column_status()[c]);
     ++r.column_stops[why];
+    if (s == ColumnStop::NonSlidingSurface) ++r.non_sliding_tags[b.column_blocking_tag()[c]];
   }
   gap_fit(b, o, r);
   const ValidityReport v = check_mesh(m);
@@ -208,6 +209,10 @@ void write_layer_report_json(const LayerReport& r, std::ostream& os) {
   j.end_object();
   j.key("column_stops").begin_object();
   for (const auto& [why, n] : r.column_stops) j.key(why).value(n);
+  j.end_object();
+  j.key("non_sliding_surfaces").begin_object();
+  for (const auto& [tag, n] : r.non_sliding_tags)
+    j.key(tag == kInvalid ? std::string("more-than-two-planes") : std::to_string(tag)).value(n);
   j.end_object();
   j.key("gap_fit").begin_object();
   j.key("columns").value(r.gap_columns).key("min_growth").value(r.gap_min_growth);

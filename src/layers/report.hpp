@@ -36,6 +36,9 @@ struct LayerReport {
   Distribution volume_mean_ratio;         // the same, mean ratio
   ImproveStats volume_improvement;        // what LayerBuilder::improve_volume did
   std::map<std::string, Index> column_stops;  // reason -> columns
+  // touches-non-sliding-surface stops by the surface tag in the way
+  // (kInvalid: three or more sliding planes at the column) -> columns.
+  std::map<Index, Index> non_sliding_tags;
   // Columns fitted into a gap to a facing wall (gaps.cpp): how many, their
   // lowest growth and their lowest fitted thickness over the requested one.
   Index gap_columns = 0;

@@ -354,6 +354,14 @@ PY
   expect_exit 2 bad-gap.out "$lamina" layers ch.msh --wall 5,6 --layers 2 --first-height 1e-3 --gap-fraction 0.7 \
     -o x.msh
   expect_grep 'gap-fraction' bad-gap.out
+  # A side left out of --slide holds its columns: the summary names the
+  # surface and the option, the report counts them by tag.
+  expect_exit 0 nsl.out "$lamina" layers ch.msh --wall 5 --slide 1,2,3 --layers 2 --first-height 1e-3 \
+    -o nsl.msh --report nsl.json
+  expect_grep 'columns stopped \(touches-non-sliding-surface\): 7' nsl.out
+  expect_grep '7 on surface 4 \(ymax\): add it to --slide' nsl.out
+  python3 -c 'import json,sys; r=json.load(open("nsl.json")); assert r["non_sliding_surfaces"] == {"4": 7}, r' \
+    || fail "the report does not count the held columns by surface"
   # Simplicial output and the y+ route.
   expect_exit 0 yplus.out "$lamina" layers s.msh --wall 7 --layers 2 --yplus 1 --reynolds 1e6 --ref-length 1 -o t.vtu
   expect_grep 'first height 2\.35[0-9]*e-05' yplus.out  # cf = 0.026 Re^(-1/7): 2.353e-5

@@ -1,5 +1,6 @@
 // Layer insertion (Section 3): K1/K2/K3, planar walls, stops, validity.
 #include "layers/layers.hpp"
+#include "layers/report.hpp"
 
 #include <gtest/gtest.h>
 
@@ -147,6 +148,29 @@ TEST(Layers, RejectsBadOptions) {
     o.volume_target_mean_ratio = bad == 1.0 ? 1.5 : bad;
     EXPECT_THROW(LayerBuilder(m, o), Error) << "volume_target_mean_ratio " << bad;
   }
+}
+
+TEST(Layers, ColumnsOnANonSlidingSideStopAndNameItsTag) {
+  // The side y = 1 (tag 4) is not a slide: the 7 wall vertices on it
+  // (6 x 6 cells) cannot move, and the report says which surface held them.
+  Mesh m = generate_box(6);
+  LayerOptions o = planar_options(3, 0.01, 1.2);
+  o.slide_tags = {1, 2, 3};
+  LayerBuilder b(m, o);
+  b.run();
+  expect_valid(m);
+  Index held = 0;
+  for (Index c = 0; c < static_cast<Index>(b.wall_verts().size()); ++c) {
+    const bool on_side = m.point(b.column_vertex(c, 0))[1] == 1.0;
+    EXPECT_EQ(b.column_stops()[c] == ColumnStop::NonSlidingSurface, on_side) << "column " << c;
+    EXPECT_EQ(b.column_blocking_tag()[c], on_side ? 4 : kInvalid) << "column " << c;
+    EXPECT_EQ(b.column_layers()[c], on_side ? 0 : 3) << "column " << c;
+    held += on_side;
+  }
+  EXPECT_EQ(held, 7);
+  const LayerReport r = make_layer_report(m, b, o);
+  EXPECT_EQ(r.non_sliding_tags, (std::map<Index, Index>{{4, 7}}));
+  EXPECT_EQ(r.column_stops.at("touches-non-sliding-surface"), 7);
 }
 
 TEST(Layers, YPlusEstimate) {
