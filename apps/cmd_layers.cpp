@@ -77,6 +77,21 @@ std::vector<Index> parse_tags(const std::string& text, const Mesh& m, const std:
   return tags;
 }
 
+// What a stop reason means for the user and what to change, or nullptr.
+const char* stop_hint(const std::string& why) {
+  if (why == to_string(ColumnStop::FacingLayers))
+    return "    (walls that face each other are closer there than their two layer stacks; --gap-fraction\n"
+           "    fits the stacks into the gap, a --thickness below half the gap stops them before they meet)\n";
+  if (why == to_string(ColumnStop::NoNormal))
+    return "    (no single direction sees all the wall faces around these vertices, as at a saddle point:\n"
+           "    their faces get fewer layers)\n";
+  if (why == std::string(to_string(ColumnStop::Insertion)) + ":" + to_string(Status::Frozen))
+    return "    (a layer element beside the column is in the way, usually at concave ridges and corners\n"
+           "    where the layers grow thicker than the wall cells next to them: fewer or thinner layers\n"
+           "    (--growth, --thickness) or a finer wall mesh there let the columns through)\n";
+  return nullptr;
+}
+
 // Which surfaces stopped touches-non-sliding-surface columns, by name when
 // the mesh has one, and what to do about it.
 void print_non_sliding(const LayerReport& r, const std::map<Index, std::string>& names) {
@@ -102,10 +117,9 @@ void print_summary(const LayerReport& r, const std::map<Index, std::string>& nam
   for (const auto& [why, n] : r.column_stops) {
     std::cout << "  columns stopped (" << why << "): " << n << "\n";
     if (why == to_string(ColumnStop::NonSlidingSurface)) print_non_sliding(r, names);
+    const char* hint = stop_hint(why);
+    if (hint) std::cout << hint;
   }
-  if (r.column_stops.count(to_string(ColumnStop::FacingLayers)))
-    std::cout << "    (walls that face each other are closer there than their two layer stacks; --gap-fraction\n"
-                 "    fits the stacks into the gap, a --thickness below half the gap stops them before they meet)\n";
   if (r.gap_columns > 0)
     std::cout << "  gaps to facing walls: " << r.gap_columns << " columns fitted (growth down to " << r.gap_min_growth
               << ", thickness down to " << r.gap_min_thickness_ratio << " of requested)\n";
