@@ -88,7 +88,10 @@ bool walls_face(const Vec3& wa, const Vec3& na, const Vec3& wb, const Vec3& nb);
 struct LayerStats {
   int layer = 0;
   double height = 0;      // the nominal height, first_height * growth^layer
-  double height_min = 0;  // the least height a column stepped (below `height` where fitted into a gap)
+  // The least height asked of a column in this layer: below `height` where
+  // columns are fitted into a gap (a declined step retried thinner is
+  // shorter still: first_height_ratio reports what was reached).
+  double height_min = 0;
   Index attempted = 0, inserted = 0;
   Index prisms = 0, pyramids = 0, tets = 0;  // elements of this layer by kind
   int sweeps = 0;

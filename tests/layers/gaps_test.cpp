@@ -72,7 +72,7 @@ TEST(Gaps, ChannelStacksFitIntoTheirShareOfTheGapWithAllLayers) {
   EXPECT_NEAR(r.first_height_ratio.min, 1.0, 1e-6);
   EXPECT_NEAR(r.first_height_ratio.max, 1.0, 1e-6);
   EXPECT_EQ(r.column_stops.size(), 0u);
-  // Each layer reports the fitted height its columns stepped beside the
+  // Each layer reports the fitted height asked of its columns beside the
   // nominal one: equal in layer 1, below it from then on.
   ASSERT_EQ(r.per_layer.size(), 20u);
   for (const LayerStats& s : r.per_layer) {
