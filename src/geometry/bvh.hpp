@@ -3,6 +3,7 @@
 // centroid axis). The caller stores its primitives in leaf order (order()).
 #pragma once
 
+#include <algorithm>
 #include <vector>
 
 #include "mesh/mesh.hpp"
@@ -12,6 +13,17 @@ namespace lamina::geom {
 struct Box {
   Vec3 lo{0, 0, 0}, hi{0, 0, 0};
 };
+
+// The box of points pts[0..n), n >= 1.
+inline Box box_of(const Vec3* pts, int n) {
+  Box b{pts[0], pts[0]};
+  for (int i = 1; i < n; ++i)
+    for (int k = 0; k < 3; ++k) {
+      b.lo[k] = std::min(b.lo[k], pts[i][k]);
+      b.hi[k] = std::max(b.hi[k], pts[i][k]);
+    }
+  return b;
+}
 
 class Bvh {
  public:

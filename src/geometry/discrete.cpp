@@ -14,16 +14,6 @@
 namespace lamina::geom {
 namespace {
 
-Box box_of(const Vec3* pts, int n) {
-  Box b{pts[0], pts[0]};
-  for (int i = 1; i < n; ++i)
-    for (int k = 0; k < 3; ++k) {
-      b.lo[k] = std::min(b.lo[k], pts[i][k]);
-      b.hi[k] = std::max(b.hi[k], pts[i][k]);
-    }
-  return b;
-}
-
 std::uint64_t edge_key(Index a, Index b) {
   if (a > b) std::swap(a, b);
   return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);

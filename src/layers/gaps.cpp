@@ -57,15 +57,10 @@ std::vector<double> LayerBuilder::facing_gaps(const std::vector<Index>& tris, do
   std::vector<Vec3> fnormal(nf);
   for (Index f = 0; f < nf; ++f) {
     const Index* t = m_.tri(tris[f]);
-    geom::Box& b = boxes[f];
-    b.lo = b.hi = m_.point(t[0]);
-    for (int i = 1; i < 3; ++i)
-      for (int d = 0; d < 3; ++d) {
-        b.lo[d] = std::min(b.lo[d], m_.point(t[i])[d]);
-        b.hi[d] = std::max(b.hi[d], m_.point(t[i])[d]);
-      }
-    const Vec3 a = m_.point(t[0]);
-    fnormal[f] = unit(cross(sub(m_.point(t[2]), a), sub(m_.point(t[1]), a)));  // into the domain
+    const Vec3 corners[3] = {m_.point(t[0]), m_.point(t[1]), m_.point(t[2])};
+    boxes[f] = geom::box_of(corners, 3);
+    const Vec3& a = corners[0];
+    fnormal[f] = unit(cross(sub(corners[2], a), sub(corners[1], a)));  // into the domain
   }
   geom::Bvh bvh;
   bvh.build(boxes);

@@ -227,14 +227,15 @@ void Reinserter::find_components(Index p, const MoveConstraint& c) {
   Index tag[32];
   int parent[32];
   Vec3 normal[32];
+  bool split_face[32];  // a face of a tag split by plane: joins only within the turn bound
   for (int f = 0; f < n; ++f) {
     const Index t = link_tet(boundary_[f]);
     const int i = link_face(boundary_[f]);
     v[f] = m_.face_verts(t, i);
     tag[f] = m_.tri2tag[link_tri_index(m_.mirror(t, i))];
     parent[f] = f;
-    if (split > -1 && (tag[f] == split_tags[0] || tag[f] == split_tags[1]))
-      normal[f] = boundary_face_normal(m_, boundary_[f]);
+    split_face[f] = split > -1 && (tag[f] == split_tags[0] || tag[f] == split_tags[1]);
+    if (split_face[f]) normal[f] = boundary_face_normal(m_, boundary_[f]);
   }
   auto find = [&](int x) {
     while (parent[x] != x) x = parent[x] = parent[parent[x]];
@@ -251,8 +252,7 @@ void Reinserter::find_components(Index p, const MoveConstraint& c) {
       const Index a = v[f][e], b = v[f][(e + 1) % 3];
       int g = f + 1;
       while (g < n && !has(g, a, b)) ++g;
-      const bool split_here = split > -1 && (tag[f] == split_tags[0] || tag[f] == split_tags[1]);
-      if (g < n && tag[f] == tag[g] && (!split_here || dot(normal[f], normal[g]) >= split)) parent[find(f)] = find(g);
+      if (g < n && tag[f] == tag[g] && (!split_face[f] || dot(normal[f], normal[g]) >= split)) parent[find(f)] = find(g);
     }
   int root2comp[32];
   for (int f = 0; f < n; ++f) root2comp[f] = -1;
