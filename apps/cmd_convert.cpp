@@ -32,6 +32,7 @@ int cmd_convert(const Context& ctx, const std::vector<std::string>& argv) {
   const std::string& out = args.positional[1];
   const bool binary = args.has("--binary");
   if (binary && io::extension(out) != ".msh") throw UsageError("--binary applies to .msh output only");
+  io::check_writable(out);
   if (io::extension(in) == ".vtu") throw UsageError("cannot read '" + in + "': .vtu is write-only");
   const Mesh m = read_any(in);
   log::info("read ", in, ": ", m.num_verts(), " vertices, ", m.num_live_tets(), " tets, ", m.num_tris(),

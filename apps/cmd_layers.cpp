@@ -153,6 +153,9 @@ int cmd_layers(const Context& ctx, const std::vector<std::string>& argv) {
     throw UsageError("--yplus needs --reynolds and --ref-length");
   const std::string out = args.get("--output");
   if (!io::can_write(out) && io::extension(out) != ".h5") throw UsageError("cannot write '" + out + "': unknown extension");
+  // A run can take minutes: refuse an output that could not be written now.
+  io::check_writable(out);
+  if (args.has("--report")) io::check_writable(args.get("--report"));
 
   Mesh m = read_any(args.positional[0]);
   // Layers need a valid mesh to start from: say what is wrong instead of

@@ -118,6 +118,7 @@ int cmd_project(const Context& ctx, const std::vector<std::string>& argv) {
   const std::string map_mode = args.has("--map") ? args.get("--map") : "gmsh";
   if (map_mode != "gmsh" && map_mode != "nearest") throw UsageError("--map must be gmsh or nearest");
   const ReprojectOptions options = project_options(args);
+  if (args.has("--output")) io::check_writable(args.get("--output"));
   Mesh m = read_any(args.positional[0]);
   double map_tolerance = 1e-2;
   if (args.has("--map-tolerance")) {

@@ -1,5 +1,6 @@
 #include "io/file.hpp"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -29,6 +30,19 @@ std::string extension(const std::string& path) {
   std::string ext = path.substr(dot);
   for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return ext;
+}
+
+void check_writable(const std::string& path) {
+  if (path.empty()) throw_error("output path is empty");
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) throw_error(path, ": is a directory, not a file");
+  const auto slash = path.find_last_of('/');
+  const std::string dir = slash == std::string::npos ? "." : slash == 0 ? "/" : path.substr(0, slash);
+  if (::stat(dir.c_str(), &st) != 0)
+    throw_error(path, ": cannot write: directory ", dir, ": ", std::strerror(errno));
+  if (!S_ISDIR(st.st_mode)) throw_error(path, ": cannot write: ", dir, " is not a directory");
+  if (::access(dir.c_str(), W_OK) != 0)
+    throw_error(path, ": cannot write in directory ", dir, ": ", std::strerror(errno));
 }
 
 // ---------------------------------------------------------------- AtomicFile

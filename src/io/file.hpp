@@ -28,6 +28,11 @@ std::string read_file(const std::string& path);
 // Lower-case extension including the dot (".msh"), "" when none.
 std::string extension(const std::string& path);
 
+// Throws Error naming the path when a file cannot be created there: its
+// directory is missing, is not a directory or is not writable, or the path
+// is a directory. Lets a long run fail before its work, not after it.
+void check_writable(const std::string& path);
+
 class AtomicFile {
  public:
   // binary selects "wb" over "w" (matters only for portability).

@@ -303,6 +303,18 @@ layers)
   expect_grep '^layer 3/3' layers.out
   expect_grep 'wall 7: .* full layers on 100%' layers.out
   expect_exit 0 check.out "$lamina" check l.msh
+  # An output that cannot be written is refused before any layer is built.
+  mkdir -p adir.msh
+  for bad in "-o nodir/l.msh" "-o l.msh --report nodir/r.json" "-o adir.msh"; do
+    # shellcheck disable=SC2086
+    expect_exit 2 nowrite.out "$lamina" layers s.msh --wall sphere --layers 3 --first-height 1e-3 $bad
+    expect_no_grep '^layer 1/' nowrite.out
+  done
+  expect_grep '^lamina layers: error: adir.msh: is a directory' nowrite.out
+  expect_exit 2 nowrite.out "$lamina" layers s.msh --wall sphere --layers 3 --first-height 1e-3 -o nodir/l.msh
+  expect_grep 'nodir/l.msh: cannot write: directory nodir: No such file' nowrite.out
+  expect_exit 2 nowrite.out "$lamina" convert s.msh nodir/s.mesh
+  expect_grep 'nodir/s.mesh: cannot write: directory nodir' nowrite.out
   python3 - r.json <<'PY' || fail "layer report r.json is not what it should be"
 import json, sys
 r = json.load(open(sys.argv[1]))
