@@ -114,6 +114,14 @@ void print_summary(const LayerReport& r, const std::map<Index, std::string>& nam
               << "%, mean layers " << c.mean_layers << "\n";
   std::cout << "  first height reached / requested: min " << r.first_height_ratio.min << ", mean "
             << r.first_height_ratio.mean << ", max " << r.first_height_ratio.max << "\n";
+  if (r.column_skew_deg.count > 0 && r.column_skew_deg.quantiles.size() == 7) {
+    const auto& q = r.column_skew_deg.quantiles;
+    std::cout << "  column skew (deg, lateral edge to base normal): median " << q[3] << ", 95% " << q[5] << ", max "
+              << q[6] << "\n";
+  }
+  if (r.min_dihedral_deg.count > 0)
+    std::cout << "  layer tets: min dihedral " << r.min_dihedral_deg.min << " deg, max aspect ratio "
+              << r.aspect_ratio.max << "\n";
   for (const auto& [why, n] : r.column_stops) {
     std::cout << "  columns stopped (" << why << "): " << n << "\n";
     if (why == to_string(ColumnStop::NonSlidingSurface)) print_non_sliding(r, names);
