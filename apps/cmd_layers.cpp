@@ -118,6 +118,12 @@ void print_summary(const LayerReport& r, const std::map<Index, std::string>& nam
     const auto& q = r.column_skew_deg.quantiles;
     std::cout << "  column skew (deg, lateral edge to base normal): median " << q[3] << ", 95% " << q[5] << ", max "
               << q[6] << "\n";
+    // To 0.01 deg: below that it is the rounding of acos near 1.
+    auto centi = [](double deg) { return std::round(deg * 100) / 100; };
+    const Distribution& e = r.column_skew_excess_deg;
+    if (e.quantiles.size() == 7)
+      std::cout << "    above the least possible for its faces: 95% " << centi(e.quantiles[5]) << ", max "
+                << centi(e.max) << " (the least possible: max " << r.column_skew_least_deg.max << ")\n";
   }
   if (r.min_dihedral_deg.count > 0)
     std::cout << "  layer tets: min dihedral " << r.min_dihedral_deg.min << " deg, max aspect ratio "

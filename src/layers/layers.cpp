@@ -317,6 +317,13 @@ bool LayerBuilder::same_slides(Index c, Index u) const {
   return true;
 }
 
+std::vector<Vec3> LayerBuilder::column_slide_normals(Index c) const {
+  std::vector<Vec3> out;
+  for (int k = 0; k < 2; ++k)
+    if (col_slide_[c][k] != kInvalid) out.push_back(slide_normal_[c][k]);
+  return out;
+}
+
 // How a new point of column c may lie: in its sliding planes, if any.
 MoveConstraint LayerBuilder::slide_constraint(Index c) const {
   const auto& slide = col_slide_[c];

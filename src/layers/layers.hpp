@@ -165,6 +165,9 @@ class LayerBuilder {
   // is not in slide_tags, or kInvalid when it touches three or more sliding
   // planes (a column slides along at most two); kInvalid for other columns.
   const std::vector<Index>& column_blocking_tag() const { return col_block_tag_; }
+  // Column c's sliding planes: none, one or two unit normals (at its wall
+  // vertex); its points stay in them.
+  std::vector<Vec3> column_slide_normals(Index c) const;
   // Column c, layer k: the vertex (k = 0: its wall vertex). With
   // multi-normals a wall vertex has several columns (wall_verts()[c] is the
   // wall vertex of column c, repeated).

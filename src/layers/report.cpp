@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "base/json.hpp"
+#include "layers/skew.hpp"
 #include "mesh/check.hpp"
 #include "mesh/quality.hpp"
 #include "mesh/vec3.hpp"
@@ -96,6 +97,13 @@ void element_quality(const Mesh& m, const LayerBuilder& b, LayerReport& r) {
   r.min_dihedral_deg = Distribution::of(dihedral);
   r.aspect_ratio = Distribution::of(aspect);
   r.column_skew_deg = Distribution::of(skew);
+  std::vector<double> least, excess;
+  for (const LateralEdgeSkew& e : lateral_edge_skews(m, b)) {
+    least.push_back(e.least_deg);
+    excess.push_back(std::max(0.0, e.skew_deg - e.least_deg));
+  }
+  r.column_skew_least_deg = Distribution::of(least);
+  r.column_skew_excess_deg = Distribution::of(excess);
   r.volume_min_dihedral_deg = Distribution::of(volume_dihedral);
   r.volume_mean_ratio = Distribution::of(volume_ratio);
   r.volume_improvement = b.volume_stats();
@@ -198,6 +206,8 @@ void write_layer_report_json(const LayerReport& r, std::ostream& os) {
   write_distribution(j, "layer_tet_min_dihedral_deg", r.min_dihedral_deg);
   write_distribution(j, "layer_tet_aspect_ratio", r.aspect_ratio);
   write_distribution(j, "prism_column_skew_deg", r.column_skew_deg);
+  write_distribution(j, "prism_column_skew_least_possible_deg", r.column_skew_least_deg);
+  write_distribution(j, "prism_column_skew_excess_deg", r.column_skew_excess_deg);
   write_distribution(j, "volume_tet_min_dihedral_deg", r.volume_min_dihedral_deg);
   write_distribution(j, "volume_tet_mean_ratio", r.volume_mean_ratio);
   const ImproveStats& vi = r.volume_improvement;

@@ -32,6 +32,11 @@ struct LayerReport {
   Distribution min_dihedral_deg;          // tets of K
   Distribution aspect_ratio;              // tets of K
   Distribution column_skew_deg;           // angle of lateral edges to the base normal (prisms)
+  // Per lateral edge (skew.hpp): the least skew its prisms' bases allow
+  // one direction (the geometry's share), and its skew above that (the
+  // algorithm's share).
+  Distribution column_skew_least_deg;
+  Distribution column_skew_excess_deg;
   Distribution volume_min_dihedral_deg;   // tets outside K (the volume mesh around the layers)
   Distribution volume_mean_ratio;         // the same, mean ratio
   ImproveStats volume_improvement;        // what LayerBuilder::improve_volume did

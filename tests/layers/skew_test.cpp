@@ -1,0 +1,130 @@
+// layers/skew: the least possible column skew, and the report's skew above it.
+#include "layers/skew.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "layer_test_util.hpp"
+#include "layers/report.hpp"
+#include "mesh/vec3.hpp"
+
+using namespace lamina;
+using lamina::test::expect_valid;
+using lamina::test::gmsh_case;
+
+namespace {
+
+double deg(double rad) { return rad * 180.0 / M_PI; }
+
+Vec3 unit_of(double x, double y, double z) { return unit(Vec3{x, y, z}); }
+
+double least(const std::vector<Vec3>& normals, const std::vector<Vec3>& planes = {}) {
+  bool ok = false;
+  const double d = least_skew_deg(normals, planes, &ok);
+  EXPECT_TRUE(ok);
+  return d;
+}
+
+// max over in-plane directions of min_i d . n_i, sampled every 0.01 deg.
+double sampled_in_plane(const std::vector<Vec3>& normals, const Vec3& p) {
+  const Vec3 e1 = unit(std::abs(p[0]) < 0.9 ? cross(p, Vec3{1, 0, 0}) : cross(p, Vec3{0, 1, 0}));
+  const Vec3 e2 = cross(p, e1);
+  double best = -1;
+  for (int k = 0; k < 36000; ++k) {
+    const double a = k * M_PI / 18000;
+    const Vec3 d = add(scale(e1, std::cos(a)), scale(e2, std::sin(a)));
+    double lo = 1;
+    for (const Vec3& n : normals) lo = std::min(lo, dot(d, n));
+    best = std::max(best, lo);
+  }
+  return deg(std::acos(std::min(1.0, best)));
+}
+
+}  // namespace
+
+TEST(LeastSkew, RidgesAndCornersInSpace) {
+  EXPECT_NEAR(least({unit_of(0, 0, 1)}), 0.0, 1e-6);
+  EXPECT_NEAR(least({unit_of(1, 0, 0), unit_of(0, 1, 0)}), 45.0, 1e-6);  // a 90 deg ridge
+  // The concave trihedral corner of an L-step: acos(1 / sqrt 3).
+  EXPECT_NEAR(least({unit_of(1, 0, 0), unit_of(0, 1, 0), unit_of(0, 0, 1)}), deg(std::acos(1 / std::sqrt(3.0))), 1e-6);
+  // A saddle: the normals surround the origin, no direction sees them all.
+  bool ok = true;
+  least_skew_deg({unit_of(1, 0, 0.1), unit_of(-1, 0, 0.1), unit_of(0, 1, -0.1), unit_of(0, -1, -0.1)}, {}, &ok);
+  EXPECT_FALSE(ok);
+  least_skew_deg({}, {}, &ok);
+  EXPECT_FALSE(ok);
+}
+
+// A swept leading edge at a symmetry plane y = 0: its normal leans 30 deg
+// out of the plane, so a column in the plane has at least 30 deg of skew,
+// although the face alone allows none.
+TEST(LeastSkew, ASlidingColumnIsBoundWithinItsPlane) {
+  const Vec3 n = unit_of(-std::cos(M_PI / 6), std::sin(M_PI / 6), 0);
+  EXPECT_NEAR(least({n}), 0.0, 1e-6);
+  EXPECT_NEAR(least({n}, {unit_of(0, 1, 0)}), 30.0, 1e-6);
+  // Two faces of a roof meeting on the plane: the best in-plane direction
+  // is where their angles cross, not at either face's projection.
+  const Vec3 a = unit_of(1, 0.3, 1), b = unit_of(-1, 0.3, 1), y = unit_of(0, 1, 0);
+  EXPECT_NEAR(least({a, b}, {y}), sampled_in_plane({a, b}, y), 0.01);
+  EXPECT_GT(least({a, b}, {y}), least({a, b}) + 1.0);
+  // On two planes the column runs along their line.
+  EXPECT_NEAR(least({unit_of(0.6, 0, 0.8)}, {unit_of(1, 0, 0), unit_of(0, 1, 0)}), deg(std::acos(0.8)), 1e-6);
+}
+
+// The exact in-plane optimum against a 0.01 deg sampling, on random fans
+// of faces; in space the bound can only be lower.
+TEST(LeastSkew, InPlaneOptimumMatchesSampling) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int trial = 0; trial < 60; ++trial) {
+    SCOPED_TRACE(trial);
+    const Vec3 p = unit_of(u(rng), u(rng), u(rng));
+    const int count = 1 + trial % 6;
+    std::vector<Vec3> normals;
+    const Vec3 axis = unit_of(u(rng), u(rng), u(rng));
+    while (static_cast<int>(normals.size()) < count) {
+      const Vec3 n = unit(add(axis, scale(Vec3{u(rng), u(rng), u(rng)}, 0.6)));
+      normals.push_back(n);
+    }
+    const double exact = least(normals, {p});
+    EXPECT_NEAR(exact, sampled_in_plane(normals, p), 0.01);
+    bool ok = false;
+    const double free = least_skew_deg(normals, {}, &ok);
+    if (ok) {
+      EXPECT_LE(free, exact + 1e-9);
+    }
+  }
+}
+
+// The L-step (tests/data/bl_step.geo) at the settings: the largest
+// skew is the concave corner's 54.7 deg, and every lateral edge is within
+// 1 deg of the least its bases allow. Thick layers (growth 1.3) lean the
+// columns next to merged points well beyond it: the measure sees that.
+TEST(LayerReportSkew, StepColumnsSitAtTheirBoundUnlessThickLayersMerge) {
+  for (double growth : {1.2, 1.3}) {
+    SCOPED_TRACE(growth);
+    Mesh m = gmsh_case("bl_step");
+    LayerOptions o;
+    o.layers = 20;
+    o.first_height = 4e-4;
+    o.growth = growth;
+    o.wall_tags = {1};
+    o.slide_tags = {3};
+    LayerBuilder b(m, o);
+    b.run();
+    expect_valid(m);
+    const LayerReport r = make_layer_report(m, b, o);
+    ASSERT_GT(r.column_skew_excess_deg.count, 0);
+    EXPECT_EQ(r.column_skew_excess_deg.count, r.column_skew_least_deg.count);
+    EXPECT_GE(r.column_skew_excess_deg.min, 0.0);
+    if (growth == 1.2) {
+      EXPECT_NEAR(r.column_skew_deg.max, deg(std::acos(1 / std::sqrt(3.0))), 0.5);
+      EXPECT_NEAR(r.column_skew_least_deg.max, r.column_skew_deg.max, 1.0);
+      EXPECT_LE(r.column_skew_excess_deg.max, 1.0);
+    } else {
+      EXPECT_GT(r.column_skew_excess_deg.max, 10.0);
+    }
+  }
+}
