@@ -29,6 +29,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <type_traits>
@@ -42,6 +43,8 @@
 #include "layers/layers.hpp"
 #include "layers/normals.hpp"
 #include "layers/report.hpp"
+#include "layers/skew.hpp"
+#include "layers/union_find.hpp"
 #include "mesh/hybrid.hpp"
 #include "mesh/quality.hpp"
 #include "mesh/vec3.hpp"
@@ -146,7 +149,27 @@ struct ClassStats {
   // faces it stands on (deg), within its sliding planes (least_skew).
   std::vector<double> skew_bound;
   std::vector<double> skew_first;  // skew of the first layer's prisms only
+  // Per lateral edge (layers/skew.hpp): its skew above the least its bases
+  // allow, and above the restated target max(T, least + 1) (T: 10 deg
+  // smooth, 45 at ridges and corners; <= 0 passes).
+  std::vector<double> skew_excess, restated_margin;
 };
+
+void append(std::vector<double>& to, const std::vector<double>& from) { to.insert(to.end(), from.begin(), from.end()); }
+
+// Adds the columns of `from` to `to`.
+void add_stats(ClassStats& to, const ClassStats& from) {
+  to.columns += from.columns;
+  to.full += from.full;
+  to.layers_sum += from.layers_sum;
+  append(to.first_ratio, from.first_ratio);
+  append(to.skew, from.skew);
+  append(to.skew_bound, from.skew_bound);
+  append(to.skew_first, from.skew_first);
+  append(to.skew_excess, from.skew_excess);
+  append(to.restated_margin, from.restated_margin);
+  for (const auto& [why, n] : from.stops) to.stops[why] += n;
+}
 
 std::string stop_reason(const LayerBuilder& b, Index c) {
   const ColumnStop s = b.column_stops()[c];
@@ -188,73 +211,11 @@ std::vector<std::vector<Vec3>> column_normals(const Mesh& m, const B& b, const I
   return out;
 }
 
-// Per wall vertex on a sliding tag: the distinct planes (unit normals) of
-// that tag's triangles around it, as the builder slides them (normals within
-// 5 deg are one plane).
-std::map<Index, std::vector<Vec3>> slide_planes(const Mesh& m, const std::vector<Index>& slide) {
-  const double same = std::cos(5.0 * M_PI / 180.0);
-  std::map<Index, std::vector<Vec3>> out;
-  for (Index t = 0; t < m.num_tris(); ++t) {
-    if (std::find(slide.begin(), slide.end(), m.tri2tag[t]) == slide.end()) continue;
-    const Index* v = &m.tri2verts[3 * t];
-    const Vec3 n = unit(cross(sub(m.point(v[1]), m.point(v[0])), sub(m.point(v[2]), m.point(v[0]))));
-    for (int i = 0; i < 3; ++i) {
-      std::vector<Vec3>& planes = out[v[i]];
-      const bool known = std::any_of(planes.begin(), planes.end(), [&](const Vec3& p) { return std::abs(dot(p, n)) > same; });
-      if (!known) planes.push_back(n);
-    }
-  }
-  return out;
-}
-
-double min_dot(const Vec3& d, const std::vector<Vec3>& normals) {
-  double lo = 1;
-  for (const Vec3& n : normals) lo = std::min(lo, dot(d, n));
-  return lo;
-}
-
-// The least skew (deg) a column can have on its faces' normals: acos of the
-// most-normal visibility; for a column sliding on one plane, the best
-// direction in that plane (sampled at 0.1 deg, then refined); on two planes,
-// their intersection line.
-double least_skew(const std::vector<Vec3>& normals, const std::vector<Vec3>& planes, bool* ok) {
-  auto deg = [](double c) { return std::acos(std::max(-1.0, std::min(1.0, c))) * 180.0 / M_PI; };
-  *ok = true;
-  if (planes.empty()) {
-    const MostNormal mn = most_normal(normals.data(), static_cast<int>(normals.size()));
-    *ok = mn.ok;
-    return mn.ok ? deg(mn.visibility) : 0.0;
-  }
-  if (planes.size() >= 2) {
-    const Vec3 l = unit(cross(planes[0], planes[1]));
-    return deg(std::max(min_dot(l, normals), min_dot(scale(l, -1.0), normals)));
-  }
-  const Vec3& p = planes[0];
-  const Vec3 e1 = unit(std::abs(p[0]) < 0.9 ? cross(p, Vec3{1, 0, 0}) : cross(p, Vec3{0, 1, 0}));
-  const Vec3 e2 = cross(p, e1);
-  auto at = [&](double a) { return add(scale(e1, std::cos(a)), scale(e2, std::sin(a))); };
-  const double step = M_PI / 1800;
-  double best_a = 0, best = -2;
-  for (int k = 0; k < 3600; ++k) {
-    const double v = min_dot(at(k * step), normals);
-    if (v > best) best = v, best_a = k * step;
-  }
-  double lo = best_a - step, hi = best_a + step;
-  for (int it = 0; it < 60; ++it) {
-    const double a = lo + (hi - lo) / 3, b = hi - (hi - lo) / 3;
-    if (min_dot(at(a), normals) < min_dot(at(b), normals)) lo = a;
-    else hi = b;
-  }
-  return deg(std::max(best, min_dot(at(0.5 * (lo + hi)), normals)));
-}
-
 // Per column: layers reached, why it stopped, the first height over the
 // requested one (min over the planes of the wall faces it stands on).
 void column_measures(const Mesh& m, const LayerBuilder& b, const InterfaceSurface& s, const FeatureReport& f,
-                     const std::vector<Index>& slide, double h0, int layers, std::vector<ClassStats>& out) {
+                     double h0, int layers, std::vector<ClassStats>& out) {
   const std::vector<std::vector<Vec3>> col2normals = column_normals(m, b, s);
-  const std::map<Index, std::vector<Vec3>> vert2planes = slide_planes(m, slide);
-  const std::vector<Vec3> none;
   for (Index c = 0; c < static_cast<Index>(b.wall_verts().size()); ++c) {
     const Index w = b.wall_verts()[c];
     ClassStats& st = out[class_of(f.find(w))];
@@ -262,9 +223,8 @@ void column_measures(const Mesh& m, const LayerBuilder& b, const InterfaceSurfac
     st.layers_sum += b.column_layers()[c];
     if (b.column_layers()[c] >= layers) ++st.full;
     if (b.column_stops()[c] != ColumnStop::Active) ++st.stops[stop_reason(b, c)];
-    const auto planes = vert2planes.find(w);
     bool ok = false;
-    const double bound = least_skew(col2normals[c], planes == vert2planes.end() ? none : planes->second, &ok);
+    const double bound = least_skew_deg(col2normals[c], b.column_slide_normals(c), &ok);
     if (ok) st.skew_bound.push_back(bound);
     if (b.column_layers()[c] < 1) continue;
     const Vec3 step = sub(m.point(b.column_vertex(c, 1)), m.point(w));
@@ -274,9 +234,57 @@ void column_measures(const Mesh& m, const LayerBuilder& b, const InterfaceSurfac
   }
 }
 
+// Per wall vertex: the least skew the geometry leaves its columns, as the
+// closing notes propose to restate issue 5's skew targets. Its fan of wall
+// faces is cut at open (convex) ridges into the sectors multi-normals may
+// give a column each; each sector's least skew is taken (layers/skew.hpp,
+// in the vertex's sliding planes), and the largest over the sectors is the
+// vertex's bound; 90 where no direction sees a sector (a saddle). Closed
+// (concave) ridges and smooth fans stay one sector: one column serves them.
+std::map<Index, double> geometric_bounds(const Mesh& m, const LayerBuilder& b, const InterfaceSurface& s,
+                                         const FeatureReport& f) {
+  std::set<std::pair<Index, Index>> open;
+  for (const Ridge& r : f.ridges)
+    if (r.kind == RidgeKind::Convex) open.insert(std::minmax(r.a, r.b));
+  std::map<Index, std::vector<Index>> vert2faces;
+  for (Index i = 0; i < static_cast<Index>(s.faces.size()); ++i)
+    for (Index v : s.faces[i]) vert2faces[v].push_back(i);
+  auto normal = [&](Index i) {
+    const auto& t = s.faces[i];
+    return unit(cross(sub(m.point(t[1]), m.point(t[0])), sub(m.point(t[2]), m.point(t[0]))));
+  };
+  std::map<Index, Index> vert2col;
+  for (Index c = 0; c < static_cast<Index>(b.wall_verts().size()); ++c) vert2col.emplace(b.wall_verts()[c], c);
+  std::map<Index, double> out;
+  for (const auto& [v, fan] : vert2faces) {
+    const Index n = static_cast<Index>(fan.size());
+    UnionFind uf(n);
+    for (Index i = 0; i < n; ++i)
+      for (Index j = i + 1; j < n; ++j)
+        for (Index w : s.faces[fan[i]]) {
+          const auto& tj = s.faces[fan[j]];
+          if (w != v && std::find(tj.begin(), tj.end(), w) != tj.end() && !open.count(std::minmax(v, w)))
+            uf.unite(i, j);
+        }
+    std::map<Index, std::vector<Vec3>> sectors;
+    for (Index i = 0; i < n; ++i) sectors[uf.find(i)].push_back(normal(fan[i]));
+    const auto col = vert2col.find(v);
+    const std::vector<Vec3> planes = col == vert2col.end() ? std::vector<Vec3>{} : b.column_slide_normals(col->second);
+    double worst = 0;
+    for (const auto& [root, normals] : sectors) {
+      bool ok = false;
+      const double d = least_skew_deg(normals, planes, &ok);
+      worst = std::max(worst, ok ? d : 90.0);
+    }
+    out[v] = worst;
+  }
+  return out;
+}
+
 // Skew of each prism lateral edge (angle to its base normal), by the class of
 // the column the edge belongs to.
-void skew_measures(const Mesh& m, const LayerBuilder& b, const FeatureReport& f, std::vector<ClassStats>& out) {
+void skew_measures(const Mesh& m, const LayerBuilder& b, const InterfaceSurface& s, const FeatureReport& f,
+                   std::vector<ClassStats>& out) {
   std::map<Index, Class> vert2class;
   for (Index c = 0; c < static_cast<Index>(b.wall_verts().size()); ++c) {
     const Class k = class_of(f.find(b.wall_verts()[c]));
@@ -295,6 +303,16 @@ void skew_measures(const Mesh& m, const LayerBuilder& b, const FeatureReport& f,
       st.skew.push_back(deg);
       if (e.layer == 0) st.skew_first.push_back(deg);
     }
+  }
+  const std::map<Index, double> bounds = geometric_bounds(m, b, s, f);
+  for (const LateralEdgeSkew& e : lateral_edge_skews(m, b)) {
+    if (e.column == kInvalid) continue;
+    const Index w = b.wall_verts()[e.column];
+    const Class k = class_of(f.find(w));
+    const double target = k == kSmooth ? 10.0 : 45.0;
+    const auto bound = bounds.find(w);
+    out[k].skew_excess.push_back(std::max(0.0, e.skew_deg - e.least_deg));
+    out[k].restated_margin.push_back(e.skew_deg - std::max(target, (bound == bounds.end() ? 0.0 : bound->second) + 1.0));
   }
 }
 
@@ -344,16 +362,7 @@ std::string fmt(double x, const char* f = "%.3g") {
 // Ridge classes merged: every column that is not smooth.
 ClassStats feature_columns(const std::vector<ClassStats>& cs) {
   ClassStats r;
-  for (int k = kConvex; k < kClasses; ++k) {
-    r.columns += cs[k].columns;
-    r.full += cs[k].full;
-    r.layers_sum += cs[k].layers_sum;
-    r.first_ratio.insert(r.first_ratio.end(), cs[k].first_ratio.begin(), cs[k].first_ratio.end());
-    r.skew.insert(r.skew.end(), cs[k].skew.begin(), cs[k].skew.end());
-    r.skew_bound.insert(r.skew_bound.end(), cs[k].skew_bound.begin(), cs[k].skew_bound.end());
-    r.skew_first.insert(r.skew_first.end(), cs[k].skew_first.begin(), cs[k].skew_first.end());
-    for (const auto& [why, n] : cs[k].stops) r.stops[why] += n;
-  }
+  for (int k = kConvex; k < kClasses; ++k) add_stats(r, cs[k]);
   return r;
 }
 
@@ -367,6 +376,8 @@ void write_class(JsonWriter& j, const char* name, const ClassStats& s, int layer
   write_dist(j, "column_skew_deg", s.skew);
   write_dist(j, "column_skew_bound_deg", s.skew_bound);
   write_dist(j, "column_skew_first_layer_deg", s.skew_first);
+  write_dist(j, "column_skew_excess_deg", s.skew_excess);
+  write_dist(j, "restated_skew_margin_deg", s.restated_margin);
   j.key("stops").begin_object();
   for (const auto& [why, n] : s.stops) j.key(why).value(static_cast<long>(n));
   j.end_object().end_object();
@@ -380,15 +391,7 @@ void write_by_feature(const std::vector<ClassStats>& cs, int layers, std::ostrea
   const ClassStats fc = feature_columns(cs);
   write_class(j, "features", fc, layers);
   ClassStats all = fc;
-  const ClassStats& sm = cs[kSmooth];
-  all.columns += sm.columns;
-  all.full += sm.full;
-  all.layers_sum += sm.layers_sum;
-  all.first_ratio.insert(all.first_ratio.end(), sm.first_ratio.begin(), sm.first_ratio.end());
-  all.skew.insert(all.skew.end(), sm.skew.begin(), sm.skew.end());
-  all.skew_bound.insert(all.skew_bound.end(), sm.skew_bound.begin(), sm.skew_bound.end());
-  all.skew_first.insert(all.skew_first.end(), sm.skew_first.begin(), sm.skew_first.end());
-  for (const auto& [why, n] : sm.stops) all.stops[why] += n;
+  add_stats(all, cs[kSmooth]);
   write_class(j, "all", all, layers);
   j.end_object();
   os << "\n";
@@ -540,8 +543,8 @@ int run(const Args& a) {
     write_layer_report_json(r, os);
   }
   std::vector<ClassStats> cs(kClasses);
-  column_measures(m, b, s, f, a.slide, a.first_height, a.layers, cs);
-  skew_measures(m, b, f, cs);
+  column_measures(m, b, s, f, a.first_height, a.layers, cs);
+  skew_measures(m, b, s, f, cs);
   {
     std::ofstream os(base + ".by_feature.json");
     write_by_feature(cs, a.layers, os);

@@ -16,6 +16,16 @@ every element valid. A failed skew target also shows the least skew any
 single direction could have at the worst column of the class (acos of the
 most-normal visibility of the wall faces it stands on): where that is above
 the target, no column there can meet it.
+
+The last column checks the skew targets as the closing notes propose to
+restate them: each prism lateral edge at most max(45, b + 1) deg at ridges
+and corners and max(10, b + 1) deg on smooth parts. b is the wall vertex's
+geometric bound: its fan of wall faces cut at open (convex) ridges into the
+sectors multi-normals may split it into, the largest over those sectors of
+the least skew one direction can have on a sector's faces (within the
+vertex's sliding planes; layers/skew.hpp). A mono-normal column across an
+open ridge is held to the sectors' bound, so it fails where multi-normals
+would have done better. The cell shows the largest skew minus its target.
 """
 import json
 import os
@@ -65,6 +75,11 @@ def first_vs_bound(d):
     return f"{fl['max']:.1f} / {bmax:.1f}"
 
 
+def excess(d):
+    e = d.get("column_skew_excess_deg")
+    return "-" if not e or e["count"] == 0 else f"{q(e, 5):.2f} / {e['max']:.2f}"
+
+
 def stops(st):
     n = sum(st.values())
     return "0" if n == 0 else f"{n} (" + ", ".join(f"{k} {v}" for k, v in sorted(st.items())) + ")"
@@ -111,7 +126,15 @@ def targets(case, s, b):
     if s_cell.startswith("**FAIL**"):
         s_cell = with_bound(s_cell, b["smooth"])
     v_cell = verdict(s["valid"], "valid" if s["valid"] else f"{s['problems']} problems")
-    return [c_cell, h_cell, f_cell, s_cell, v_cell]
+    return [c_cell, h_cell, f_cell, s_cell, v_cell, restated(b)]
+
+
+def restated(b):
+    """The restated skew targets over every column (see the module text)."""
+    rm = b["all"].get("restated_skew_margin_deg")
+    if not rm or rm["count"] == 0:
+        return "n/a"
+    return verdict(rm["max"] <= SKEW_TOL, f"worst skew - target {rm['max']:+.1f} deg")
 
 
 def optional_table(rows, row, title, header, align):
@@ -144,8 +167,8 @@ def main():
               f"| {s['prisms_per_cpu_second'] / 1e3:.0f}k | {s['cpu_seconds']:.2f} ({s['seconds']:.2f}) |")
 
     print("\nBy column class:\n")
-    print("| case | mode | column class | columns | full N layers | first height / requested (min / 5 % / median) | skew deg (median / 95 % / max) | first layer: max skew / least possible (deg) | stops |")
-    print("| --- | --- | --- | ---: | ---: | --- | --- | ---: | --- |")
+    print("| case | mode | column class | columns | full N layers | first height / requested (min / 5 % / median) | skew deg (median / 95 % / max) | first layer: max skew / least possible (deg) | skew above the least possible, all layers (95 % / max) | stops |")
+    print("| --- | --- | --- | ---: | ---: | --- | --- | ---: | ---: | --- |")
     for c, m, s, b, note in rows:
         if s is None:
             continue
@@ -156,7 +179,7 @@ def main():
             st = "-" if not k["stops"] else ", ".join(f"{w} {n}" for w, n in sorted(k["stops"].items()))
             print(f"| {c} | {m} | {name} | {k['columns']} | {100 * k['full_fraction']:.1f} % "
                   f"| {first_heights(k['first_height_over_requested'])} | {skews(k['column_skew_deg'])} "
-                  f"| {first_vs_bound(k)} | {st} |")
+                  f"| {first_vs_bound(k)} | {excess(k)} | {st} |")
 
     def gap_row(c, m, s):
         if "gap_wedge_deg" not in s:
@@ -185,11 +208,11 @@ def main():
                    "| --- | --- | ---: | --- | ---: | --- | ---: |")
 
     print("\nTargets of issue 5:\n")
-    print("| case | mode | coverage (cube, step >= 99 %, m6 >= 97 %) | first height within 5 % (all columns: min-max) | skew <= 45 deg at ridges / corners | skew <= 10 deg smooth | every element valid |")
-    print("| --- | --- | --- | --- | --- | --- | --- |")
+    print("| case | mode | coverage (cube, step >= 99 %, m6 >= 97 %) | first height within 5 % (all columns: min-max) | skew <= 45 deg at ridges / corners | skew <= 10 deg smooth | every element valid | restated skew: <= max(45 / 10, least possible + 1) |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- |")
     for c, m, s, b, note in rows:
         if s is None:
-            print(f"| {c} | {m} | {note} | | | | |")
+            print(f"| {c} | {m} | {note} | | | | | |")
             continue
         print(f"| {c} | {m} | " + " | ".join(targets(c, s, b)) + " |")
 
