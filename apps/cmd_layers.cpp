@@ -106,6 +106,23 @@ void print_non_sliding(const LayerReport& r, const std::map<Index, std::string>&
   }
 }
 
+// Column skew, how much of it its faces force, and how much the wall would
+// force with open ridges split (multi-normals). To 0.01 deg: below that it
+// is the rounding of acos near 1.
+void print_skew(const LayerReport& r) {
+  auto centi = [](double deg) { return std::round(deg * 100) / 100; };
+  const Distribution &d = r.column_skew_deg, &e = r.column_skew_excess_deg, &g = r.column_skew_above_wall_bound_deg;
+  if (d.quantiles.size() != 7) return;
+  std::cout << "  column skew (deg, lateral edge to base normal): median " << centi(d.quantiles[3]) << ", 95% "
+            << centi(d.quantiles[5]) << ", max " << centi(d.max) << "\n";
+  if (e.quantiles.size() == 7)
+    std::cout << "    above the least possible for its faces: 95% " << centi(e.quantiles[5]) << ", max "
+              << centi(e.max) << " (the least possible: max " << centi(r.column_skew_least_deg.max) << ")\n";
+  if (g.quantiles.size() == 7)
+    std::cout << "    above the least the wall allows with open ridges split: 95% " << centi(g.quantiles[5])
+              << ", max " << centi(g.max) << " (that least: max " << centi(r.column_skew_wall_bound_deg.max) << ")\n";
+}
+
 void print_summary(const LayerReport& r, const std::map<Index, std::string>& names) {
   std::cout << "layers: " << r.per_layer.size() << " of " << r.layers_requested << " inserted in " << r.seconds
             << " s, mesh " << (r.valid ? "valid" : "INVALID") << "\n";
@@ -114,17 +131,7 @@ void print_summary(const LayerReport& r, const std::map<Index, std::string>& nam
               << "%, mean layers " << c.mean_layers << "\n";
   std::cout << "  first height reached / requested: min " << r.first_height_ratio.min << ", mean "
             << r.first_height_ratio.mean << ", max " << r.first_height_ratio.max << "\n";
-  if (r.column_skew_deg.count > 0 && r.column_skew_deg.quantiles.size() == 7) {
-    const auto& q = r.column_skew_deg.quantiles;
-    std::cout << "  column skew (deg, lateral edge to base normal): median " << q[3] << ", 95% " << q[5] << ", max "
-              << q[6] << "\n";
-    // To 0.01 deg: below that it is the rounding of acos near 1.
-    auto centi = [](double deg) { return std::round(deg * 100) / 100; };
-    const Distribution& e = r.column_skew_excess_deg;
-    if (e.quantiles.size() == 7)
-      std::cout << "    above the least possible for its faces: 95% " << centi(e.quantiles[5]) << ", max "
-                << centi(e.max) << " (the least possible: max " << r.column_skew_least_deg.max << ")\n";
-  }
+  print_skew(r);
   if (r.min_dihedral_deg.count > 0)
     std::cout << "  layer tets: min dihedral " << r.min_dihedral_deg.min << " deg, max aspect ratio "
               << r.aspect_ratio.max << "\n";

@@ -29,7 +29,6 @@
 #include <fstream>
 #include <iostream>
 #include <map>
-#include <set>
 #include <sstream>
 #include <string>
 #include <type_traits>
@@ -44,7 +43,6 @@
 #include "layers/normals.hpp"
 #include "layers/report.hpp"
 #include "layers/skew.hpp"
-#include "layers/union_find.hpp"
 #include "mesh/hybrid.hpp"
 #include "mesh/quality.hpp"
 #include "mesh/vec3.hpp"
@@ -234,53 +232,6 @@ void column_measures(const Mesh& m, const LayerBuilder& b, const InterfaceSurfac
   }
 }
 
-// Per wall vertex: the least skew the geometry leaves its columns, as the
-// closing notes propose to restate issue 5's skew targets. Its fan of wall
-// faces is cut at open (convex) ridges into the sectors multi-normals may
-// give a column each; each sector's least skew is taken (layers/skew.hpp,
-// in the vertex's sliding planes), and the largest over the sectors is the
-// vertex's bound; 90 where no direction sees a sector (a saddle). Closed
-// (concave) ridges and smooth fans stay one sector: one column serves them.
-std::map<Index, double> geometric_bounds(const Mesh& m, const LayerBuilder& b, const InterfaceSurface& s,
-                                         const FeatureReport& f) {
-  std::set<std::pair<Index, Index>> open;
-  for (const Ridge& r : f.ridges)
-    if (r.kind == RidgeKind::Convex) open.insert(std::minmax(r.a, r.b));
-  std::map<Index, std::vector<Index>> vert2faces;
-  for (Index i = 0; i < static_cast<Index>(s.faces.size()); ++i)
-    for (Index v : s.faces[i]) vert2faces[v].push_back(i);
-  auto normal = [&](Index i) {
-    const auto& t = s.faces[i];
-    return unit(cross(sub(m.point(t[1]), m.point(t[0])), sub(m.point(t[2]), m.point(t[0]))));
-  };
-  std::map<Index, Index> vert2col;
-  for (Index c = 0; c < static_cast<Index>(b.wall_verts().size()); ++c) vert2col.emplace(b.wall_verts()[c], c);
-  std::map<Index, double> out;
-  for (const auto& [v, fan] : vert2faces) {
-    const Index n = static_cast<Index>(fan.size());
-    UnionFind uf(n);
-    for (Index i = 0; i < n; ++i)
-      for (Index j = i + 1; j < n; ++j)
-        for (Index w : s.faces[fan[i]]) {
-          const auto& tj = s.faces[fan[j]];
-          if (w != v && std::find(tj.begin(), tj.end(), w) != tj.end() && !open.count(std::minmax(v, w)))
-            uf.unite(i, j);
-        }
-    std::map<Index, std::vector<Vec3>> sectors;
-    for (Index i = 0; i < n; ++i) sectors[uf.find(i)].push_back(normal(fan[i]));
-    const auto col = vert2col.find(v);
-    const std::vector<Vec3> planes = col == vert2col.end() ? std::vector<Vec3>{} : b.column_slide_normals(col->second);
-    double worst = 0;
-    for (const auto& [root, normals] : sectors) {
-      bool ok = false;
-      const double d = least_skew_deg(normals, planes, &ok);
-      worst = std::max(worst, ok ? d : 90.0);
-    }
-    out[v] = worst;
-  }
-  return out;
-}
-
 // Skew of each prism lateral edge (angle to its base normal), by the class of
 // the column the edge belongs to.
 void skew_measures(const Mesh& m, const LayerBuilder& b, const InterfaceSurface& s, const FeatureReport& f,
@@ -304,15 +255,15 @@ void skew_measures(const Mesh& m, const LayerBuilder& b, const InterfaceSurface&
       if (e.layer == 0) st.skew_first.push_back(deg);
     }
   }
-  const std::map<Index, double> bounds = geometric_bounds(m, b, s, f);
+  // The restated targets (sharp_table.py): max(T, b + 1) with b the wall
+  // vertex's bound over its open-ridge sectors (layers/skew.hpp).
+  const std::vector<double> bounds = wall_skew_bounds(m, b, s, f);
   for (const LateralEdgeSkew& e : lateral_edge_skews(m, b)) {
     if (e.column == kInvalid) continue;
-    const Index w = b.wall_verts()[e.column];
-    const Class k = class_of(f.find(w));
+    const Class k = class_of(f.find(b.wall_verts()[e.column]));
     const double target = k == kSmooth ? 10.0 : 45.0;
-    const auto bound = bounds.find(w);
     out[k].skew_excess.push_back(std::max(0.0, e.skew_deg - e.least_deg));
-    out[k].restated_margin.push_back(e.skew_deg - std::max(target, (bound == bounds.end() ? 0.0 : bound->second) + 1.0));
+    out[k].restated_margin.push_back(e.skew_deg - std::max(target, bounds[e.column] + 1.0));
   }
 }
 

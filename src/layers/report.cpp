@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "base/error.hpp"
 #include "base/json.hpp"
 #include "layers/skew.hpp"
 #include "mesh/check.hpp"
@@ -97,16 +98,35 @@ void element_quality(const Mesh& m, const LayerBuilder& b, LayerReport& r) {
   r.min_dihedral_deg = Distribution::of(dihedral);
   r.aspect_ratio = Distribution::of(aspect);
   r.column_skew_deg = Distribution::of(skew);
-  std::vector<double> least, excess;
-  for (const LateralEdgeSkew& e : lateral_edge_skews(m, b)) {
-    least.push_back(e.least_deg);
-    excess.push_back(std::max(0.0, e.skew_deg - e.least_deg));
-  }
-  r.column_skew_least_deg = Distribution::of(least);
-  r.column_skew_excess_deg = Distribution::of(excess);
   r.volume_min_dihedral_deg = Distribution::of(volume_dihedral);
   r.volume_mean_ratio = Distribution::of(volume_ratio);
   r.volume_improvement = b.volume_stats();
+}
+
+// Each prism lateral edge's skew against the least its bases allow, and
+// against its wall vertex's bound with open ridges split (skew.hpp).
+void skew_bounds(const Mesh& m, const LayerBuilder& b, const LayerOptions& o, LayerReport& r) {
+  std::vector<double> wall_bound;
+  try {
+    const InterfaceSurface s = wall_interface(m, o.wall_tags);
+    FeatureOptions fo;
+    fo.feature_angle_deg = o.feature_angle_deg;
+    wall_bound = wall_skew_bounds(m, b, s, detect_features(m, s, fo));
+  } catch (const Error&) {
+    wall_bound.clear();  // a wall feature detection refuses: no bound, the rest of the report stands
+  }
+  std::vector<double> least, excess, geo, above_geo;
+  for (const LateralEdgeSkew& e : lateral_edge_skews(m, b)) {
+    least.push_back(e.least_deg);
+    excess.push_back(std::max(0.0, e.skew_deg - e.least_deg));
+    if (e.column == kInvalid || static_cast<std::size_t>(e.column) >= wall_bound.size()) continue;
+    geo.push_back(wall_bound[e.column]);
+    above_geo.push_back(std::max(0.0, e.skew_deg - wall_bound[e.column]));
+  }
+  r.column_skew_least_deg = Distribution::of(least);
+  r.column_skew_excess_deg = Distribution::of(excess);
+  r.column_skew_wall_bound_deg = Distribution::of(geo);
+  r.column_skew_above_wall_bound_deg = Distribution::of(above_geo);
 }
 
 void write_distribution(JsonWriter& j, const char* name, const Distribution& d) {
@@ -157,6 +177,7 @@ LayerReport make_layer_report(const Mesh& m, const LayerBuilder& b, const LayerO
   coverage(m, b, o.layers, r);
   first_heights(m, b, o.first_height, r);
   element_quality(m, b, r);
+  skew_bounds(m, b, o, r);
   for (Index c = 0; c < static_cast<Index>(b.column_stops().size()); ++c) {
     const ColumnStop s = b.column_stops()[c];
     if (s == ColumnStop::Active) continue;
@@ -208,6 +229,8 @@ void write_layer_report_json(const LayerReport& r, std::ostream& os) {
   write_distribution(j, "prism_column_skew_deg", r.column_skew_deg);
   write_distribution(j, "prism_column_skew_least_possible_deg", r.column_skew_least_deg);
   write_distribution(j, "prism_column_skew_excess_deg", r.column_skew_excess_deg);
+  write_distribution(j, "prism_column_skew_wall_bound_deg", r.column_skew_wall_bound_deg);
+  write_distribution(j, "prism_column_skew_above_wall_bound_deg", r.column_skew_above_wall_bound_deg);
   write_distribution(j, "volume_tet_min_dihedral_deg", r.volume_min_dihedral_deg);
   write_distribution(j, "volume_tet_mean_ratio", r.volume_mean_ratio);
   const ImproveStats& vi = r.volume_improvement;

@@ -37,6 +37,11 @@ struct LayerReport {
   // algorithm's share).
   Distribution column_skew_least_deg;
   Distribution column_skew_excess_deg;
+  // The same against the least skew the wall geometry leaves its vertex
+  // when open ridges split its columns (wall_skew_bounds): what
+  // multi-normals could reach there.
+  Distribution column_skew_wall_bound_deg;
+  Distribution column_skew_above_wall_bound_deg;
   Distribution volume_min_dihedral_deg;   // tets outside K (the volume mesh around the layers)
   Distribution volume_mean_ratio;         // the same, mean ratio
   ImproveStats volume_improvement;        // what LayerBuilder::improve_volume did

@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <set>
 #include <tuple>
 
 #include "layers/normals.hpp"
+#include "layers/union_find.hpp"
 #include "mesh/vec3.hpp"
 
 namespace lamina {
@@ -106,6 +109,54 @@ std::vector<LateralEdgeSkew> lateral_edge_skews(const Mesh& m, const LayerBuilde
     // and the edge's own skew is at least that.
     if (!ok) s.least_deg = s.skew_deg;
     out.push_back(s);
+  }
+  return out;
+}
+
+std::vector<double> wall_skew_bounds(const Mesh& m, const LayerBuilder& b, const InterfaceSurface& s,
+                                     const FeatureReport& f) {
+  std::set<std::pair<Index, Index>> open;
+  for (const Ridge& r : f.ridges)
+    if (r.kind == RidgeKind::Convex) open.insert(std::minmax(r.a, r.b));
+  std::map<Index, std::vector<Index>> vert2faces;
+  for (Index i = 0; i < static_cast<Index>(s.faces.size()); ++i)
+    for (Index v : s.faces[i]) vert2faces[v].push_back(i);
+  auto normal = [&](Index i) {
+    const auto& t = s.faces[i];
+    return unit(cross(sub(m.point(t[1]), m.point(t[0])), sub(m.point(t[2]), m.point(t[0]))));
+  };
+  auto shares_closed_edge = [&](Index v, const std::array<Index, 3>& a, const std::array<Index, 3>& c) {
+    for (Index w : a)
+      if (w != v && std::find(c.begin(), c.end(), w) != c.end() && !open.count(std::minmax(v, w))) return true;
+    return false;
+  };
+  std::map<Index, double> vert2bound;
+  std::vector<double> out(b.wall_verts().size(), 0.0);
+  for (Index c = 0; c < static_cast<Index>(b.wall_verts().size()); ++c) {
+    const Index v = b.wall_verts()[c];
+    const auto known = vert2bound.find(v);
+    if (known != vert2bound.end()) {
+      out[c] = known->second;
+      continue;
+    }
+    const auto fan_it = vert2faces.find(v);
+    if (fan_it == vert2faces.end()) continue;
+    const std::vector<Index>& fan = fan_it->second;
+    const Index n = static_cast<Index>(fan.size());
+    UnionFind uf(n);
+    for (Index i = 0; i < n; ++i)
+      for (Index j = i + 1; j < n; ++j)
+        if (shares_closed_edge(v, s.faces[fan[i]], s.faces[fan[j]])) uf.unite(i, j);
+    std::map<Index, std::vector<Vec3>> sectors;
+    for (Index i = 0; i < n; ++i) sectors[uf.find(i)].push_back(normal(fan[i]));
+    const std::vector<Vec3> planes = b.column_slide_normals(c);
+    double worst = 0;
+    for (const auto& [root, normals] : sectors) {
+      bool ok = false;
+      const double d = least_skew_deg(normals, planes, &ok);
+      worst = std::max(worst, ok ? d : 90.0);
+    }
+    out[c] = vert2bound[v] = worst;
   }
   return out;
 }

@@ -119,12 +119,48 @@ TEST(LayerReportSkew, StepColumnsSitAtTheirBoundUnlessThickLayersMerge) {
     ASSERT_GT(r.column_skew_excess_deg.count, 0);
     EXPECT_EQ(r.column_skew_excess_deg.count, r.column_skew_least_deg.count);
     EXPECT_GE(r.column_skew_excess_deg.min, 0.0);
+    // The concave corner is one sector: the wall itself forces its 54.7 deg.
+    EXPECT_NEAR(r.column_skew_wall_bound_deg.max, deg(std::acos(1 / std::sqrt(3.0))), 0.5);
     if (growth == 1.2) {
       EXPECT_NEAR(r.column_skew_deg.max, deg(std::acos(1 / std::sqrt(3.0))), 0.5);
       EXPECT_NEAR(r.column_skew_least_deg.max, r.column_skew_deg.max, 1.0);
       EXPECT_LE(r.column_skew_excess_deg.max, 1.0);
+      EXPECT_LE(r.column_skew_above_wall_bound_deg.max, 1.0);
     } else {
       EXPECT_GT(r.column_skew_excess_deg.max, 10.0);
+    }
+  }
+}
+
+// The bl_cube body: every ridge and corner is open, so split columns can
+// stand square on each face (wall bound 0). Mono-normal columns follow the
+// bisectors, at their own faces' bound but 54.7 deg above the wall's;
+// multi-normal columns are at both.
+TEST(LayerReportSkew, CubeMonoNormalsAreAboveWhatSplitColumnsReach) {
+  for (bool multi : {false, true}) {
+    SCOPED_TRACE(multi ? "multi" : "mono");
+    Mesh m = gmsh_case("bl_cube");
+    LayerOptions o;
+    o.layers = 3;
+    o.first_height = 5e-4;
+    o.wall_tags = {1};
+    o.multi_normals = multi;
+    o.merge_normals = multi;
+    LayerBuilder b(m, o);
+    b.run();
+    expect_valid(m);
+    const InterfaceSurface s = wall_interface(m, o.wall_tags);
+    const std::vector<double> bound = wall_skew_bounds(m, b, s, detect_features(m, s));
+    ASSERT_EQ(bound.size(), b.wall_verts().size());
+    for (double x : bound) EXPECT_NEAR(x, 0.0, 1e-3);
+    const LayerReport r = make_layer_report(m, b, o);
+    EXPECT_LE(r.column_skew_excess_deg.max, 1e-3);
+    EXPECT_NEAR(r.column_skew_wall_bound_deg.max, 0.0, 1e-3);
+    if (multi) {
+      EXPECT_LE(r.column_skew_above_wall_bound_deg.max, 1e-3);
+    } else {
+      EXPECT_NEAR(r.column_skew_above_wall_bound_deg.max, deg(std::acos(1 / std::sqrt(3.0))), 0.1);
+      EXPECT_NEAR(r.column_skew_least_deg.max, deg(std::acos(1 / std::sqrt(3.0))), 0.1);
     }
   }
 }
