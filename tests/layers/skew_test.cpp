@@ -164,3 +164,47 @@ TEST(LayerReportSkew, CubeMonoNormalsAreAboveWhatSplitColumnsReach) {
     }
   }
 }
+
+// Issue 5's sharp cases at its settings (N = 20, growth 1.2, multi-normals;
+// meshes and first heights as benchmarks/sharp_cases.sh): every prism
+// lateral edge meets the skew targets as the closing notes propose to
+// restate them, max(45, b + 1) deg at ridges and corners and max(10, b + 1)
+// on smooth parts, with b its wall vertex's bound (wall_skew_bounds).
+TEST(LayerReportSkew, SharpCasesMeetTheRestatedTargets) {
+  struct Case {
+    const char* geo;
+    std::vector<Index> slide;
+    double h0;
+  };
+  for (const Case& k : {Case{"bl_cube", {}, 5e-4}, Case{"bl_step", {3}, 4e-4}, Case{"bl_fins", {}, 2.4e-4},
+                        Case{"bl_saddle", {}, 6e-4}}) {
+    SCOPED_TRACE(k.geo);
+    Mesh m = gmsh_case(k.geo);
+    LayerOptions o;
+    o.layers = 20;
+    o.first_height = k.h0;
+    o.growth = 1.2;
+    o.wall_tags = {1};
+    o.slide_tags = k.slide;
+    LayerBuilder b(m, o);
+    b.run();
+    expect_valid(m);
+    const InterfaceSurface s = wall_interface(m, o.wall_tags);
+    const FeatureReport f = detect_features(m, s);
+    const std::vector<double> bound = wall_skew_bounds(m, b, s, f);
+    double worst = -INFINITY;
+    LateralEdgeSkew at;
+    Index edges = 0;
+    for (const LateralEdgeSkew& e : lateral_edge_skews(m, b)) {
+      ASSERT_NE(e.column, kInvalid);
+      const FeatureVertex* fv = f.find(b.wall_verts()[e.column]);
+      const bool feature = fv && (fv->ridge || fv->corner || fv->saddle);
+      const double margin = e.skew_deg - std::max(feature ? 45.0 : 10.0, bound[e.column] + 1.0);
+      if (margin > worst) worst = margin, at = e;
+      ++edges;
+    }
+    EXPECT_GT(edges, 1000);
+    EXPECT_LE(worst, 0.05) << "column " << at.column << " layer " << at.layer << ": skew " << at.skew_deg
+                           << " deg, wall bound " << bound[at.column];
+  }
+}
