@@ -42,6 +42,17 @@ double sampled_in_plane(const std::vector<Vec3>& normals, const Vec3& p) {
   return deg(std::acos(std::min(1.0, best)));
 }
 
+// Layers on wall tag 1 with the given sliding tags.
+LayerOptions wall_options(int layers, double h0, double growth, std::vector<Index> slide = {}) {
+  LayerOptions o;
+  o.layers = layers;
+  o.first_height = h0;
+  o.growth = growth;
+  o.wall_tags = {1};
+  o.slide_tags = std::move(slide);
+  return o;
+}
+
 }  // namespace
 
 TEST(LeastSkew, RidgesAndCornersInSpace) {
@@ -106,12 +117,7 @@ TEST(LayerReportSkew, StepColumnsSitAtTheirBoundUnlessThickLayersMerge) {
   for (double growth : {1.2, 1.3}) {
     SCOPED_TRACE(growth);
     Mesh m = gmsh_case("bl_step");
-    LayerOptions o;
-    o.layers = 20;
-    o.first_height = 4e-4;
-    o.growth = growth;
-    o.wall_tags = {1};
-    o.slide_tags = {3};
+    const LayerOptions o = wall_options(20, 4e-4, growth, {3});
     LayerBuilder b(m, o);
     b.run();
     expect_valid(m);
@@ -140,10 +146,7 @@ TEST(LayerReportSkew, CubeMonoNormalsAreAboveWhatSplitColumnsReach) {
   for (bool multi : {false, true}) {
     SCOPED_TRACE(multi ? "multi" : "mono");
     Mesh m = gmsh_case("bl_cube");
-    LayerOptions o;
-    o.layers = 3;
-    o.first_height = 5e-4;
-    o.wall_tags = {1};
+    LayerOptions o = wall_options(3, 5e-4, 1.2);
     o.multi_normals = multi;
     o.merge_normals = multi;
     LayerBuilder b(m, o);
@@ -180,12 +183,7 @@ TEST(LayerReportSkew, SharpCasesMeetTheRestatedTargets) {
                         Case{"bl_saddle", {}, 6e-4}}) {
     SCOPED_TRACE(k.geo);
     Mesh m = gmsh_case(k.geo);
-    LayerOptions o;
-    o.layers = 20;
-    o.first_height = k.h0;
-    o.growth = 1.2;
-    o.wall_tags = {1};
-    o.slide_tags = k.slide;
+    const LayerOptions o = wall_options(20, k.h0, 1.2, k.slide);
     LayerBuilder b(m, o);
     b.run();
     expect_valid(m);
