@@ -234,8 +234,7 @@ void column_measures(const Mesh& m, const LayerBuilder& b, const InterfaceSurfac
 
 // Skew of each prism lateral edge (angle to its base normal), by the class of
 // the column the edge belongs to.
-void skew_measures(const Mesh& m, const LayerBuilder& b, const InterfaceSurface& s, const FeatureReport& f,
-                   std::vector<ClassStats>& out) {
+void skew_measures(const Mesh& m, const LayerBuilder& b, const FeatureReport& f, std::vector<ClassStats>& out) {
   std::map<Index, Class> vert2class;
   for (Index c = 0; c < static_cast<Index>(b.wall_verts().size()); ++c) {
     const Class k = class_of(f.find(b.wall_verts()[c]));
@@ -256,8 +255,8 @@ void skew_measures(const Mesh& m, const LayerBuilder& b, const InterfaceSurface&
     }
   }
   // The restated targets (sharp_table.py): max(T, b + 1) with b the wall
-  // vertex's bound over its open-ridge sectors (layers/skew.hpp).
-  const std::vector<double> bounds = wall_skew_bounds(m, b, s, f);
+  // vertex's bound over its multi-normal sectors (layers/skew.hpp).
+  const std::vector<double> bounds = wall_skew_bounds(m, b);
   for (const LateralEdgeSkew& e : lateral_edge_skews(m, b)) {
     if (e.column == kInvalid) continue;
     const Class k = class_of(f.find(b.wall_verts()[e.column]));
@@ -495,7 +494,7 @@ int run(const Args& a) {
   }
   std::vector<ClassStats> cs(kClasses);
   column_measures(m, b, s, f, a.first_height, a.layers, cs);
-  skew_measures(m, b, s, f, cs);
+  skew_measures(m, b, f, cs);
   {
     std::ofstream os(base + ".by_feature.json");
     write_by_feature(cs, a.layers, os);

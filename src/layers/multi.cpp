@@ -109,10 +109,16 @@ int split_ridge_end(const Mesh& m, const std::vector<Index>& wall_tris, double c
 // followed by the one across its edge v-y); false when they do not form a
 // single fan (non-manifold, several components).
 bool LayerBuilder::vertex_fan(Index c, std::vector<FanFace>& fan) const {
-  const Index v = wall_verts_[c];
+  const std::vector<Index> faces(wall2faces_.begin() + wall2faces_start_[c],
+                                 wall2faces_.begin() + wall2faces_start_[c + 1]);
+  return order_fan(wall_verts_[c], faces, fan);
+}
+
+// The wall faces `face_ids` (indices into wall_tris_) around v as a fan, as
+// vertex_fan.
+bool LayerBuilder::order_fan(Index v, const std::vector<Index>& face_ids, std::vector<FanFace>& fan) const {
   std::vector<FanFace> faces;
-  for (Index k = wall2faces_start_[c]; k < wall2faces_start_[c + 1]; ++k) {
-    const Index f = wall2faces_[k];
+  for (Index f : face_ids) {
     const Index* t = m_.tri(wall_tris_[f]);
     const int i = t[0] == v ? 0 : (t[1] == v ? 1 : 2);
     faces.push_back({f, t[(i + 1) % 3], t[(i + 2) % 3]});
@@ -188,6 +194,23 @@ int LayerBuilder::fan_sectors(Index v, const std::vector<FanFace>& fan, std::vec
   split.resize(split0);
   sector.assign(nf, 0);
   return 1;
+}
+
+std::vector<std::vector<Vec3>> LayerBuilder::wall_vertex_sectors(Index c, const std::vector<Index>& faces) const {
+  std::vector<FanFace> fan;
+  std::vector<int> sector;
+  std::vector<SplitEdgeRef> split;
+  int ns = 1;
+  const bool fan_ok = order_fan(wall_verts_[c], faces, fan) && fan.size() >= 2;
+  if (fan_ok && col_slide_[c][1] == kInvalid) ns = fan_sectors(wall_verts_[c], fan, sector, split);
+  if (ns < 2 || ns > 8) {
+    std::vector<Vec3> whole;
+    for (Index f : faces) whole.push_back(inward_normal(m_, wall_tris_[f]));
+    return {whole};
+  }
+  std::vector<std::vector<Vec3>> out(ns);
+  for (std::size_t a = 0; a < fan.size(); ++a) out[sector[a]].push_back(inward_normal(m_, wall_tris_[fan[a].face]));
+  return out;
 }
 
 // A new column at wall vertex v, a sibling of column c (same slides).

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "base/error.hpp"
 #include "base/json.hpp"
 #include "layers/skew.hpp"
 #include "mesh/check.hpp"
@@ -105,16 +104,8 @@ void element_quality(const Mesh& m, const LayerBuilder& b, LayerReport& r) {
 
 // Each prism lateral edge's skew against the least its bases allow, and
 // against its wall vertex's bound with open ridges split (skew.hpp).
-void skew_bounds(const Mesh& m, const LayerBuilder& b, const LayerOptions& o, LayerReport& r) {
-  std::vector<double> wall_bound;
-  try {
-    const InterfaceSurface s = wall_interface(m, o.wall_tags);
-    FeatureOptions fo;
-    fo.feature_angle_deg = o.feature_angle_deg;
-    wall_bound = wall_skew_bounds(m, b, s, detect_features(m, s, fo));
-  } catch (const Error&) {
-    wall_bound.clear();  // a wall feature detection refuses: no bound, the rest of the report stands
-  }
+void skew_bounds(const Mesh& m, const LayerBuilder& b, LayerReport& r) {
+  const std::vector<double> wall_bound = wall_skew_bounds(m, b);
   std::vector<double> least, excess, geo, above_geo;
   for (const LateralEdgeSkew& e : lateral_edge_skews(m, b)) {
     least.push_back(e.least_deg);
@@ -177,7 +168,7 @@ LayerReport make_layer_report(const Mesh& m, const LayerBuilder& b, const LayerO
   coverage(m, b, o.layers, r);
   first_heights(m, b, o.first_height, r);
   element_quality(m, b, r);
-  skew_bounds(m, b, o, r);
+  skew_bounds(m, b, r);
   for (Index c = 0; c < static_cast<Index>(b.column_stops().size()); ++c) {
     const ColumnStop s = b.column_stops()[c];
     if (s == ColumnStop::Active) continue;

@@ -2,12 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
-#include <set>
 #include <tuple>
 
 #include "layers/normals.hpp"
-#include "layers/union_find.hpp"
 #include "mesh/vec3.hpp"
 
 namespace lamina {
@@ -113,50 +110,27 @@ std::vector<LateralEdgeSkew> lateral_edge_skews(const Mesh& m, const LayerBuilde
   return out;
 }
 
-std::vector<double> wall_skew_bounds(const Mesh& m, const LayerBuilder& b, const InterfaceSurface& s,
-                                     const FeatureReport& f) {
-  std::set<std::pair<Index, Index>> open;
-  for (const Ridge& r : f.ridges)
-    if (r.kind == RidgeKind::Convex) open.insert(std::minmax(r.a, r.b));
-  std::map<Index, std::vector<Index>> vert2faces;
-  for (Index i = 0; i < static_cast<Index>(s.faces.size()); ++i)
-    for (Index v : s.faces[i]) vert2faces[v].push_back(i);
-  auto normal = [&](Index i) {
-    const auto& t = s.faces[i];
-    return unit(cross(sub(m.point(t[1]), m.point(t[0])), sub(m.point(t[2]), m.point(t[0]))));
-  };
-  auto shares_closed_edge = [&](Index v, const std::array<Index, 3>& a, const std::array<Index, 3>& c) {
-    for (Index w : a)
-      if (w != v && std::find(c.begin(), c.end(), w) != c.end() && !open.count(std::minmax(v, w))) return true;
-    return false;
-  };
-  std::map<Index, double> vert2bound;
-  std::vector<double> out(b.wall_verts().size(), 0.0);
-  for (Index c = 0; c < static_cast<Index>(b.wall_verts().size()); ++c) {
-    const Index v = b.wall_verts()[c];
-    const auto known = vert2bound.find(v);
-    if (known != vert2bound.end()) {
-      out[c] = known->second;
+std::vector<double> wall_skew_bounds(const Mesh& m, const LayerBuilder& b) {
+  const Index nc = static_cast<Index>(b.wall_verts().size());
+  std::vector<Index> vert2col(m.num_verts(), kInvalid);  // wall vertex -> its first column
+  for (Index c = 0; c < nc; ++c)
+    if (vert2col[b.wall_verts()[c]] == kInvalid) vert2col[b.wall_verts()[c]] = c;
+  std::vector<std::vector<Index>> col2faces(nc);  // first columns only: every face of the vertex
+  for (Index f = 0; f < static_cast<Index>(b.wall_tris().size()); ++f)
+    for (int i = 0; i < 3; ++i) col2faces[vert2col[m.tri(b.wall_tris()[f])[i]]].push_back(f);
+  std::vector<double> out(nc, 0.0);
+  for (Index c = 0; c < nc; ++c) {
+    const Index first = vert2col[b.wall_verts()[c]];
+    if (first != c) {
+      out[c] = out[first];
       continue;
     }
-    const auto fan_it = vert2faces.find(v);
-    if (fan_it == vert2faces.end()) continue;
-    const std::vector<Index>& fan = fan_it->second;
-    const Index n = static_cast<Index>(fan.size());
-    UnionFind uf(n);
-    for (Index i = 0; i < n; ++i)
-      for (Index j = i + 1; j < n; ++j)
-        if (shares_closed_edge(v, s.faces[fan[i]], s.faces[fan[j]])) uf.unite(i, j);
-    std::map<Index, std::vector<Vec3>> sectors;
-    for (Index i = 0; i < n; ++i) sectors[uf.find(i)].push_back(normal(fan[i]));
     const std::vector<Vec3> planes = b.column_slide_normals(c);
-    double worst = 0;
-    for (const auto& [root, normals] : sectors) {
+    for (const std::vector<Vec3>& normals : b.wall_vertex_sectors(c, col2faces[c])) {
       bool ok = false;
       const double d = least_skew_deg(normals, planes, &ok);
-      worst = std::max(worst, ok ? d : 90.0);
+      out[c] = std::max(out[c], ok ? d : 90.0);
     }
-    out[c] = vert2bound[v] = worst;
   }
   return out;
 }

@@ -12,7 +12,6 @@
 
 #include <vector>
 
-#include "layers/features.hpp"
 #include "layers/layers.hpp"
 
 namespace lamina {
@@ -36,13 +35,12 @@ std::vector<LateralEdgeSkew> lateral_edge_skews(const Mesh& m, const LayerBuilde
 
 // Per column of b (index into b.wall_verts()): the least skew the wall
 // geometry leaves the columns of its wall vertex when multi-normals split
-// it. The vertex's fan of wall faces s is cut at the open (convex) ridges
-// of f into sectors; each sector's least_skew_deg is taken (in the
-// column's sliding planes) and the largest over the sectors is the bound
-// (90 for a sector no direction sees: a saddle). Closed ridges and smooth
-// fans stay one sector, as one column serves them. A mono-normal column
-// across an open ridge is thus held to what split columns could reach.
-std::vector<double> wall_skew_bounds(const Mesh& m, const LayerBuilder& b, const InterfaceSurface& s,
-                                     const FeatureReport& f);
+// it: the largest over the vertex's sectors (LayerBuilder::
+// wall_vertex_sectors, whatever multi_normals is) of their least_skew_deg,
+// in the column's sliding planes; 90 for a sector no direction sees (a
+// saddle). Closed ridges and smooth fans stay one sector, as one column
+// serves them, so a mono-normal column across an open ridge is held to
+// what split columns reach there.
+std::vector<double> wall_skew_bounds(const Mesh& m, const LayerBuilder& b);
 
 }  // namespace lamina

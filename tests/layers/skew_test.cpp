@@ -7,6 +7,7 @@
 #include <random>
 
 #include "layer_test_util.hpp"
+#include "layers/features.hpp"
 #include "layers/report.hpp"
 #include "mesh/vec3.hpp"
 
@@ -152,8 +153,7 @@ TEST(LayerReportSkew, CubeMonoNormalsAreAboveWhatSplitColumnsReach) {
     LayerBuilder b(m, o);
     b.run();
     expect_valid(m);
-    const InterfaceSurface s = wall_interface(m, o.wall_tags);
-    const std::vector<double> bound = wall_skew_bounds(m, b, s, detect_features(m, s));
+    const std::vector<double> bound = wall_skew_bounds(m, b);
     ASSERT_EQ(bound.size(), b.wall_verts().size());
     for (double x : bound) EXPECT_NEAR(x, 0.0, 1e-3);
     const LayerReport r = make_layer_report(m, b, o);
@@ -189,7 +189,7 @@ TEST(LayerReportSkew, SharpCasesMeetTheRestatedTargets) {
     expect_valid(m);
     const InterfaceSurface s = wall_interface(m, o.wall_tags);
     const FeatureReport f = detect_features(m, s);
-    const std::vector<double> bound = wall_skew_bounds(m, b, s, f);
+    const std::vector<double> bound = wall_skew_bounds(m, b);
     double worst = -INFINITY;
     LateralEdgeSkew at;
     Index edges = 0;
