@@ -20,10 +20,10 @@ the target, no column there can meet it.
 The last column checks the skew targets as the closing notes propose to
 restate them: each prism lateral edge at most max(45, b + 1) deg at ridges
 and corners and max(10, b + 1) deg on smooth parts. b is the wall vertex's
-geometric bound: its fan of wall faces cut at open (convex) ridges into the
-sectors multi-normals may split it into, the largest over those sectors of
-the least skew one direction can have on a sector's faces (within the
-vertex's sliding planes; layers/skew.hpp). A mono-normal column across an
+geometric bound: its fan of wall faces split into the sectors multi-normals
+give a column each (the builder's rules, whatever the mode), the largest over
+those sectors of the least skew one direction can have on a sector's faces
+(within the vertex's sliding planes; layers/skew.hpp wall_skew_bounds). A mono-normal column across an
 open ridge is held to the sectors' bound, so it fails where multi-normals
 would have done better. The cell shows the largest skew minus its target.
 """
