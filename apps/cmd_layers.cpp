@@ -107,8 +107,8 @@ void print_non_sliding(const LayerReport& r, const std::map<Index, std::string>&
 }
 
 // Column skew, how much of it its faces force, and how much the wall would
-// force with open ridges split (multi-normals). To 0.01 deg: below that it
-// is the rounding of acos near 1.
+// force once multi-normals split its vertices into sectors. To 0.01 deg:
+// below that it is the rounding of acos near 1.
 void print_skew(const LayerReport& r) {
   auto centi = [](double deg) { return std::round(deg * 100) / 100; };
   const Distribution &d = r.column_skew_deg, &e = r.column_skew_excess_deg, &g = r.column_skew_above_wall_bound_deg;
@@ -119,7 +119,7 @@ void print_skew(const LayerReport& r) {
     std::cout << "    above the least possible for its faces: 95% " << centi(e.quantiles[5]) << ", max "
               << centi(e.max) << " (the least possible: max " << centi(r.column_skew_least_deg.max) << ")\n";
   if (g.quantiles.size() == 7)
-    std::cout << "    above the least the wall allows with open ridges split: 95% " << centi(g.quantiles[5])
+    std::cout << "    above the least the wall allows with multi-normal sectors: 95% " << centi(g.quantiles[5])
               << ", max " << centi(g.max) << " (that least: max " << centi(r.column_skew_wall_bound_deg.max) << ")\n";
 }
 

@@ -103,7 +103,7 @@ void element_quality(const Mesh& m, const LayerBuilder& b, LayerReport& r) {
 }
 
 // Each prism lateral edge's skew against the least its bases allow, and
-// against its wall vertex's bound with open ridges split (skew.hpp).
+// against its wall vertex's bound over its multi-normal sectors (skew.hpp).
 void skew_bounds(const Mesh& m, const LayerBuilder& b, LayerReport& r) {
   const std::vector<double> wall_bound = wall_skew_bounds(m, b);
   std::vector<double> least, excess, geo, above_geo;

@@ -38,8 +38,8 @@ struct LayerReport {
   Distribution column_skew_least_deg;
   Distribution column_skew_excess_deg;
   // The same against the least skew the wall geometry leaves its vertex
-  // when open ridges split its columns (wall_skew_bounds): what
-  // multi-normals could reach there.
+  // once multi-normals split it into sectors (wall_skew_bounds): what
+  // split columns reach there, whatever the mode.
   Distribution column_skew_wall_bound_deg;
   Distribution column_skew_above_wall_bound_deg;
   Distribution volume_min_dihedral_deg;   // tets outside K (the volume mesh around the layers)

@@ -117,7 +117,10 @@ std::vector<double> wall_skew_bounds(const Mesh& m, const LayerBuilder& b) {
     if (vert2col[b.wall_verts()[c]] == kInvalid) vert2col[b.wall_verts()[c]] = c;
   std::vector<std::vector<Index>> col2faces(nc);  // first columns only: every face of the vertex
   for (Index f = 0; f < static_cast<Index>(b.wall_tris().size()); ++f)
-    for (int i = 0; i < 3; ++i) col2faces[vert2col[m.tri(b.wall_tris()[f])[i]]].push_back(f);
+    for (int i = 0; i < 3; ++i) {
+      const Index c = vert2col[m.tri(b.wall_tris()[f])[i]];
+      if (c != kInvalid) col2faces[c].push_back(f);
+    }
   std::vector<double> out(nc, 0.0);
   for (Index c = 0; c < nc; ++c) {
     const Index first = vert2col[b.wall_verts()[c]];

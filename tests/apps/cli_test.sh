@@ -304,7 +304,7 @@ layers)
   expect_grep 'wall 7: .* full layers on 100%' layers.out
   expect_grep '^  column skew \(deg, lateral edge to base normal\): median [0-9.e-]+, 95% [0-9.e-]+, max [0-9.e-]+$' layers.out
   expect_grep '^    above the least possible for its faces: 95% [0-9.]+, max [0-9.]+ \(the least possible: max [0-9.]+\)$' layers.out
-  expect_grep '^    above the least the wall allows with open ridges split: 95% [0-9.]+, max [0-9.]+ \(that least: max [0-9.]+\)$' layers.out
+  expect_grep '^    above the least the wall allows with multi-normal sectors: 95% [0-9.]+, max [0-9.]+ \(that least: max [0-9.]+\)$' layers.out
   expect_grep '^  layer tets: min dihedral [0-9.e-]+ deg, max aspect ratio [0-9.e+-]+$' layers.out
   expect_exit 0 check.out "$lamina" check l.msh
   # An output that cannot be written is refused before any layer is built.
