@@ -109,7 +109,7 @@ void print_non_sliding(const LayerReport& r, const std::map<Index, std::string>&
 // Column skew, how much of it its faces force, and how much the wall would
 // force once multi-normals split its vertices into sectors. To 0.01 deg:
 // below that it is the rounding of acos near 1.
-void print_skew(const LayerReport& r) {
+void print_skew(const LayerReport& r, bool multi) {
   auto centi = [](double deg) { return std::round(deg * 100) / 100; };
   const Distribution &d = r.column_skew_deg, &e = r.column_skew_excess_deg, &g = r.column_skew_above_wall_bound_deg;
   if (d.quantiles.size() != 7) return;
@@ -121,9 +121,11 @@ void print_skew(const LayerReport& r) {
   if (g.quantiles.size() == 7)
     std::cout << "    above the least the wall allows with multi-normal sectors: 95% " << centi(g.quantiles[5])
               << ", max " << centi(g.max) << " (that least: max " << centi(r.column_skew_wall_bound_deg.max) << ")\n";
+  if (!multi && g.max > 1.0)
+    std::cout << "    (--normals multi gives the vertices of open ridges and corners one column per sector)\n";
 }
 
-void print_summary(const LayerReport& r, const std::map<Index, std::string>& names) {
+void print_summary(const LayerReport& r, const std::map<Index, std::string>& names, bool multi) {
   std::cout << "layers: " << r.per_layer.size() << " of " << r.layers_requested << " inserted in " << r.seconds
             << " s, mesh " << (r.valid ? "valid" : "INVALID") << "\n";
   for (const auto& [tag, c] : r.coverage)
@@ -131,7 +133,7 @@ void print_summary(const LayerReport& r, const std::map<Index, std::string>& nam
               << "%, mean layers " << c.mean_layers << "\n";
   std::cout << "  first height reached / requested: min " << r.first_height_ratio.min << ", mean "
             << r.first_height_ratio.mean << ", max " << r.first_height_ratio.max << "\n";
-  print_skew(r);
+  print_skew(r, multi);
   if (r.min_dihedral_deg.count > 0)
     std::cout << "  layer tets: min dihedral " << r.min_dihedral_deg.min << " deg, max aspect ratio "
               << r.aspect_ratio.max << "\n";
@@ -226,7 +228,7 @@ int cmd_layers(const Context& ctx, const std::vector<std::string>& argv) {
   log::info("layers on ", o.wall_tags.size(), " wall surface(s): ", o.layers, " layers, first height ",
             o.first_height, ", growth ", o.growth);
   const LayerRun run = build_layers(m, o, args.has("--hybrid"));
-  print_summary(run.report, m.surface_names);
+  print_summary(run.report, m.surface_names, o.multi_normals);
   write_any(m, out, false, {{"layer", layer_cell_data(m, run.tet2layer)}});
   if (args.has("--report")) {
     const std::string path = args.get("--report");

@@ -288,7 +288,11 @@ for r in (mono, merged, multi):
 skew = lambda r: r["prism_column_skew_deg"]["max"]
 assert skew(mono) > 50 and skew(merged) > 50, (skew(mono), skew(merged))
 assert skew(multi) < 10, skew(multi)
+above = lambda r: r["prism_column_skew_above_wall_bound_deg"]["max"]
+assert above(mono) > 50 and above(multi) < 1, (above(mono), above(multi))
 PY
+  expect_grep '^    \(--normals multi gives the vertices of open ridges and corners one column per sector\)$' mono.out
+  expect_no_grep 'normals multi gives' multi.out
   expect_exit 2 bad-normals.out "$lamina" layers c.msh --wall wall --layers 2 --first-height 1e-3 --normals many -o x.msh
   expect_grep 'normals' bad-normals.out
   expect_exit 2 bad-angle.out "$lamina" layers c.msh --wall wall --layers 2 --first-height 1e-3 --feature-angle 190 -o x.msh
