@@ -225,6 +225,13 @@ Vec3 LayerBuilder::step(Index c, bool* ok) {
     if (count > 0) break;
   }
   MostNormal mn = most_normal(normals, count);
+  // On one sliding plane: the best direction within the plane, not the
+  // projection of the best one in space (they differ where the wall meets
+  // the plane obliquely, as a swept leading edge meets a symmetry plane).
+  if (mn.ok && col_slide_[c][0] != kInvalid && col_slide_[c][1] == kInvalid) {
+    const MostNormal in_plane = most_normal_in_plane(normals, count, slide_normal_[c][0]);
+    if (in_plane.ok) mn = in_plane;
+  }
   if (!mn.ok && count == 0 && columns_[c].size() >= 2) {
     // Every face of the column collapsed (its other columns merged): keep
     // going along its last step.

@@ -233,4 +233,36 @@ MostNormal most_normal(const Vec3* n, int count) {
   return r;
 }
 
+MostNormal most_normal_in_plane(const Vec3* n, int count, const Vec3& plane) {
+  MostNormal r;
+  r.visibility = -2;
+  auto min_dot = [&](const Vec3& d) {
+    double lo = 1;
+    for (int i = 0; i < count; ++i) lo = std::min(lo, dot(d, n[i]));
+    return lo;
+  };
+  auto try_direction = [&](const Vec3& d) {
+    const double l = norm(d);
+    if (!(l > 1e-12)) return;
+    const Vec3 u = scale(d, 1 / l);
+    const double v = min_dot(u);
+    if (v > r.visibility) r.visibility = v, r.n = u;
+  };
+  for (int i = 0; i < count; ++i) {
+    if (!(std::isfinite(n[i][0]) && std::isfinite(n[i][1]) && std::isfinite(n[i][2]))) return MostNormal{};
+    try_direction(sub(n[i], scale(plane, dot(n[i], plane))));
+  }
+  for (int i = 0; i < count; ++i)
+    for (int j = i + 1; j < count; ++j) {
+      const Vec3 d = cross(plane, sub(n[i], n[j]));
+      try_direction(d);
+      try_direction(scale(d, -1.0));
+    }
+  // Every normal along the plane's normal: any in-plane direction is as good.
+  try_direction(std::abs(plane[0]) < 0.9 ? cross(plane, Vec3{1, 0, 0}) : cross(plane, Vec3{0, 1, 0}));
+  r.ok = count > 0 && r.visibility >= kMinVisibility;
+  if (r.ok) r.x = scale(r.n, 1 / r.visibility);
+  return r;
+}
+
 }  // namespace lamina

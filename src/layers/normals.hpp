@@ -33,4 +33,14 @@ struct MostNormal {
 // normals must be unit; count is small (a vertex's faces, up to ~40).
 MostNormal most_normal(const Vec3* normals, int count);
 
+// The same within the plane of unit normal `plane` (a column sliding on a
+// symmetry plane): the in-plane direction n maximising min_i n . n_i, with
+// x = n / visibility when that is positive. Exact: the maximum of the lower
+// envelope of the sinusoids n(a) . n_i is at the peak of one (a normal's
+// projection) or where two cross, and every candidate is evaluated
+// (O(count^3): for sliding columns only). ok is false when count is 0, a
+// normal is not finite, or the best visibility is below 1e-9; visibility is
+// then still the best value (possibly negative) and n its direction.
+MostNormal most_normal_in_plane(const Vec3* normals, int count, const Vec3& plane);
+
 }  // namespace lamina

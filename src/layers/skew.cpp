@@ -18,30 +18,6 @@ double min_dot(const Vec3& d, const std::vector<Vec3>& normals) {
   return lo;
 }
 
-// Within the plane of unit normal p: max over in-plane d of min_i d . n_i.
-// d . n_i is a sinusoid of d's angle, so the maximum of their lower
-// envelope is at the peak of one (n_i projected) or where two cross
-// (d . (n_i - n_j) = 0): the candidates, each evaluated exactly.
-double best_in_plane(const std::vector<Vec3>& normals, const Vec3& p) {
-  std::vector<Vec3> candidates;
-  auto add_candidate = [&](const Vec3& d) {
-    const double l = norm(d);
-    if (l > 1e-12) candidates.push_back(scale(d, 1 / l));
-  };
-  for (const Vec3& n : normals) add_candidate(sub(n, scale(p, dot(n, p))));
-  for (std::size_t i = 0; i < normals.size(); ++i)
-    for (std::size_t j = i + 1; j < normals.size(); ++j) {
-      const Vec3 d = cross(p, sub(normals[i], normals[j]));
-      add_candidate(d);
-      add_candidate(scale(d, -1.0));
-    }
-  // Every normal along p: any in-plane direction is as good as another.
-  add_candidate(std::abs(p[0]) < 0.9 ? cross(p, Vec3{1, 0, 0}) : cross(p, Vec3{0, 1, 0}));
-  double best = -1;
-  for (const Vec3& d : candidates) best = std::max(best, min_dot(d, normals));
-  return best;
-}
-
 }  // namespace
 
 double least_skew_deg(const std::vector<Vec3>& normals, const std::vector<Vec3>& planes, bool* ok) {
@@ -56,7 +32,11 @@ double least_skew_deg(const std::vector<Vec3>& normals, const std::vector<Vec3>&
     }
     // Parallel planes: as one.
   }
-  if (!planes.empty()) return deg_of_cos(best_in_plane(normals, planes[0]));
+  if (!planes.empty()) {
+    const MostNormal mn = most_normal_in_plane(normals.data(), static_cast<int>(normals.size()), planes[0]);
+    *ok = mn.visibility > -2;  // some in-plane direction (its skew may exceed 90 deg)
+    return deg_of_cos(mn.visibility);
+  }
   const MostNormal mn = most_normal(normals.data(), static_cast<int>(normals.size()));
   *ok = mn.ok;
   return mn.ok ? deg_of_cos(mn.visibility) : 0;

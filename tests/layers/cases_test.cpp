@@ -206,6 +206,7 @@ TEST(LayerCases, M6SharpTrailingEdgeEveryColumnGetsItsTwentyLayers) {
   if (std::FILE* f = std::fopen(step.c_str(), "rb")) std::fclose(f);
   else GTEST_SKIP() << "no " << step;
   Mesh m = test::gmsh_case("bl_m6", "-setstring cad " + step);
+  Mesh mono_mesh = m;
   LayerOptions o;
   o.layers = 20;
   o.first_height = 8e-5;
@@ -219,4 +220,13 @@ TEST(LayerCases, M6SharpTrailingEdgeEveryColumnGetsItsTwentyLayers) {
   EXPECT_EQ(r.column_stops.size(), 0u) << r.column_stops.begin()->first;
   EXPECT_GE(r.coverage.at(1).full_fraction, 0.97);
   EXPECT_NEAR(r.first_height_ratio.min, 1.0, 0.05);
+  // Columns on the symmetry plane take the best direction within it: at
+  // the swept root leading edge, the projection of the best one in space
+  // leaned 3.5 deg more (mono) than the faces needed.
+  EXPECT_LE(r.column_skew_excess_deg.max, 0.5);
+  o.multi_normals = o.merge_normals = false;
+  LayerBuilder mono(mono_mesh, o);
+  mono.run();
+  expect_valid(mono_mesh);
+  EXPECT_LE(make_layer_report(mono_mesh, mono, o).column_skew_excess_deg.max, 0.5);
 }

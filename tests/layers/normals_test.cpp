@@ -343,3 +343,73 @@ TEST(MostNormal, NoWorseThanTheMeanDirection) {
   }
   EXPECT_GT(seen, 2500);
 }
+
+namespace {
+// max over in-plane directions of min_i d . n_i, sampled every 0.01 deg.
+double sampled_in_plane(const std::vector<Vec3>& normals, const Vec3& p) {
+  const Vec3 e1 = unit(std::abs(p[0]) < 0.9 ? cross(p, Vec3{1, 0, 0}) : cross(p, Vec3{0, 1, 0}));
+  const Vec3 e2 = cross(p, e1);
+  double best = -1;
+  for (int k = 0; k < 36000; ++k) {
+    const double a = k * M_PI / 18000;
+    const Vec3 d = add(scale(e1, std::cos(a)), scale(e2, std::sin(a)));
+    double lo = 1;
+    for (const Vec3& n : normals) lo = std::min(lo, dot(d, n));
+    best = std::max(best, lo);
+  }
+  return best;
+}
+}  // namespace
+
+// In a plane: the exact optimum against a 0.01 deg sampling on random fans;
+// it lies in the plane, x offsets every face by at least 1 (the active ones
+// by 1), and it is no worse than the projection of the optimum in space
+// (what the layer builder took before), strictly better on some fans.
+TEST(MostNormalInPlane, ExactAndNoWorseThanTheProjectedOptimum) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int better = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    SCOPED_TRACE(trial);
+    const Vec3 p = unit(Vec3{u(rng), u(rng), u(rng)});
+    const int count = 1 + trial % 6;
+    const Vec3 axis = unit(Vec3{u(rng), u(rng), u(rng)});
+    std::vector<Vec3> n;
+    for (int i = 0; i < count; ++i) n.push_back(unit(add(axis, scale(Vec3{u(rng), u(rng), u(rng)}, 0.6))));
+    const MostNormal in = most_normal_in_plane(n.data(), count, p);
+    const double sampled = sampled_in_plane(n, p);
+    EXPECT_GE(in.visibility, sampled - 1e-9);
+    // At a crossing the envelope has a kink of slope up to 2: the 0.01 deg
+    // sampling misses the optimum by at most 2 x 0.005 deg = 1.75e-4.
+    EXPECT_LE(in.visibility, sampled + 1.8e-4);
+    EXPECT_NEAR(dot(in.n, p), 0.0, 1e-12);
+    if (!in.ok) {
+      EXPECT_LT(in.visibility, 1e-9);
+      continue;
+    }
+    double low = INFINITY;
+    for (const Vec3& ni : n) low = std::min(low, dot(ni, in.x));
+    EXPECT_NEAR(low, 1.0, 1e-9);
+    const MostNormal free = most_normal(n.data(), count);
+    if (!free.ok) continue;
+    const Vec3 proj = sub(free.n, scale(p, dot(free.n, p)));
+    if (norm(proj) < 1e-9) continue;
+    double proj_vis = INFINITY;
+    for (const Vec3& ni : n) proj_vis = std::min(proj_vis, dot(ni, unit(proj)));
+    EXPECT_GE(in.visibility, proj_vis - 1e-12);
+    better += in.visibility > proj_vis + 1e-3;
+  }
+  EXPECT_GT(better, 10);
+}
+
+TEST(MostNormalInPlane, EmptyAndNonFinite) {
+  EXPECT_FALSE(most_normal_in_plane(nullptr, 0, Vec3{0, 0, 1}).ok);
+  const Vec3 bad[1] = {Vec3{NAN, 0, 1}};
+  EXPECT_FALSE(most_normal_in_plane(bad, 1, Vec3{0, 1, 0}).ok);
+  // One face square to the plane: the column stands on it.
+  const Vec3 one[1] = {Vec3{0, 0, 1}};
+  const MostNormal mn = most_normal_in_plane(one, 1, Vec3{0, 1, 0});
+  ASSERT_TRUE(mn.ok);
+  EXPECT_NEAR(mn.visibility, 1.0, 1e-12);
+  EXPECT_NEAR(mn.x[2], 1.0, 1e-12);
+}

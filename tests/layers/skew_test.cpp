@@ -85,31 +85,6 @@ TEST(LeastSkew, ASlidingColumnIsBoundWithinItsPlane) {
   EXPECT_NEAR(least({unit_of(0.6, 0, 0.8)}, {unit_of(1, 0, 0), unit_of(0, 1, 0)}), deg(std::acos(0.8)), 1e-6);
 }
 
-// The exact in-plane optimum against a 0.01 deg sampling, on random fans
-// of faces; in space the bound can only be lower.
-TEST(LeastSkew, InPlaneOptimumMatchesSampling) {
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> u(-1, 1);
-  for (int trial = 0; trial < 60; ++trial) {
-    SCOPED_TRACE(trial);
-    const Vec3 p = unit_of(u(rng), u(rng), u(rng));
-    const int count = 1 + trial % 6;
-    std::vector<Vec3> normals;
-    const Vec3 axis = unit_of(u(rng), u(rng), u(rng));
-    while (static_cast<int>(normals.size()) < count) {
-      const Vec3 n = unit(add(axis, scale(Vec3{u(rng), u(rng), u(rng)}, 0.6)));
-      normals.push_back(n);
-    }
-    const double exact = least(normals, {p});
-    EXPECT_NEAR(exact, sampled_in_plane(normals, p), 0.01);
-    bool ok = false;
-    const double free = least_skew_deg(normals, {}, &ok);
-    if (ok) {
-      EXPECT_LE(free, exact + 1e-9);
-    }
-  }
-}
-
 // The L-step (tests/data/bl_step.geo) at the settings: the largest
 // skew is the concave corner's 54.7 deg, and every lateral edge is within
 // 1 deg of the least its bases allow. Thick layers (growth 1.3) lean the
