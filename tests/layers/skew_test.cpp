@@ -28,21 +28,6 @@ double least(const std::vector<Vec3>& normals, const std::vector<Vec3>& planes =
   return d;
 }
 
-// max over in-plane directions of min_i d . n_i, sampled every 0.01 deg.
-double sampled_in_plane(const std::vector<Vec3>& normals, const Vec3& p) {
-  const Vec3 e1 = unit(std::abs(p[0]) < 0.9 ? cross(p, Vec3{1, 0, 0}) : cross(p, Vec3{0, 1, 0}));
-  const Vec3 e2 = cross(p, e1);
-  double best = -1;
-  for (int k = 0; k < 36000; ++k) {
-    const double a = k * M_PI / 18000;
-    const Vec3 d = add(scale(e1, std::cos(a)), scale(e2, std::sin(a)));
-    double lo = 1;
-    for (const Vec3& n : normals) lo = std::min(lo, dot(d, n));
-    best = std::max(best, lo);
-  }
-  return deg(std::acos(std::min(1.0, best)));
-}
-
 // Layers on wall tag 1 with the given sliding tags.
 LayerOptions wall_options(int layers, double h0, double growth, std::vector<Index> slide = {}) {
   LayerOptions o;
@@ -77,9 +62,10 @@ TEST(LeastSkew, ASlidingColumnIsBoundWithinItsPlane) {
   EXPECT_NEAR(least({n}), 0.0, 1e-6);
   EXPECT_NEAR(least({n}, {unit_of(0, 1, 0)}), 30.0, 1e-6);
   // Two faces of a roof meeting on the plane: the best in-plane direction
-  // is where their angles cross, not at either face's projection.
+  // is where their angles cross (z, by symmetry), not at either face's
+  // projection. (normals_test checks the in-plane optimum against sampling.)
   const Vec3 a = unit_of(1, 0.3, 1), b = unit_of(-1, 0.3, 1), y = unit_of(0, 1, 0);
-  EXPECT_NEAR(least({a, b}, {y}), sampled_in_plane({a, b}, y), 0.01);
+  EXPECT_NEAR(least({a, b}, {y}), deg(std::acos(1 / std::sqrt(2.09))), 1e-6);
   EXPECT_GT(least({a, b}, {y}), least({a, b}) + 1.0);
   // On two planes the column runs along their line.
   EXPECT_NEAR(least({unit_of(0.6, 0, 0.8)}, {unit_of(1, 0, 0), unit_of(0, 1, 0)}), deg(std::acos(0.8)), 1e-6);
