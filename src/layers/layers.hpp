@@ -260,10 +260,11 @@ class LayerBuilder {
   struct FanFace {
     Index face, x, y;
   };
-  bool vertex_fan(Index c, std::vector<FanFace>& fan) const;
   bool order_fan(Index v, const std::vector<Index>& faces, std::vector<FanFace>& fan) const;
   int fan_sectors(Index v, const std::vector<FanFace>& fan, std::vector<int>& sector,
                   std::vector<SplitEdgeRef>& split) const;
+  int vertex_sectors(Index c, const std::vector<Index>& faces, std::vector<FanFace>& fan, std::vector<int>& sector,
+                     std::vector<SplitEdgeRef>& split) const;
   Index add_sub_column(Index c, Index v);
   void add_gap_cells(const std::vector<SplitEdgeRef>& edges);
   void rebuild_wall2faces();

@@ -105,17 +105,9 @@ int split_ridge_end(const Mesh& m, const std::vector<Index>& wall_tris, double c
 
 }  // namespace
 
-// The faces of column c's wall vertex as a fan, in walk order (each face
-// followed by the one across its edge v-y); false when they do not form a
-// single fan (non-manifold, several components).
-bool LayerBuilder::vertex_fan(Index c, std::vector<FanFace>& fan) const {
-  const std::vector<Index> faces(wall2faces_.begin() + wall2faces_start_[c],
-                                 wall2faces_.begin() + wall2faces_start_[c + 1]);
-  return order_fan(wall_verts_[c], faces, fan);
-}
-
-// The wall faces `face_ids` (indices into wall_tris_) around v as a fan, as
-// vertex_fan.
+// The wall faces `face_ids` (indices into wall_tris_) around v as a fan,
+// in walk order (each face followed by the one across its edge v-y); false
+// when they do not form a single fan (non-manifold, several components).
 bool LayerBuilder::order_fan(Index v, const std::vector<Index>& face_ids, std::vector<FanFace>& fan) const {
   std::vector<FanFace> faces;
   for (Index f : face_ids) {
@@ -196,14 +188,27 @@ int LayerBuilder::fan_sectors(Index v, const std::vector<FanFace>& fan, std::vec
   return 1;
 }
 
+// The sectors of column c's wall vertex, its wall faces `faces` (fan order
+// in `fan`, sector id per fan face, split edges in `split`): 1 when the
+// vertex stays whole, as on two sliding planes (the column runs along their
+// line), where the faces are not a single fan of 2 or more, or where they
+// would give more than 8 sectors (a corner gap holds at most 8 columns).
+int LayerBuilder::vertex_sectors(Index c, const std::vector<Index>& faces, std::vector<FanFace>& fan,
+                                 std::vector<int>& sector, std::vector<SplitEdgeRef>& split) const {
+  split.clear();
+  if (col_slide_[c][1] != kInvalid || !order_fan(wall_verts_[c], faces, fan) || fan.size() < 2) return 1;
+  const int ns = fan_sectors(wall_verts_[c], fan, sector, split);
+  if (ns >= 2 && ns <= 8) return ns;
+  split.clear();
+  return 1;
+}
+
 std::vector<std::vector<Vec3>> LayerBuilder::wall_vertex_sectors(Index c, const std::vector<Index>& faces) const {
   std::vector<FanFace> fan;
   std::vector<int> sector;
   std::vector<SplitEdgeRef> split;
-  int ns = 1;
-  const bool fan_ok = order_fan(wall_verts_[c], faces, fan) && fan.size() >= 2;
-  if (fan_ok && col_slide_[c][1] == kInvalid) ns = fan_sectors(wall_verts_[c], fan, sector, split);
-  if (ns < 2 || ns > 8) {
+  const int ns = vertex_sectors(c, faces, fan, sector, split);
+  if (ns == 1) {
     std::vector<Vec3> whole;
     for (Index f : faces) whole.push_back(inward_normal(m_, wall_tris_[f]));
     return {whole};
@@ -243,13 +248,12 @@ void LayerBuilder::split_multi_columns() {
   std::vector<SplitEdgeRef> split_edges, mine;
   std::vector<FanFace> fan;
   std::vector<int> sector;
+  std::vector<Index> faces;
   for (Index c = 0; c < nc0; ++c) {
-    // Columns on two sliding planes (their intersection line) stay whole.
-    if (column_stop_[c] != ColumnStop::Active || col_slide_[c][1] != kInvalid) continue;
-    if (!vertex_fan(c, fan) || fan.size() < 2) continue;
-    mine.clear();
-    const int ns = fan_sectors(wall_verts_[c], fan, sector, mine);
-    if (ns < 2 || ns > 8) continue;  // a corner gap holds at most 8 columns
+    if (column_stop_[c] != ColumnStop::Active) continue;
+    faces.assign(wall2faces_.begin() + wall2faces_start_[c], wall2faces_.begin() + wall2faces_start_[c + 1]);
+    const int ns = vertex_sectors(c, faces, fan, sector, mine);
+    if (ns == 1) continue;
     // The first sector keeps column c; the others get new columns.
     siblings_[c] = {c};
     std::vector<Index> sector2col{c};
