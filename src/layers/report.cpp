@@ -110,7 +110,7 @@ void skew_bounds(const Mesh& m, const LayerBuilder& b, LayerReport& r) {
   for (const LateralEdgeSkew& e : lateral_edge_skews(m, b)) {
     least.push_back(e.least_deg);
     excess.push_back(std::max(0.0, e.skew_deg - e.least_deg));
-    if (e.column == kInvalid || static_cast<std::size_t>(e.column) >= wall_bound.size()) continue;
+    if (e.column == kInvalid) continue;
     geo.push_back(wall_bound[e.column]);
     above_geo.push_back(std::max(0.0, e.skew_deg - wall_bound[e.column]));
   }

@@ -34,7 +34,7 @@ double least_skew_deg(const std::vector<Vec3>& normals, const std::vector<Vec3>&
   }
   if (!planes.empty()) {
     const MostNormal mn = most_normal_in_plane(normals.data(), static_cast<int>(normals.size()), planes[0]);
-    *ok = mn.visibility > -2;  // some in-plane direction (its skew may exceed 90 deg)
+    *ok = norm(mn.n) > 0;  // an in-plane direction was found (its skew may exceed 90 deg)
     return deg_of_cos(mn.visibility);
   }
   const MostNormal mn = most_normal(normals.data(), static_cast<int>(normals.size()));
@@ -76,7 +76,7 @@ std::vector<LateralEdgeSkew> lateral_edge_skews(const Mesh& m, const LayerBuilde
     i = j;
     const Vec3 edge = unit(sub(m.point(e.top), m.point(e.bottom)));
     LateralEdgeSkew s;
-    s.column = e.bottom < static_cast<Index>(vert2col.size()) ? vert2col[e.bottom] : kInvalid;
+    s.column = vert2col[e.bottom];
     s.layer = e.layer;
     s.skew_deg = deg_of_cos(min_dot(edge, normals));
     bool ok = false;
