@@ -49,6 +49,21 @@ bool cut_02(const Mesh& m, const LayerElement& e, const Quad& q) {
   return false;
 }
 
+// Are the element's tets these n (as vertex sets)?
+bool same_tets(const Mesh& m, const std::array<Index, 3>& tets, const Index t[3][4], int n) {
+  std::array<Quad, 3> want{}, have{};
+  for (int k = 0; k < n; ++k) {
+    std::copy_n(t[k], 4, want[k].begin());
+    std::copy_n(m.tet(tets[k]), 4, have[k].begin());
+    std::sort(want[k].begin(), want[k].end());
+    std::sort(have[k].begin(), have[k].end());
+  }
+  // Every wanted tet among the n it has (the tets of one element differ).
+  for (int k = 0; k < n; ++k)
+    if (std::find(have.begin(), have.begin() + n, want[k]) == have.begin() + n) return false;
+  return true;
+}
+
 bool rule_02(const Quad& q) {
   const int k = static_cast<int>(std::min_element(q.begin(), q.end()) - q.begin());
   return k % 2 == 0;
@@ -58,19 +73,26 @@ bool rule_02(const Quad& q) {
 
 Index LayerBuilder::conform_hybrids() {
   const Index ne = static_cast<Index>(elements_.size());
-  std::vector<char> keep(ne, 0);
+  // Hybrid: written whole, cut to the rule. Flexible: a complete prism
+  // written as its tets, cut to the rule where it meets another hybrid or
+  // flexible element and as it is where it meets fixed tets. Fixed: keeps
+  // its tets.
+  enum : char { kFixed, kFlexible, kHybrid };
+  std::vector<char> state(ne, kFixed);
   std::map<Quad, std::vector<Index>> quad2elements;
   for (Index i = 0; i < ne; ++i) {
     const LayerElement& e = elements_[i];
     if (e.is_tet || !e.complete || e.merged) continue;
     bool alive = true;
     for (int p = 0; p < hybrid_num_parts(e.type); ++p) alive = alive && m_.tet_alive(e.tets[p]);
+    if (!alive) continue;
     Index t[3][4];
     const int n = canonical_split(e.type, e.verts.data(), t);
-    for (int k = 0; k < n && alive; ++k)
-      alive = orient3d_sign(m_.point(t[k][0]), m_.point(t[k][1]), m_.point(t[k][2]), m_.point(t[k][3])) > 0;
-    if (!alive) continue;
-    keep[i] = 1;
+    bool positive = true;
+    for (int k = 0; k < n && positive; ++k)
+      positive = orient3d_sign(m_.point(t[k][0]), m_.point(t[k][1]), m_.point(t[k][2]), m_.point(t[k][3])) > 0;
+    state[i] = positive ? kHybrid : e.type == HybridType::Prism ? kFlexible : kFixed;
+    if (state[i] == kFixed) continue;
     Quad q[3];
     for (int k = 0, nq = quads_of(e, q); k < nq; ++k) quad2elements[key(q[k])].push_back(i);
   }
@@ -90,35 +112,60 @@ Index LayerBuilder::conform_hybrids() {
     }
     return n;
   };
-  // A quad not shared by two kept elements keeps its cut (it must follow the
-  // rule), unless it lies on the boundary.
+  // The cut element i needs on its quad q: the rule where another hybrid or
+  // flexible element shares it (or, for a hybrid, where it lies on the
+  // boundary: its triangles are re-cut too), else the cut it has (what
+  // fixed tets on the other side have).
+  auto wanted_02 = [&](Index i, const Quad& q) {
+    for (Index j : quad2elements[key(q)])
+      if (j != i && state[j] != kFixed) return rule_02(q);
+    Index tris[2];
+    if (state[i] == kHybrid && boundary_tris(elements_[i], q, tris) == 2) return rule_02(q);
+    return cut_02(m_, elements_[i], q);
+  };
+  // The flexible split of prism i, if its wanted cuts allow a positive one.
+  auto flexible_split = [&](Index i, Index t[3][4]) {
+    const LayerElement& e = elements_[i];
+    Quad q[3];
+    quads_of(e, q);
+    const std::array<bool, 3> diag{wanted_02(i, q[0]), wanted_02(i, q[1]), wanted_02(i, q[2])};
+    if (!prism_split_with(e.verts.data(), diag, t)) return false;
+    for (int k = 0; k < 3; ++k)
+      if (orient3d_sign(m_.point(t[k][0]), m_.point(t[k][1]), m_.point(t[k][2]), m_.point(t[k][3])) <= 0) return false;
+    return true;
+  };
+  // Hybrid -> flexible -> fixed, until every element can be cut as it wants.
   for (bool changed = true; changed;) {
     changed = false;
     for (Index i = 0; i < ne; ++i) {
-      if (!keep[i]) continue;
-      Quad q[3];
-      for (int k = 0, nq = quads_of(elements_[i], q); k < nq; ++k) {
-        Index kept = 0;
-        for (Index j : quad2elements[key(q[k])]) kept += keep[j];
-        Index tris[2];
-        if (kept == 2 || cut_02(m_, elements_[i], q[k]) == rule_02(q[k])) continue;
-        if (kept == 1 && boundary_tris(elements_[i], q[k], tris) == 2) continue;
-        keep[i] = 0;
+      if (state[i] == kHybrid) {
+        Quad q[3];
+        for (int k = 0, nq = quads_of(elements_[i], q); k < nq; ++k)
+          if (wanted_02(i, q[k]) != rule_02(q[k])) {
+            state[i] = elements_[i].type == HybridType::Prism ? kFlexible : kFixed;
+            changed = true;
+            break;
+          }
+      }
+      Index t[3][4];
+      if (state[i] == kFlexible && !flexible_split(i, t)) {
+        state[i] = kFixed;
         changed = true;
-        break;
       }
     }
   }
   Index recut = 0;
   for (Index i = 0; i < ne; ++i) {
     LayerElement& e = elements_[i];
-    if (!keep[i] || split_matches(m_, e.type, e.verts.data(), e.tets.data())) continue;
+    if (state[i] == kFixed) continue;
     Index t[3][4];
-    const int n = canonical_split(e.type, e.verts.data(), t);
+    const int n = state[i] == kHybrid ? canonical_split(e.type, e.verts.data(), t) : (flexible_split(i, t), 3);
+    if (same_tets(m_, e.tets, t, n)) continue;
     const Index tag = m_.tet2tag[e.tets[0]];
-    // Boundary quads of the element: their triangles follow the new cut.
+    // Boundary quads of a hybrid: their triangles follow the new cut (a
+    // flexible element keeps the cut it has there).
     Quad q[3];
-    for (int k = 0, nq = quads_of(e, q); k < nq; ++k) {
+    for (int k = 0, nq = state[i] == kHybrid ? quads_of(e, q) : 0; k < nq; ++k) {
       Index tris[2];
       if (boundary_tris(e, q[k], tris) != 2 || cut_02(m_, e, q[k]) == rule_02(q[k])) continue;
       // The outward cycle of the quad, from the first triangle's orientation.

@@ -41,32 +41,10 @@ std::array<bool, 3> diagonals(const std::array<Index, 6>& v, const Split& s) {
   return d;
 }
 
-// The (rotation, diag15) of prism_split giving each diagonal signature, for
-// the identity labelling; -1 where the signature is cyclic (Schonhardt).
-struct SplitTable {
-  int code[8];
-  SplitTable() {
-    std::fill(code, code + 8, -1);
-    const std::array<Index, 6> ids{0, 1, 2, 3, 4, 5};
-    for (int r = 0; r < 6; ++r)
-      for (int d15 = 0; d15 < 2; ++d15) {
-        Index t[3][4];
-        prism_split(ids.data(), r, d15 != 0, t);
-        Split sp;
-        for (int k = 0; k < 3; ++k) std::copy_n(t[k], 4, sp[k].begin());
-        const auto d = diagonals(ids, sp);
-        code[d[0] | d[1] << 1 | d[2] << 2] = 2 * r + d15;
-      }
-  }
-};
-
 // The split of prism v with the given diagonals, if one exists.
 bool split_with(const std::array<Index, 6>& v, const std::array<bool, 3>& want, Split* out) {
-  static const SplitTable table;
-  const int code = table.code[want[0] | want[1] << 1 | want[2] << 2];
-  if (code < 0) return false;
   Index t[3][4];
-  prism_split(v.data(), code / 2, code % 2 != 0, t);
+  if (!prism_split_with(v.data(), want, t)) return false;
   for (int k = 0; k < 3; ++k) std::copy_n(t[k], 4, (*out)[k].begin());
   return true;
 }

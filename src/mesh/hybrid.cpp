@@ -29,6 +29,42 @@ void prism_split(const Index* in, int rotation, bool diag15, Index out[3][4]) {
 
 namespace {
 
+bool has_edge(const Index t[3][4], Index a, Index b) {
+  for (int k = 0; k < 3; ++k)
+    if (std::find(t[k], t[k] + 4, a) != t[k] + 4 && std::find(t[k], t[k] + 4, b) != t[k] + 4) return true;
+  return false;
+}
+
+// (rotation, diag15) of prism_split for each diagonal signature d0 | d1 << 1
+// | d2 << 2 (d_k: quad k cut from bottom k to top k+1); -1 where cyclic.
+struct SplitTable {
+  int code[8];
+  SplitTable() {
+    std::fill(code, code + 8, -1);
+    const Index ids[6] = {0, 1, 2, 3, 4, 5};
+    for (int r = 0; r < 6; ++r)
+      for (int d15 = 0; d15 < 2; ++d15) {
+        Index t[3][4];
+        prism_split(ids, r, d15 != 0, t);
+        int sig = 0;
+        for (int k = 0; k < 3; ++k) sig |= has_edge(t, k, (k + 1) % 3 + 3) << k;
+        code[sig] = 2 * r + d15;
+      }
+  }
+};
+
+}  // namespace
+
+bool prism_split_with(const Index* verts, const std::array<bool, 3>& diag, Index out[3][4]) {
+  static const SplitTable table;
+  const int code = table.code[diag[0] | diag[1] << 1 | diag[2] << 2];
+  if (code < 0) return false;
+  prism_split(verts, code / 2, code % 2 != 0, out);
+  return true;
+}
+
+namespace {
+
 // The 3 tets of a prism; every quad face is cut from its smallest vertex.
 void split_prism(const Index* in, Index out[3][4]) {
   const int r = argmin(in, 6);

@@ -5,6 +5,7 @@
 // agree on shared quad faces and the split is conforming.
 #pragma once
 
+#include <array>
 #include <vector>
 
 #include "mesh/mesh.hpp"
@@ -25,6 +26,12 @@ void prism_split(const Index* verts, int rotation, bool diag15, Index out[3][4])
 // by layer insertion). Throws Error if the parts do not exactly cover the
 // element's vertices.
 Index record_hybrid(Mesh& m, HybridType type, const Index* verts, const Index* parts, Index tag, Index layer = -1);
+
+// The split of a prism (Gmsh order) with prescribed lateral diagonals:
+// quad k = (k, k+1, k+4, k+3) is cut from bottom k to top k+1 when diag[k]
+// is true, else from bottom k+1 to top k. False when the choice is cyclic
+// (Schonhardt's prism has no split).
+bool prism_split_with(const Index* verts, const std::array<bool, 3>& diag, Index out[3][4]);
 
 // The tets add_hybrid (and every reader) cuts a prism (3) or pyramid (2)
 // into; returns their number (0 for a quad).

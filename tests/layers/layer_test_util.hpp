@@ -39,6 +39,16 @@ inline Mesh gmsh_case(const std::string& name, const std::string& args = "") {
   return m;
 }
 
+// m written as MSH and read back as every command reads it (adjacency
+// built): a layered mesh as a user's file has it.
+inline Mesh through_file(const Mesh& m, const std::string& name) {
+  const std::string path = std::string(LAMINA_BINARY_DIR) + "/" + name + "_" + std::to_string(::getpid()) + ".msh";
+  io::write_msh(m, path);
+  Mesh back = io::read_mesh(path);
+  std::remove(path.c_str());
+  return back;
+}
+
 // Writes m (hybrids recorded) as MSH, reads it back and expects the same
 // mesh at element level: valid, the same coordinates, the same hybrids (as
 // vertex lists), the same tets outside them, the same boundary triangles.
