@@ -1,12 +1,18 @@
 #include "layers/run.hpp"
 
+#include "base/log.hpp"
 #include "io/vtu.hpp"
+#include "mesh/hybrid.hpp"
 
 namespace lamina {
 
 LayerRun build_layers(Mesh& m, const LayerOptions& options, bool hybrid) {
   LayerBuilder b(m, options);
   b.run();
+  // Prisms and pyramids the input had where the layers' cavities went are
+  // plain tets now: their records go before the mesh is checked.
+  const Index stale = drop_broken_hybrids(m);
+  if (stale > 0) log::info("hybrid elements of the input re-meshed by the layers (now tets): ", stale);
   LayerRun run;
   run.report = make_layer_report(m, b, options);
   if (hybrid) b.record_hybrids();
