@@ -1,0 +1,134 @@
+#include "layers/remove.hpp"
+
+#include <algorithm>
+#include <vector>
+
+#include "mesh/vec3.hpp"
+#include "operators/collapse.hpp"
+
+namespace lamina {
+namespace {
+
+bool contains(const std::vector<Index>& tags, Index tag) { return std::find(tags.begin(), tags.end(), tag) != tags.end(); }
+
+// Per vertex, the prism lateral edges (i, i+3) at it, as a compact graph.
+struct Lateral {
+  std::vector<Index> start, next;
+  Lateral(const Mesh& m) : start(m.num_verts() + 1, 0) {
+    for (const HybridElement& h : m.hybrids)
+      if (h.type == HybridType::Prism)
+        for (int i = 0; i < 3; ++i) ++start[h.verts[i] + 1], ++start[h.verts[i + 3] + 1];
+    for (Index v = 0; v < m.num_verts(); ++v) start[v + 1] += start[v];
+    next.resize(start.back());
+    std::vector<Index> fill(start.begin(), start.end() - 1);
+    for (const HybridElement& h : m.hybrids)
+      if (h.type == HybridType::Prism)
+        for (int i = 0; i < 3; ++i) {
+          next[fill[h.verts[i]]++] = h.verts[i + 3];
+          next[fill[h.verts[i + 3]]++] = h.verts[i];
+        }
+  }
+};
+
+// The neighbours of v one layer lower or more, the column's own first:
+// lateral edges, then the other vertices of v's ball; nearest first in each.
+void collapse_targets(const Mesh& m, const Lateral& lat, const std::vector<int>& depth, Index v,
+                      std::vector<Index>& out) {
+  out.clear();
+  const Vec3 p = m.point(v);
+  const auto by_distance = [&](Index a, Index b) { return dist(m.point(a), p) < dist(m.point(b), p); };
+  for (Index k = lat.start[v]; k < lat.start[v + 1]; ++k) {
+    const Index u = lat.next[k];
+    if (depth[u] >= 0 && depth[u] < depth[v] && std::find(out.begin(), out.end(), u) == out.end()) out.push_back(u);
+  }
+  std::sort(out.begin(), out.end(), by_distance);
+  const std::size_t own = out.size();
+  for (Index t : m.ball(v))
+    for (int i = 0; i < 4; ++i) {
+      const Index u = m.tet(t)[i];
+      if (depth[u] >= 0 && depth[u] < depth[v] && std::find(out.begin(), out.end(), u) == out.end()) out.push_back(u);
+    }
+  std::sort(out.begin() + static_cast<std::ptrdiff_t>(own), out.end(), by_distance);
+}
+
+}  // namespace
+
+std::vector<int> layer_depths(const Mesh& m, const std::vector<Index>& wall_tags) {
+  std::vector<int> depth(m.num_verts(), -1);
+  std::vector<Index> queue;
+  for (Index k = 0; k < m.num_tris(); ++k)
+    if (contains(wall_tags, m.tri2tag[k]))
+      for (int i = 0; i < 3; ++i) {
+        const Index v = m.tri(k)[i];
+        if (depth[v] < 0) depth[v] = 0, queue.push_back(v);
+      }
+  const Lateral lat(m);
+  for (std::size_t q = 0; q < queue.size(); ++q) {
+    const Index v = queue[q];
+    for (Index k = lat.start[v]; k < lat.start[v + 1]; ++k) {
+      const Index u = lat.next[k];
+      if (depth[u] < 0) depth[u] = depth[v] + 1, queue.push_back(u);
+    }
+  }
+  return depth;
+}
+
+LayerRemoval remove_layers(Mesh& m, const std::vector<Index>& wall_tags, const std::vector<Index>& slide_tags) {
+  LayerRemoval r;
+  std::vector<int> depth = layer_depths(m, wall_tags);
+  const Lateral lat(m);
+  // Points on a boundary other than the sliding planes stay (the wall, or a
+  // surface the layers met).
+  std::vector<char> fixed(m.num_verts(), 0);
+  for (Index k = 0; k < m.num_tris(); ++k)
+    if (!contains(slide_tags, m.tri2tag[k]))
+      for (int i = 0; i < 3; ++i) fixed[m.tri(k)[i]] = 1;
+  std::vector<Index> points;
+  for (Index v = 0; v < m.num_verts(); ++v)
+    if (depth[v] > 0 && !fixed[v] && m.vert_alive(v)) points.push_back(v);
+  r.points = static_cast<Index>(points.size());
+  // The records of the layers go first (each collapse then only scans the
+  // others); they would not survive their points anyway.
+  std::vector<char> layer_point(m.num_verts(), 0);
+  for (Index v : points) layer_point[v] = 1;
+  std::vector<HybridElement> others;
+  for (const HybridElement& h : m.hybrids) {
+    bool in_layer = false;
+    for (int i = 0; i < hybrid_num_verts(h.type); ++i) in_layer = in_layer || layer_point[h.verts[i]];
+    if (!in_layer || h.type == HybridType::Quad) {
+      others.push_back(h);
+      continue;
+    }
+    ++(h.type == HybridType::Prism ? r.prisms : r.pyramids);
+  }
+  m.hybrids.swap(others);
+  for (Index v : points) r.depth = std::max(r.depth, depth[v]);
+  // The top first; a point whose collapses all fail is tried again after the
+  // others of its sweep (their removal can free it).
+  std::stable_sort(points.begin(), points.end(), [&](Index a, Index b) { return depth[a] > depth[b]; });
+  std::vector<Status> last(m.num_verts(), Status::Applied);
+  std::vector<Index> targets, left;
+  for (int sweep = 0; sweep < 8 && !points.empty(); ++sweep) {
+    left.clear();
+    for (Index v : points) {
+      collapse_targets(m, lat, depth, v, targets);
+      Status s = Status::Topology;  // no neighbour lower down
+      for (Index u : targets)
+        if ((s = collapse_vertex(m, v, u)) == Status::Applied) break;
+      if (s == Status::Applied) {
+        ++r.removed;
+        depth[v] = -1;
+      } else {
+        last[v] = s;
+        left.push_back(v);
+      }
+    }
+    if (left.size() == points.size()) break;
+    points.swap(left);
+  }
+  for (Index v : points)
+    if (m.vert_alive(v) && depth[v] > 0) r.kept.add(last[v]);
+  return r;
+}
+
+}  // namespace lamina

@@ -1,0 +1,39 @@
+// Removing the boundary layers a mesh already has, so new ones can be built
+// in their place (a regeneration cycle: `lamina layers --replace-layers`).
+//
+// The old layers are found from the mesh's prism and pyramid records (a
+// hybrid file: Lamina's --hybrid output, or another mesher's prism layers):
+// breadth first from the wall vertices over the records' edges, a vertex's
+// depth is its layer. Each layer point is collapsed into a neighbour one
+// layer lower (operators/collapse.hpp), the top layer first, so the volume
+// above comes down onto the wall and every step keeps the mesh valid. A point
+// no collapse can take (every choice would invert a tet) stays in the mesh as
+// a volume vertex and is counted.
+#pragma once
+
+#include <vector>
+
+#include "mesh/mesh.hpp"
+#include "operators/status.hpp"
+
+namespace lamina {
+
+struct LayerRemoval {
+  Index prisms = 0;    // prism and pyramid records standing on the wall
+  Index pyramids = 0;
+  Index points = 0;    // their vertices off the wall
+  Index removed = 0;   // collapsed away
+  int depth = 0;       // the deepest layer found
+  StatusCounts kept;   // per point left: the last reason its collapse was declined
+};
+
+// Vertices of m's prism and pyramid records that the wall reaches, with
+// their depth (0 on the wall); -1 elsewhere.
+std::vector<int> layer_depths(const Mesh& m, const std::vector<Index>& wall_tags);
+
+// Removes the layers standing on the wall tags. Points on a sliding tag
+// collapse within it; points on any other boundary stay. m stays valid
+// (adjacency kept up to date); removed vertices are Dead until compact().
+LayerRemoval remove_layers(Mesh& m, const std::vector<Index>& wall_tags, const std::vector<Index>& slide_tags);
+
+}  // namespace lamina

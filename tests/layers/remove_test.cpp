@@ -1,0 +1,102 @@
+// Removing old layers (layers/remove.hpp).
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "io/msh.hpp"
+#include "layer_test_util.hpp"
+#include "layers/remove.hpp"
+#include "layers/run.hpp"
+#include "mesh/generate.hpp"
+
+namespace lamina {
+namespace {
+
+Index live_verts(const Mesh& m) {
+  Index n = 0;
+  for (Index v = 0; v < m.num_verts(); ++v) n += m.vert_alive(v);
+  return n;
+}
+
+LayerOptions sphere_options() {
+  LayerOptions o;
+  o.wall_tags = {7};
+  o.layers = 6;
+  o.first_height = 2e-3;
+  return o;
+}
+
+// Smooth wall: every layer point is in a recorded prism, so all go, the
+// mesh has the original vertex count again, and layers built anew on it are
+// as complete as on the original.
+TEST(RemoveLayers, SphereLayersComeOutAndGoBackIn) {
+  SphereCaseOptions so;
+  so.n = 8;
+  const Mesh original = generate_sphere_in_box(so);
+  Mesh layered = original;
+  build_layers(layered, sphere_options(), true);
+  ASSERT_GT(layered.num_verts(), original.num_verts());
+  Mesh m = test::through_file(layered, "remove_sphere");
+  const std::vector<int> depth = layer_depths(m, {7});
+  EXPECT_EQ(*std::max_element(depth.begin(), depth.end()), 6);
+
+  const LayerRemoval r = remove_layers(m, {7}, {});
+  EXPECT_EQ(r.depth, 6);
+  EXPECT_EQ(r.points, layered.num_verts() - original.num_verts());
+  EXPECT_EQ(r.removed, r.points);
+  EXPECT_EQ(r.kept.total(), 0);
+  EXPECT_GT(r.prisms, 0);
+  EXPECT_TRUE(m.hybrids.empty());
+  test::expect_valid(m);
+  EXPECT_EQ(live_verts(m), original.num_verts());
+  EXPECT_EQ(m.num_tris(), original.num_tris());
+
+  m.compact();
+  const LayerRun again = build_layers(m, sphere_options(), true);
+  EXPECT_TRUE(again.report.valid);
+  EXPECT_EQ(again.report.coverage.at(7).full_fraction, 1.0);
+}
+
+// Sharp wall with a sliding plane: the points of recorded prisms go (those
+// on the plane collapse within it), every step keeps the mesh valid, the
+// points only in tets stay and the layers can be built again.
+TEST(RemoveLayers, StepWithASlidingPlane) {
+  Mesh layered = test::gmsh_case("bl_step");
+  LayerOptions o;
+  o.wall_tags = {1};
+  o.slide_tags = {3};
+  o.layers = 5;
+  o.first_height = 4e-4;
+  const Index before = layered.num_verts();
+  build_layers(layered, o, true);
+  Mesh m = test::through_file(layered, "remove_step");
+  Index on_plane = 0;
+  const std::vector<int> depth = layer_depths(m, {1});
+  for (Index k = 0; k < m.num_tris(); ++k)
+    if (m.tri2tag[k] == 3)
+      for (int i = 0; i < 3; ++i) on_plane += depth[m.tri(k)[i]] > 0;
+  EXPECT_GT(on_plane, 0);
+  const LayerRemoval r = remove_layers(m, {1}, {3});
+  test::expect_valid(m);
+  EXPECT_GT(r.points, (layered.num_verts() - before) / 2);
+  EXPECT_EQ(r.removed + r.kept.total(), r.points);
+  EXPECT_GT(r.removed, r.points * 9 / 10);
+  m.compact();
+  const LayerRun again = build_layers(m, o, true);
+  EXPECT_TRUE(again.report.valid);
+}
+
+// A mesh without prisms has no layers to remove and is left as it is.
+TEST(RemoveLayers, NothingOnATetMesh) {
+  SphereCaseOptions so;
+  so.n = 6;
+  Mesh m = generate_sphere_in_box(so);
+  const Mesh before = m;
+  const LayerRemoval r = remove_layers(m, {7}, {});
+  EXPECT_EQ(r.points, 0);
+  EXPECT_EQ(r.prisms, 0);
+  EXPECT_TRUE(m.same_content(before));
+}
+
+}  // namespace
+}  // namespace lamina
