@@ -1,5 +1,6 @@
 // lamina layers MESH --wall TAGS ... -o OUT: boundary layers by constrained
 // point insertion inside the given mesh.
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -10,6 +11,7 @@
 #include "base/log.hpp"
 #include "cli.hpp"
 #include "io/file.hpp"
+#include "layers/remove.hpp"
 #include "layers/run.hpp"
 #include "mesh/check.hpp"
 
@@ -19,7 +21,8 @@ namespace {
 const char* kLayersUsage =
     "usage: lamina layers MESH --wall TAGS --layers N (--first-height H | --yplus Y --reynolds RE --ref-length L)\n"
     "                     [--growth R] [--slide TAGS] [--thickness T] [--gap-fraction F] [--normals KIND]\n"
-    "                     [--feature-angle DEG] [--volume-quality Q] [--hybrid] -o OUT [--report R.json]\n"
+    "                     [--feature-angle DEG] [--volume-quality Q] [--hybrid] [--replace-layers]\n"
+    "                     -o OUT [--report R.json]\n"
     "\n"
     "Inserts N boundary layers on the wall surfaces inside the existing mesh,\n"
     "layer by layer, with the constrained point inserter (no remeshing of the\n"
@@ -50,6 +53,10 @@ const char* kLayersUsage =
     "                      mean ratio is below Q by swaps and vertex moves\n"
     "                      (default 0.2; 0: off; layer elements are never touched)\n"
     "  --hybrid            write prisms and pyramids (default: tets only)\n"
+    "  --replace-layers    remove the layers MESH already has on the wall first\n"
+    "                      (found from its prisms: a --hybrid output, or another\n"
+    "                      mesher's prism layers), then insert the new ones; a\n"
+    "                      mesh with prisms on the wall is refused without it\n"
     "  -o, --output OUT    output mesh (.msh .mesh .meshb .vtu .h5)\n"
     "  --report R.json     write the layer report as JSON\n"
     "  -h, --help          this help\n";
@@ -153,6 +160,29 @@ void print_summary(const LayerReport& r, const std::map<Index, std::string>& nam
             << " face swaps, " << vi.moves << " vertex moves)\n";
 }
 
+// Layers already on the wall: removed with --replace-layers, else refused
+// (new columns would start under the old points and leave them in the
+// volume as slivers).
+void replace_old_layers(Mesh& m, const LayerOptions& o, const std::string& path, bool replace) {
+  const std::vector<int> depth = layer_depths(m, o.wall_tags);
+  const Index old_points = static_cast<Index>(std::count_if(depth.begin(), depth.end(), [](int d) { return d > 0; }));
+  if (!replace) {
+    if (old_points > 0)
+      throw_error(path, ": the wall already has boundary layers (", old_points,
+                  " points on prisms standing on it): give --replace-layers to remove them first");
+    return;
+  }
+  if (old_points == 0)
+    throw_error(path, ": --replace-layers: no prisms stand on the wall, so no old layers were found (Lamina finds "
+                "them from their prisms: write layers with --hybrid)");
+  const LayerRemoval r = remove_layers(m, o.wall_tags, o.slide_tags);
+  m.compact();
+  std::cout << "old layers: " << r.removed << " of " << r.points << " points removed (" << r.depth << " layers, "
+            << r.prisms << " prisms, " << r.pyramids << " pyramids)";
+  if (r.kept.total() > 0) std::cout << "; left in the volume: " << r.kept.total() << " (" << r.kept.summary() << ")";
+  std::cout << "\n";
+}
+
 }  // namespace
 
 int cmd_layers(const Context& ctx, const std::vector<std::string>& argv) {
@@ -161,7 +191,8 @@ int cmd_layers(const Context& ctx, const std::vector<std::string>& argv) {
                                       {"--ref-length", true, ""}, {"--slide", true, ""}, {"--thickness", true, ""},
                                       {"--hybrid", false, ""}, {"--output", true, "-o"}, {"--report", true, ""},
                                       {"--normals", true, ""}, {"--feature-angle", true, ""},
-                                      {"--volume-quality", true, ""}, {"--gap-fraction", true, ""}});
+                                      {"--volume-quality", true, ""}, {"--gap-fraction", true, ""},
+                                      {"--replace-layers", false, ""}});
   if (args.help) {
     std::cout << kLayersUsage;
     return kExitOk;
@@ -225,6 +256,7 @@ int cmd_layers(const Context& ctx, const std::vector<std::string>& argv) {
                                              parse_double(args.get("--ref-length"), "--ref-length"));
   else
     o.first_height = parse_double(args.get("--first-height"), "--first-height");
+  replace_old_layers(m, o, args.positional[0], args.has("--replace-layers"));
   log::info("layers on ", o.wall_tags.size(), " wall surface(s): ", o.layers, " layers, first height ",
             o.first_height, ", growth ", o.growth);
   const LayerRun run = build_layers(m, o, args.has("--hybrid"));

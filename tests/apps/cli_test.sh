@@ -304,6 +304,22 @@ layers)
   expect_exit 0 layers.out "$lamina" layers s.msh --wall sphere --layers 3 --first-height 1e-3 --growth 1.3 \
     --hybrid -o l.msh --report r.json
   expect_grep '^layer 1/3: inserted ([0-9]+) of \1 points' layers.out
+  # Layers on a mesh that has them: refused, or replaced with --replace-layers
+  # (every old point goes: the result has as many vertices as a fresh run).
+  expect_exit 2 again.out "$lamina" layers l.msh --wall sphere --layers 3 --first-height 1e-3 -o again.msh
+  expect_grep 'l.msh: the wall already has boundary layers \([0-9]+ points .*give --replace-layers' again.out
+  test -e again.msh && fail "again.msh written by a refused run"
+  expect_exit 0 again.out "$lamina" layers l.msh --wall sphere --layers 3 --first-height 2e-3 --growth 1.3 \
+    --replace-layers --hybrid -o again.msh
+  expect_grep '^old layers: ([0-9]+) of \1 points removed \(3 layers, [0-9]+ prisms, 0 pyramids\)$' again.out
+  expect_grep 'wall 7: .* full layers on 100%' again.out
+  expect_exit 0 check-again.out "$lamina" check again.msh
+  expect_exit 0 info-l.out "$lamina" info l.msh
+  expect_exit 0 info-again.out "$lamina" info again.msh
+  [ "$(grep '^vertices:' info-l.out)" = "$(grep '^vertices:' info-again.out)" ] ||
+    fail "replaced layers: $(grep '^vertices:' info-again.out), a fresh run has $(grep '^vertices:' info-l.out)"
+  expect_exit 2 noold.out "$lamina" layers s.msh --wall sphere --layers 3 --first-height 1e-3 --replace-layers -o x.msh
+  expect_grep 'no prisms stand on the wall, so no old layers were found' noold.out
   expect_grep '^layer 3/3' layers.out
   expect_grep 'wall 7: .* full layers on 100%' layers.out
   expect_grep '^  column skew \(deg, lateral edge to base normal\): median [0-9.e-]+, 95% [0-9.e-]+, max [0-9.e-]+$' layers.out
