@@ -3,6 +3,7 @@
 
 #include "base/log.hpp"
 #include "cli.hpp"
+#include "layers/run.hpp"
 #include "io/file.hpp"
 
 namespace lamina::cli {
@@ -34,10 +35,12 @@ int cmd_convert(const Context& ctx, const std::vector<std::string>& argv) {
   if (binary && io::extension(out) != ".msh") throw UsageError("--binary applies to .msh output only");
   io::check_writable(out);
   if (io::extension(in) == ".vtu") throw UsageError("cannot read '" + in + "': .vtu is write-only");
-  const Mesh m = read_any(in);
+  std::vector<int> tet2layer;  // a .msh's layer index goes on to a .msh (and a .vtu)
+  const Mesh m = read_any(in, &tet2layer);
   log::info("read ", in, ": ", m.num_verts(), " vertices, ", m.num_live_tets(), " tets, ", m.num_tris(),
             " triangles");
-  write_any(m, out, binary);
+  if (tet2layer.empty()) write_any(m, out, binary);
+  else write_any(m, out, binary, {{"layer", layer_cell_data(m, tet2layer)}}, &tet2layer);
   return kExitOk;
 }
 

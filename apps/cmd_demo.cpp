@@ -76,7 +76,7 @@ int cmd_demo(const Context& ctx, const std::vector<std::string>& argv) {
             << "% of the " << cov.faces << " wall faces, first height reached/requested "
             << run.report.first_height_ratio.min << ".." << run.report.first_height_ratio.max << ", mesh "
             << (run.report.valid ? "valid" : "INVALID") << ", " << run.report.seconds << " s\n";
-  write_any(layered, dir + "/layers.msh");
+  write_any(layered, dir + "/layers.msh", false, {}, &run.tet2layer);
   write_any(layered, dir + "/layers.vtu", false, {{"layer", layer_cell_data(layered, run.tet2layer)}});
   std::ostringstream json;
   write_layer_report_json(run.report, json);

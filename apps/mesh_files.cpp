@@ -62,14 +62,15 @@ void make_directory(const std::string& dir) {
   throw_error(dir, ": cannot create directory: ", std::strerror(errno));
 }
 
-Mesh read_any(const std::string& path) {
+Mesh read_any(const std::string& path, std::vector<int>* tet2layer) {
   log::debug("reading ", path);
+  if (tet2layer) tet2layer->clear();
   if (io::extension(path) == ".h5") return plex::read_mesh_h5(path);
-  return io::read_mesh(path);
+  return io::read_mesh(path, tet2layer);
 }
 
 void write_any(const Mesh& m, const std::string& path, bool msh_binary,
-               const std::vector<io::CellArray>& extra_vtu_data) {
+               const std::vector<io::CellArray>& extra_vtu_data, const std::vector<int>* tet2layer) {
   log::debug("writing ", path);
   const std::string ext = io::extension(path);
   if (ext == ".h5") {
@@ -84,6 +85,7 @@ void write_any(const Mesh& m, const std::string& path, bool msh_binary,
                   "'; known: .msh, .mesh, .meshb, .vtu, .h5)");
     io::WriteOptions options;
     options.msh_binary = msh_binary;
+    options.tet2layer = tet2layer;
     io::write_mesh(m, path, options);
   }
   log::info("wrote ", path);

@@ -36,11 +36,12 @@ bool can_read(const std::string& path) {
 
 bool can_write(const std::string& path) { return can_read(path) || extension(path) == ".vtu"; }
 
-Mesh read_mesh(const std::string& path) {
+Mesh read_mesh(const std::string& path, std::vector<int>* tet2layer) {
   std::string e = extension(path);
   Mesh m;
+  if (tet2layer) tet2layer->clear();
   if (e == ".msh")
-    m = read_msh(path);
+    m = read_msh(path, tet2layer);
   else if (e == ".mesh" || e == ".meshb")
     m = read_medit(path);
   else
@@ -61,6 +62,7 @@ void write_mesh(const Mesh& m, const std::string& path, const WriteOptions& opti
   if (e == ".msh") {
     MshWriteOptions o;
     o.binary = options.msh_binary;
+    o.tet2layer = options.tet2layer;
     write_msh(m, path, o);
   } else if (e == ".mesh" || e == ".meshb") {
     write_medit(m, path);

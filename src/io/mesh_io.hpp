@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "mesh/mesh.hpp"
 
@@ -10,6 +11,9 @@ namespace lamina::io {
 
 struct WriteOptions {
   bool msh_binary = false;
+  // Per tet slot: a boundary-layer index or -1; written to .msh only
+  // ($ElementData "lamina_layer", see io/msh.hpp).
+  const std::vector<int>* tet2layer = nullptr;
 };
 
 bool can_read(const std::string& path);
@@ -20,7 +24,7 @@ bool can_write(const std::string& path);
 Index orient_boundary_outward(Mesh& m);
 // Reads, builds adjacency and orients the boundary outward (logged). Throws
 // Error on bad input or unknown extension.
-Mesh read_mesh(const std::string& path);
+Mesh read_mesh(const std::string& path, std::vector<int>* tet2layer = nullptr);
 void write_mesh(const Mesh& m, const std::string& path, const WriteOptions& options = {});
 
 }  // namespace lamina::io

@@ -8,7 +8,8 @@
 // Tags: the physical group of an element when it has one, else its entity
 // tag. $PhysicalNames fill Mesh::{region,surface,curve}_names. Node tags may
 // be sparse and in any order; they are renumbered 0..n-1 in file order.
-// Not carried by MSH: HybridElement::layer (read back as -1), vertex refs
+// The layer index travels as $ElementData "lamina_layer" when given (see
+// read_msh / MshWriteOptions). Not carried by MSH: vertex refs
 // (read as 0), and the split chosen for a hybrid record whose parts were not
 // made by add_hybrid (read back as add_hybrid's split). Dead tet slots are
 // not written. In MSH 2.2 an element listed once per physical group is read
@@ -16,19 +17,27 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "mesh/mesh.hpp"
 
 namespace lamina::io {
 
 // Throws lamina::Error "path:line: problem" (or "path: byte N: problem" in
-// binary sections) on malformed, truncated or inconsistent input.
-Mesh read_msh(const std::string& path);
+// binary sections) on malformed, truncated or inconsistent input. With
+// tet2layer, fills it per tet with the boundary-layer index of a
+// "lamina_layer" $ElementData (MSH 4.1; -1 for tets it does not list), or
+// leaves it empty when the file has none; hybrid records get it too.
+Mesh read_msh(const std::string& path, std::vector<int>* tet2layer = nullptr);
 // Parses file contents already in memory; `source` names it in errors.
-Mesh parse_msh(const std::string& contents, const std::string& source);
+Mesh parse_msh(const std::string& contents, const std::string& source, std::vector<int>* tet2layer = nullptr);
 
 struct MshWriteOptions {
   bool binary = false;
+  // Per tet slot: a boundary-layer index or -1. When given, the volume
+  // elements with an index are listed in $ElementData "lamina_layer" (a view
+  // gmsh shows; a hybrid takes its first part's).
+  const std::vector<int>* tet2layer = nullptr;
 };
 // Writes MSH 4.1 atomically (a temporary renamed into place).
 void write_msh(const Mesh& m, const std::string& path, const MshWriteOptions& options = {});

@@ -132,15 +132,27 @@ int gmsh_dim(int type);
 struct Builder {
   Mesh mesh;
   NodeMap nodes;
-  bool have_nodes = false, have_elements = false;
+  bool have_nodes = false, have_elements = false, have_layers = false;
   // (dim, entity tag) -> first physical tag, for entities that have one.
   std::map<std::pair<int, Index>, Index> entity2phys;
+
+  // Volume elements in file order: their element tag and what they became
+  // (a tet, or -(h + 2) for hybrid record h), for $ElementData.
+  std::vector<std::int64_t> volume_tags;
+  std::vector<Index> volume_ids;
+  // Per tet: the boundary-layer index of a "lamina_layer" $ElementData
+  // (-1 where it gives none); empty without one.
+  std::vector<int> tet2layer;
 
   Index tag_of(int dim, Index entity) const;
   // Adds an element of a supported type; node_tags has gmsh_num_nodes(type)
   // file tags. Errors are reported at p.
-  void add_element(MshInput& in, Pos p, int type, const std::int64_t* node_tags, Index tag);
+  void add_element(MshInput& in, Pos p, int type, const std::int64_t* node_tags, Index tag,
+                   std::int64_t element_tag);
 };
+
+// The name of the $ElementData view Lamina writes the layer index in.
+constexpr const char* kLayerView = "lamina_layer";
 
 // A tag field that must fit Index.
 Index checked_tag(MshInput& in, std::int64_t value, const char* what);

@@ -145,7 +145,8 @@ Index Builder::tag_of(int dim, Index entity) const {
   return it == entity2phys.end() ? entity : it->second;
 }
 
-void Builder::add_element(MshInput& in, Pos p, int type, const std::int64_t* node_tags, Index tag) {
+void Builder::add_element(MshInput& in, Pos p, int type, const std::int64_t* node_tags, Index tag,
+                          std::int64_t element_tag) {
   Index v[6];
   int n = gmsh_num_nodes(type);
   for (int i = 0; i < n; ++i) {
@@ -157,12 +158,13 @@ void Builder::add_element(MshInput& in, Pos p, int type, const std::int64_t* nod
     case kGmshPoint: break;
     case kGmshLine: mesh.add_edge(v[0], v[1], tag); break;
     case kGmshTri: mesh.add_tri(v[0], v[1], v[2], tag); break;
-    case kGmshTet: mesh.add_tet(v[0], v[1], v[2], v[3], tag); break;
+    case kGmshTet: volume_ids.push_back(mesh.add_tet(v[0], v[1], v[2], v[3], tag)); break;
     case kGmshQuad: add_hybrid(mesh, HybridType::Quad, v, tag); break;
-    case kGmshPrism: add_hybrid(mesh, HybridType::Prism, v, tag); break;
-    case kGmshPyramid: add_hybrid(mesh, HybridType::Pyramid, v, tag); break;
+    case kGmshPrism: volume_ids.push_back(-(add_hybrid(mesh, HybridType::Prism, v, tag) + 2)); break;
+    case kGmshPyramid: volume_ids.push_back(-(add_hybrid(mesh, HybridType::Pyramid, v, tag) + 2)); break;
     default: in.fail_at(p, cat("unsupported element type ", type));
   }
+  if (gmsh_dim(type) == 3) volume_tags.push_back(element_tag);
 }
 
 // Binary data starts right after the newline that ends the header token.
@@ -251,6 +253,85 @@ void skip_section(TextReader& tr, const std::string& name) {
   tr.set_offset(at + end.size());
 }
 
+// The entries of a "lamina_layer" $ElementData: element tag, layer index.
+void read_layer_entries(MshInput& in, Builder& b, std::int64_t count) {
+  in.check_count(count, in.binary() ? 12 : 4, "element data entry");
+  // Element tag -> position among the volume elements (sorted once).
+  std::vector<std::pair<std::int64_t, std::size_t>> by_tag(b.volume_tags.size());
+  for (std::size_t i = 0; i < by_tag.size(); ++i) by_tag[i] = {b.volume_tags[i], i};
+  std::sort(by_tag.begin(), by_tag.end());
+  b.tet2layer.assign(b.mesh.num_tet_slots(), -1);
+  for (std::int64_t i = 0; i < count; ++i) {
+    in.check_not_marker(i, count, "element data entry");
+    const Pos p = in.pos();
+    in.begin_record();
+    const std::int64_t tag = in.integer("element tag");
+    const double value = in.real("layer index");
+    in.end_record("element data line");
+    auto it = std::lower_bound(by_tag.begin(), by_tag.end(), std::make_pair(tag, std::size_t{0}));
+    if (it == by_tag.end() || it->first != tag)
+      in.fail_at(p, cat("$ElementData \"", kLayerView, "\": element ", tag, " is not a volume element of $Elements"));
+    if (std::next(it) != by_tag.end() && std::next(it)->first == tag)
+      in.fail_at(p, cat("$ElementData \"", kLayerView, "\": element tag ", tag, " is used by more than one element"));
+    if (!(value >= 0 && value <= 1e6 && value == std::floor(value)))
+      in.fail_at(p, cat("$ElementData \"", kLayerView, "\": the layer index of element ", tag,
+                        " must be a whole number in [0, 1e6], found ", value));
+    const Index id = b.volume_ids[it->second];
+    const int layer = static_cast<int>(value);
+    if (id >= 0) {
+      b.tet2layer[id] = layer;
+      continue;
+    }
+    HybridElement& h = b.mesh.hybrids[-id - 2];
+    h.layer = layer;
+    for (int k = 0; k < hybrid_num_parts(h.type); ++k) b.tet2layer[h.parts[k]] = layer;
+  }
+}
+
+// $ElementData: the "lamina_layer" view is read (true), any other view
+// skipped with its end marker (false). Header (always text): string tags
+// (the view name first), real tags, integer tags (time step, components,
+// entries[, partition]).
+bool read_element_data(TextReader& tr, const Format& f, Builder& b) {
+  const std::size_t start = tr.offset();
+  const std::int64_t nstrings = tr.integer("number of string tags");
+  std::string name;
+  if (nstrings >= 1) name = std::string(tr.token("view name"));
+  if (nstrings < 1 || name != cat('"', kLayerView, '"') || f.major != 4) {
+    tr.set_offset(start);
+    skip_section(tr, "ElementData");
+    return false;
+  }
+  if (!b.have_elements) tr.fail("$ElementData \"", kLayerView, "\" before $Elements");
+  if (b.have_layers) tr.fail("second $ElementData \"", kLayerView, "\"");
+  b.have_layers = true;
+  if (nstrings > 16) tr.fail("$ElementData: bad number of string tags ", nstrings);
+  for (std::int64_t i = 1; i < nstrings; ++i) tr.token("string tag");
+  const std::int64_t nreals = tr.integer("number of real tags");
+  if (nreals < 0 || nreals > 16) tr.fail("$ElementData: bad number of real tags ", nreals);
+  for (std::int64_t i = 0; i < nreals; ++i) tr.real("real tag");
+  const std::int64_t nints = tr.integer("number of integer tags");
+  if (nints < 3 || nints > 16) tr.fail("$ElementData: expected 3 or more integer tags, found ", nints);
+  std::int64_t ints[3];
+  for (std::int64_t i = 0; i < nints; ++i) {
+    const std::int64_t v = tr.integer("integer tag");
+    if (i < 3) ints[i] = v;
+  }
+  if (ints[1] != 1) tr.fail("$ElementData \"", kLayerView, "\": expected 1 component, found ", ints[1]);
+  const std::int64_t count = ints[2];
+  if (!f.binary) {
+    TextInput in(tr);
+    read_layer_entries(in, b, count);
+    return true;
+  }
+  BinaryReader br(tr.source(), tr.text(), binary_start(tr), f.swap);
+  BinaryInput in(br, f.size_bytes);
+  in.source = tr.source();
+  read_layer_entries(in, b, count);
+  tr.set_offset(br.offset());
+  return true;
+}
+
 // Runs a 4.1 section body through the text or binary input.
 template <typename F>
 void run4(TextReader& tr, const Format& f, Builder& b, F body) {
@@ -283,6 +364,8 @@ void read_section(TextReader& tr, const Format& f, const std::string& name, Buil
     if (v4) run4(tr, f, b, [](MshInput& in, Builder& bb) { read_elements4(in, bb); });
     else read_elements2(tr, f.binary, f.swap, b);
     b.have_elements = true;
+  } else if (name == "ElementData") {
+    if (!read_element_data(tr, f, b)) return;  // another view, skipped
   } else {
     skip_section(tr, name);  // $PartitionedEntities, $Periodic, $NodeData, ...
     return;
@@ -292,7 +375,7 @@ void read_section(TextReader& tr, const Format& f, const std::string& name, Buil
 
 }  // namespace
 
-Mesh parse_msh(const std::string& contents, const std::string& source) {
+Mesh parse_msh(const std::string& contents, const std::string& source, std::vector<int>* tet2layer) {
   TextReader tr(source, contents);
   Format f = read_format(tr);
   Builder b;
@@ -304,9 +387,12 @@ Mesh parse_msh(const std::string& contents, const std::string& source) {
   }
   if (!b.have_nodes) tr.fail("missing $Nodes section");
   if (!b.have_elements) tr.fail("missing $Elements section");
+  if (tet2layer) *tet2layer = std::move(b.tet2layer);
   return std::move(b.mesh);
 }
 
-Mesh read_msh(const std::string& path) { return parse_msh(read_file(path), path); }
+Mesh read_msh(const std::string& path, std::vector<int>* tet2layer) {
+  return parse_msh(read_file(path), path, tet2layer);
+}
 
 }  // namespace lamina::io

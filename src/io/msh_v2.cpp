@@ -27,7 +27,7 @@ Index tag2(MshInput& in, std::int64_t ntags, const std::int64_t* tags) {
 void read_element2_ascii(MshInput& in, Builder& b) {
   Pos p = in.pos();
   in.begin_record();
-  in.integer("element number");
+  const std::int64_t number = in.integer("element number");
   std::int64_t type = in.integer("element type");
   std::int64_t ntags = in.integer("number of tags");
   int npe = gmsh_num_nodes(static_cast<int>(type));
@@ -40,7 +40,7 @@ void read_element2_ascii(MshInput& in, Builder& b) {
   }
   for (int k = 0; k < npe; ++k) nodes[k] = in.integer("element node tag");
   in.end_record("element line");
-  b.add_element(in, p, static_cast<int>(type), nodes, tag2(in, ntags, tags));
+  b.add_element(in, p, static_cast<int>(type), nodes, tag2(in, ntags, tags), number);
 }
 
 // One binary block: header (type, count, ntags), then count elements.
@@ -58,13 +58,13 @@ std::int64_t read_elements2_block(MshInput& in, Builder& b, std::int64_t left) {
   std::int64_t tags[2] = {0, 0}, nodes[6];
   for (std::int64_t i = 0; i < count; ++i) {
     Pos pe = in.pos();
-    in.integer("element number");
+    const std::int64_t number = in.integer("element number");
     for (std::int64_t k = 0; k < ntags; ++k) {
       std::int64_t t = in.integer("element tag");
       if (k < 2) tags[k] = t;
     }
     for (int k = 0; k < npe; ++k) nodes[k] = in.integer("element node tag");
-    b.add_element(in, pe, static_cast<int>(type), nodes, tag2(in, ntags, tags));
+    b.add_element(in, pe, static_cast<int>(type), nodes, tag2(in, ntags, tags), number);
   }
   return count;
 }

@@ -103,10 +103,10 @@ void read_element_block(MshInput& in, Builder& b, const BlockHeader& h, std::int
     in.check_not_marker(i, h.count, "element");
     Pos p = in.pos();
     in.begin_record();
-    in.size("element tag");
+    const std::int64_t element_tag = in.size("element tag");
     for (int k = 0; k < npe; ++k) nodes[k] = in.size("element node tag");
     in.end_record("element line");
-    b.add_element(in, p, type, nodes, tag);
+    b.add_element(in, p, type, nodes, tag, element_tag);
   }
   seen += h.count;
 }

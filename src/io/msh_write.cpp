@@ -30,6 +30,7 @@ struct Elem {
   int type;
   const Index* verts;
   int nv;
+  Index tet = kInvalid;  // volume elements: the tet (a hybrid: its first part)
 };
 
 int gmsh_type(HybridType t) {
@@ -38,7 +39,8 @@ int gmsh_type(HybridType t) {
 
 Elem hybrid_elem(const Mesh& m, Index h) {
   const HybridElement& r = m.hybrids[h];
-  return {r.type == HybridType::Quad ? 2 : 3, r.tag, gmsh_type(r.type), r.verts.data(), hybrid_num_verts(r.type)};
+  return {r.type == HybridType::Quad ? 2 : 3, r.tag, gmsh_type(r.type), r.verts.data(), hybrid_num_verts(r.type),
+          r.type == HybridType::Quad ? kInvalid : r.parts[0]};
 }
 
 // A simplex or the hybrid record it starts (the record's smallest part).
@@ -85,7 +87,7 @@ std::vector<Elem> ordered_elems(const Mesh& m) {
       emitted[s.id] = 1;
       out.push_back(hybrid_elem(m, s.id));
     } else if (volume) {
-      out.push_back({3, m.tet2tag[s.id], kGmshTet, m.tet(s.id), 4});
+      out.push_back({3, m.tet2tag[s.id], kGmshTet, m.tet(s.id), 4, s.id});
     } else {
       out.push_back({2, m.tri2tag[s.id], kGmshTri, m.tri(s.id), 3});
     }
@@ -254,6 +256,24 @@ void write_elements(Out& o, const std::vector<Elem>& elems, const Entities& es) 
   o.text(o.binary() ? "\n$EndElements\n" : "$EndElements\n");
 }
 
+// The layer index of the volume elements that have one (element tags are
+// 1.. in the order of elems, as write_elements numbers them).
+void write_layers(Out& o, const std::vector<Elem>& elems, const std::vector<int>& tet2layer) {
+  std::size_t n = 0;
+  auto layer = [&](const Elem& e) {
+    return e.tet >= 0 && e.tet < static_cast<Index>(tet2layer.size()) ? tet2layer[e.tet] : -1;
+  };
+  for (const Elem& e : elems) n += layer(e) >= 0;
+  o.text(std::string("$ElementData\n1\n\"") + msh::kLayerView + "\"\n1\n0\n3\n0\n1\n" + std::to_string(n) + "\n");
+  for (std::size_t i = 0; i < elems.size(); ++i)
+    if (layer(elems[i]) >= 0) {
+      o.integer(static_cast<int>(i + 1));
+      o.real(layer(elems[i]));
+      o.eol();
+    }
+  o.text(o.binary() ? "\n$EndElementData\n" : "$EndElementData\n");
+}
+
 }  // namespace
 
 void write_msh(const Mesh& m, const std::string& path, const MshWriteOptions& options) {
@@ -265,6 +285,7 @@ void write_msh(const Mesh& m, const std::string& path, const MshWriteOptions& op
   write_entities(o, es);
   write_nodes(o, m, es);
   write_elements(o, elems, es);
+  if (options.tet2layer) write_layers(o, elems, *options.tet2layer);
   o.flush();
   file.commit();
 }

@@ -193,6 +193,16 @@ void add_mesh_seeds(const std::string& dir, const std::string& base, const Mesh&
   io::write_medit(m, p + ".meshb");
   out.push_back(mesh_seed(base + ".msh41a", Format::Msh, io::read_file(p + ".ascii.msh"), m));
   out.push_back(mesh_seed(base + ".msh41b", Format::Msh, io::read_file(p + ".binary.msh"), m));
+  // With a layer index ($ElementData "lamina_layer"), some tets listed.
+  std::vector<int> layer(m.num_tet_slots());
+  for (Index t = 0; t < m.num_tet_slots(); ++t) layer[t] = t % 3 - 1;
+  io::MshWriteOptions with_layers = bin;
+  with_layers.tet2layer = &layer;
+  io::write_msh(m, p + ".layers.binary.msh", with_layers);
+  with_layers.binary = false;
+  io::write_msh(m, p + ".layers.ascii.msh", with_layers);
+  out.push_back(mesh_seed(base + ".msh41la", Format::Msh, io::read_file(p + ".layers.ascii.msh"), m));
+  out.push_back(mesh_seed(base + ".msh41lb", Format::Msh, io::read_file(p + ".layers.binary.msh"), m));
   out.push_back(mesh_seed(base + ".msh22a", Format::Msh, msh22(m, false), m));
   out.push_back(mesh_seed(base + ".msh22b", Format::Msh, msh22(m, true), m));
   out.push_back(mesh_seed(base + ".mesh", Format::Medit, io::read_file(p + ".mesh"), m));

@@ -2,7 +2,10 @@
 // (generated at test time from tests/data/msh_*.geo), and bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <map>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -557,5 +560,127 @@ TEST(MshRobustness, EveryTruncationAndByteFlipIsAnError) {
         t[at] = c;
         attempt(t);
       }
+  }
+}
+
+// ------------------------------------------------------------ layer index
+
+namespace {
+
+// Live tets by their vertices -> layer (tet2layer per slot).
+std::map<std::array<Index, 4>, int> layer_by_tet(const Mesh& m, const std::vector<int>& tet2layer) {
+  std::map<std::array<Index, 4>, int> out;
+  for (Index t = 0; t < m.num_tet_slots(); ++t) {
+    if (!m.tet_alive(t)) continue;
+    std::array<Index, 4> v;
+    std::copy_n(m.tet(t), 4, v.begin());
+    std::sort(v.begin(), v.end());
+    out[v] = t < static_cast<Index>(tet2layer.size()) ? tet2layer[t] : -1;
+  }
+  return out;
+}
+
+// sample_mesh with a layer index: tets t % 4 - 1 (so some have none), the
+// parts of each hybrid 2.
+std::vector<int> sample_layers(const Mesh& m) {
+  std::vector<int> layer(m.num_tet_slots());
+  for (Index t = 0; t < m.num_tet_slots(); ++t) layer[t] = t % 4 - 1;
+  for (const HybridElement& h : m.hybrids)
+    for (int p = 0; p < hybrid_num_parts(h.type) && h.type != HybridType::Quad; ++p) layer[h.parts[p]] = 2;
+  return layer;
+}
+
+std::string sample_with_layers() {
+  const Mesh m = sample_mesh();
+  const std::vector<int> layer = sample_layers(m);
+  io::MshWriteOptions o;
+  o.tet2layer = &layer;
+  const std::string path = tmp_dir() + "/layers.msh";
+  io::write_msh(m, path, o);
+  return io::read_file(path);
+}
+
+}  // namespace
+
+TEST(MshLayers, LayerIndexRoundTripsInAsciiAndBinary) {
+  const Mesh m = sample_mesh();
+  const std::vector<int> layer = sample_layers(m);
+  for (bool binary : {false, true}) {
+    io::MshWriteOptions o;
+    o.binary = binary;
+    o.tet2layer = &layer;
+    const std::string path = tmp_dir() + (binary ? "/l.bin.msh" : "/l.msh");
+    io::write_msh(m, path, o);
+    std::vector<int> back;
+    const Mesh r = io::read_msh(path, &back);
+    ASSERT_EQ(back.size(), static_cast<std::size_t>(r.num_tet_slots()));
+    EXPECT_EQ(layer_by_tet(r, back), layer_by_tet(m, layer)) << (binary ? "binary" : "ascii");
+    for (const HybridElement& h : r.hybrids) {
+      if (h.type != HybridType::Quad) {
+        EXPECT_EQ(h.layer, 2);
+      }
+    }
+  }
+  // Without an index nothing is written, and nothing is read.
+  const std::string path = tmp_dir() + "/none.msh";
+  io::write_msh(m, path);
+  std::vector<int> back{1, 2, 3};
+  io::read_msh(path, &back);
+  EXPECT_TRUE(back.empty());
+  EXPECT_EQ(io::read_file(path).find("$ElementData"), std::string::npos);
+}
+
+TEST(MshLayers, OtherViewsAreSkipped) {
+  std::string s = sample_with_layers();
+  s.replace(s.find("\"lamina_layer\""), 14, "\"pressure\"");
+  std::vector<int> back;
+  const Mesh r = io::parse_msh(s, "other.msh", &back);
+  EXPECT_TRUE(back.empty());
+  EXPECT_GT(r.num_live_tets(), 0);
+}
+
+TEST(MshLayers, BadLayerDataIsAnErrorAtItsLine) {
+  const std::string good = sample_with_layers();
+  const std::size_t first = line_after(good, "$ElementData", 8);  // the first entry
+  const int line = line_at(good, first);
+  {
+    std::string s = good;
+    replace_line(s, first, "99999 1");
+    expect_line_error(s, line, "element 99999 is not a volume element");
+  }
+  {
+    std::string s = good;
+    const std::string tag = s.substr(first, s.find(' ', first) - first);
+    replace_line(s, first, tag + " 1.5");
+    expect_line_error(s, line, "must be a whole number");
+    replace_line(s, first, tag + " nan");
+    expect_line_error(s, line, "");
+  }
+  {
+    std::string s = good;
+    replace_line(s, line_after(good, "$ElementData", 6), "2");  // components
+    expect_line_error(s, line - 1, "expected 1 component");  // found once the integer tags are read
+  }
+  {
+    std::string s = good;
+    const std::size_t count_at = line_after(good, "$ElementData", 7);
+    const int n = std::stoi(s.substr(count_at, s.find('\n', count_at) - count_at));
+    replace_line(s, count_at, std::to_string(n + 1));
+    expect_line_error(s, line_at(s, s.find("$EndElementData")), "section ends after");
+  }
+  {
+    // Before $Elements: the tags would refer to nothing yet.
+    std::string s = good;
+    const std::size_t a = s.find("$ElementData"), b = s.find("$EndElementData") + 16;
+    const std::string section = s.substr(a, b - a);
+    s.erase(a, b - a);
+    s.insert(s.find("$Elements"), section);
+    expect_line_error(s, line_at(s, s.find("$ElementData")) + 2, "before $Elements");
+  }
+  {
+    std::string s = good;
+    const std::size_t a = s.find("$ElementData"), b = s.find("$EndElementData") + 16;
+    s.insert(b, s.substr(a, b - a));
+    expect_line_error(s, line_at(s, s.find("$ElementData", a + 1)) + 2, "second $ElementData");
   }
 }
