@@ -163,22 +163,24 @@ void print_summary(const LayerReport& r, const std::map<Index, std::string>& nam
 // Layers already on the wall: removed with --replace-layers, else refused
 // (new columns would start under the old points and leave them in the
 // volume as slivers).
-void replace_old_layers(Mesh& m, const LayerOptions& o, const std::string& path, bool replace) {
-  const std::vector<int> depth = layer_depths(m, o.wall_tags);
+void replace_old_layers(Mesh& m, const std::vector<int>& tet2layer, const LayerOptions& o, const std::string& path,
+                        bool replace) {
+  const std::vector<int> depth = layer_depths(m, o.wall_tags, &tet2layer);
   const Index old_points = static_cast<Index>(std::count_if(depth.begin(), depth.end(), [](int d) { return d > 0; }));
   if (!replace) {
     if (old_points > 0)
       throw_error(path, ": the wall already has boundary layers (", old_points,
-                  " points on prisms standing on it): give --replace-layers to remove them first");
+                  " layer points above it): give --replace-layers to remove them first");
     return;
   }
   if (old_points == 0)
-    throw_error(path, ": --replace-layers: no prisms stand on the wall, so no old layers were found (Lamina finds "
-                "them from their prisms: write layers with --hybrid)");
-  const LayerRemoval r = remove_layers(m, o.wall_tags, o.slide_tags);
+    throw_error(path, ": --replace-layers: no old layers were found on the wall (Lamina finds them from the layer "
+                "index of its .msh output, or from prisms standing on the wall)");
+  const LayerRemoval r = remove_layers(m, o.wall_tags, o.slide_tags, &tet2layer);
   m.compact();
-  std::cout << "old layers: " << r.removed << " of " << r.points << " points removed (" << r.depth << " layers, "
-            << r.prisms << " prisms, " << r.pyramids << " pyramids)";
+  std::cout << "old layers: " << r.removed << " of " << r.points << " points removed (" << r.depth << " layers";
+  if (r.prisms + r.pyramids > 0) std::cout << ", " << r.prisms << " prisms, " << r.pyramids << " pyramids";
+  std::cout << ")";
   if (r.kept.total() > 0) std::cout << "; left in the volume: " << r.kept.total() << " (" << r.kept.summary() << ")";
   std::cout << "\n";
 }
@@ -211,7 +213,8 @@ int cmd_layers(const Context& ctx, const std::vector<std::string>& argv) {
   io::check_writable(out);
   if (args.has("--report")) io::check_writable(args.get("--report"));
 
-  Mesh m = read_any(args.positional[0]);
+  std::vector<int> old_tet2layer;
+  Mesh m = read_any(args.positional[0], &old_tet2layer);
   // Layers need a valid mesh to start from: say what is wrong instead of
   // inserting into it.
   if (const ValidityReport v = check_mesh(m); !v.ok()) {
@@ -256,12 +259,12 @@ int cmd_layers(const Context& ctx, const std::vector<std::string>& argv) {
                                              parse_double(args.get("--ref-length"), "--ref-length"));
   else
     o.first_height = parse_double(args.get("--first-height"), "--first-height");
-  replace_old_layers(m, o, args.positional[0], args.has("--replace-layers"));
+  replace_old_layers(m, old_tet2layer, o, args.positional[0], args.has("--replace-layers"));
   log::info("layers on ", o.wall_tags.size(), " wall surface(s): ", o.layers, " layers, first height ",
             o.first_height, ", growth ", o.growth);
   const LayerRun run = build_layers(m, o, args.has("--hybrid"));
   print_summary(run.report, m.surface_names, o.multi_normals);
-  write_any(m, out, false, {{"layer", layer_cell_data(m, run.tet2layer)}});
+  write_any(m, out, false, {{"layer", layer_cell_data(m, run.tet2layer)}}, &run.tet2layer);
   if (args.has("--report")) {
     const std::string path = args.get("--report");
     std::ostringstream json;

@@ -11,6 +11,8 @@ when it exits 0 and `lamina check` finds its output valid, or exits 1 or 2
 with a message. Anything else (a crash, a hang past the timeout, an exit 1
 without a message, an invalid output) is listed with its command line, and
 its output and stderr are kept. One line per run goes to OUT/results.tsv.
+40 % of the runs get a second run on their output with --replace-layers
+and options drawn afresh (case name "<case>+replace").
 
   benchmarks/layers_sweep.py LAMINA OUT [--runs N] [--seed S] [--cases a,b]
                              [--timeout SECONDS]
@@ -85,6 +87,31 @@ def draw(rng, mesh, wall, slide, h):
     return args
 
 
+def run_one(a, res, name, i, args, out):
+    """Runs lamina with args and checks its output; one line to res."""
+    start = time.time()
+    try:
+        p = subprocess.run([a.lamina, "--quiet"] + args, capture_output=True, text=True, timeout=a.timeout)
+        rc, err = p.returncode, p.stderr
+    except subprocess.TimeoutExpired:
+        rc, err = "timeout", ""
+    check = "-"
+    if rc == 0:
+        q = subprocess.run([a.lamina, "--quiet", "check", out], capture_output=True, text=True)
+        check = str(q.returncode)
+        err += q.stdout + q.stderr
+    ok = (rc == 0 and check == "0") or (rc in (1, 2) and err.strip() and "INVALID" not in err)
+    line = "\t".join(map(str, [a.seed, i, name, rc, check, "%.1f" % (time.time() - start),
+                               "ok" if ok else "FAILED", " ".join(args)]))
+    res.write(line + "\n")
+    res.flush()
+    print(line, flush=True)
+    if not ok:
+        with open(out + ".err", "w") as f:
+            f.write(err)
+    return ok
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("lamina")
@@ -106,39 +133,34 @@ def main():
         sys.exit("no case to run")
     os.environ.setdefault("ASAN_OPTIONS", "detect_leaks=0")
     rng = random.Random(a.seed)
-    failed = 0
+    failed = total = 0
     with open(os.path.join(a.out, "results.tsv"), "a") as res:
         for i in range(a.runs):
             c = rng.choice(sorted(meshes))
             wall, slide, h = CASES[c][1:4]
             out = os.path.join(a.out, f"r{a.seed}_{i}.msh")
             args = draw(rng, meshes[c], wall, slide, h) + ["-o", out, "--report", out + ".json"]
-            start = time.time()
-            try:
-                p = subprocess.run([a.lamina, "--quiet"] + args, capture_output=True, text=True, timeout=a.timeout)
-                rc, err = p.returncode, p.stderr
-            except subprocess.TimeoutExpired:
-                rc, err = "timeout", ""
-            check = "-"
-            if rc == 0:
-                q = subprocess.run([a.lamina, "--quiet", "check", out], capture_output=True, text=True)
-                check = str(q.returncode)
-                err += q.stdout + q.stderr
-            ok = (rc == 0 and check == "0") or (rc in (1, 2) and err.strip() and "INVALID" not in err)
-            line = "\t".join(map(str, [a.seed, i, c, rc, check, "%.1f" % (time.time() - start),
-                                       "ok" if ok else "FAILED", " ".join(args)]))
-            res.write(line + "\n")
-            res.flush()
-            print(line, flush=True)
-            if ok:
-                for f in (out, out + ".json"):
-                    if os.path.exists(f):
+            runs = [(c, args, out)]
+            # The output gets its layers replaced 40 % of the time
+            # (--replace-layers on it, other options drawn afresh).
+            replace = rng.random() < 0.4
+            if replace:
+                again = os.path.join(a.out, f"r{a.seed}_{i}_replaced.msh")
+                runs.append((c + "+replace", draw(rng, out, wall, slide, h) +
+                             ["--replace-layers", "-o", again, "--report", again + ".json"], again))
+            for name, run_args, run_out in runs:
+                if run_out != out and not os.path.exists(out):
+                    break  # the first run wrote nothing to replace layers in
+                ok = run_one(a, res, name, i, run_args, run_out)
+                total += 1
+                failed += not ok
+                if not ok:
+                    break
+            for _, _, run_out in runs:
+                for f in (run_out, run_out + ".json"):
+                    if os.path.exists(f) and not os.path.exists(run_out + ".err"):
                         os.remove(f)
-            else:
-                failed += 1
-                with open(out + ".err", "w") as f:
-                    f.write(err)
-    print(f"{a.runs - failed} of {a.runs} runs passed", file=sys.stderr)
+    print(f"{total - failed} of {total} runs passed ({a.runs} drawn, some with a replacement run)", file=sys.stderr)
     sys.exit(1 if failed else 0)
 
 

@@ -53,7 +53,8 @@ void collapse_targets(const Mesh& m, const Lateral& lat, const std::vector<int>&
 
 }  // namespace
 
-std::vector<int> layer_depths(const Mesh& m, const std::vector<Index>& wall_tags) {
+std::vector<int> layer_depths(const Mesh& m, const std::vector<Index>& wall_tags,
+                              const std::vector<int>* tet2layer) {
   std::vector<int> depth(m.num_verts(), -1);
   std::vector<Index> queue;
   for (Index k = 0; k < m.num_tris(); ++k)
@@ -62,6 +63,18 @@ std::vector<int> layer_depths(const Mesh& m, const std::vector<Index>& wall_tags
         const Index v = m.tri(k)[i];
         if (depth[v] < 0) depth[v] = 0, queue.push_back(v);
       }
+  if (tet2layer && !tet2layer->empty()) {
+    const Index n = std::min<Index>(m.num_tet_slots(), static_cast<Index>(tet2layer->size()));
+    for (Index t = 0; t < n; ++t) {
+      const int layer = (*tet2layer)[t];
+      if (layer < 0 || !m.tet_alive(t)) continue;
+      for (int i = 0; i < 4; ++i) {
+        int& d = depth[m.tet(t)[i]];
+        if (d != 0) d = d < 0 ? layer + 1 : std::min(d, layer + 1);
+      }
+    }
+    return depth;
+  }
   const Lateral lat(m);
   for (std::size_t q = 0; q < queue.size(); ++q) {
     const Index v = queue[q];
@@ -73,9 +86,10 @@ std::vector<int> layer_depths(const Mesh& m, const std::vector<Index>& wall_tags
   return depth;
 }
 
-LayerRemoval remove_layers(Mesh& m, const std::vector<Index>& wall_tags, const std::vector<Index>& slide_tags) {
+LayerRemoval remove_layers(Mesh& m, const std::vector<Index>& wall_tags, const std::vector<Index>& slide_tags,
+                           const std::vector<int>* tet2layer) {
   LayerRemoval r;
-  std::vector<int> depth = layer_depths(m, wall_tags);
+  std::vector<int> depth = layer_depths(m, wall_tags, tet2layer);
   const Lateral lat(m);
   // Points on a boundary other than the sliding planes stay (the wall, or a
   // surface the layers met).

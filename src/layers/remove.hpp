@@ -1,10 +1,13 @@
 // Removing the boundary layers a mesh already has, so new ones can be built
 // in their place (a regeneration cycle: `lamina layers --replace-layers`).
 //
-// The old layers are found from the mesh's prism and pyramid records (a
-// hybrid file: Lamina's --hybrid output, or another mesher's prism layers):
-// breadth first from the wall vertices over the records' edges, a vertex's
-// depth is its layer. Each layer point is collapsed into a neighbour one
+// The old layers are found from the layer index of the tets when the mesh
+// came with one (Lamina's .msh output: $ElementData "lamina_layer"): a
+// vertex of layer tets lies 1 + the lowest of their layers above the wall.
+// Else from the mesh's prism records (a --hybrid output without the index,
+// or another mesher's prism layers): breadth first from the wall vertices
+// over the prisms' lateral edges, a vertex's depth is its layer; points in
+// no recorded prism are not found then. Each layer point is collapsed into a neighbour one
 // layer lower (operators/collapse.hpp), the top layer first, so the volume
 // above comes down onto the wall and every step keeps the mesh valid. A point
 // no collapse can take (every choice would invert a tet) stays in the mesh as
@@ -27,13 +30,16 @@ struct LayerRemoval {
   StatusCounts kept;   // per point left: the last reason its collapse was declined
 };
 
-// Vertices of m's prism and pyramid records that the wall reaches, with
-// their depth (0 on the wall); -1 elsewhere.
-std::vector<int> layer_depths(const Mesh& m, const std::vector<Index>& wall_tags);
+// Per vertex: its layer above the wall (0 on the wall), -1 off the layers.
+// tet2layer (per tet slot, -1 outside the layers) is used when non-empty,
+// else the prism records.
+std::vector<int> layer_depths(const Mesh& m, const std::vector<Index>& wall_tags,
+                              const std::vector<int>* tet2layer = nullptr);
 
 // Removes the layers standing on the wall tags. Points on a sliding tag
 // collapse within it; points on any other boundary stay. m stays valid
 // (adjacency kept up to date); removed vertices are Dead until compact().
-LayerRemoval remove_layers(Mesh& m, const std::vector<Index>& wall_tags, const std::vector<Index>& slide_tags);
+LayerRemoval remove_layers(Mesh& m, const std::vector<Index>& wall_tags, const std::vector<Index>& slide_tags,
+                           const std::vector<int>* tet2layer = nullptr);
 
 }  // namespace lamina

@@ -307,11 +307,21 @@ layers)
   # Layers on a mesh that has them: refused, or replaced with --replace-layers
   # (every old point goes: the result has as many vertices as a fresh run).
   expect_exit 2 again.out "$lamina" layers l.msh --wall sphere --layers 3 --first-height 1e-3 -o again.msh
-  expect_grep 'l.msh: the wall already has boundary layers \([0-9]+ points .*give --replace-layers' again.out
+  expect_grep 'l.msh: the wall already has boundary layers \([0-9]+ layer points above it\): give --replace-layers' again.out
   test -e again.msh && fail "again.msh written by a refused run"
   expect_exit 0 again.out "$lamina" layers l.msh --wall sphere --layers 3 --first-height 2e-3 --growth 1.3 \
     --replace-layers --hybrid -o again.msh
   expect_grep '^old layers: ([0-9]+) of \1 points removed \(3 layers, [0-9]+ prisms, 0 pyramids\)$' again.out
+  # The default (tets only) output carries the layer index ($ElementData
+  # "lamina_layer"), so its layers are found without prisms, also in binary.
+  expect_exit 0 tets.out "$lamina" layers s.msh --wall sphere --layers 3 --first-height 1e-3 -o t.msh
+  expect_exit 2 tets-again.out "$lamina" layers t.msh --wall sphere --layers 3 --first-height 1e-3 -o x.msh
+  expect_grep 'already has boundary layers' tets-again.out
+  expect_exit 0 tconv.out "$lamina" convert t.msh tb.msh --binary
+  expect_exit 0 tets-again.out "$lamina" layers tb.msh --wall sphere --layers 3 --first-height 2e-3 \
+    --replace-layers -o t2.msh
+  expect_grep '^old layers: ([0-9]+) of \1 points removed \(3 layers\)$' tets-again.out
+  expect_exit 0 check-t2.out "$lamina" check t2.msh
   expect_grep 'wall 7: .* full layers on 100%' again.out
   expect_exit 0 check-again.out "$lamina" check again.msh
   expect_exit 0 info-l.out "$lamina" info l.msh
@@ -319,7 +329,7 @@ layers)
   [ "$(grep '^vertices:' info-l.out)" = "$(grep '^vertices:' info-again.out)" ] ||
     fail "replaced layers: $(grep '^vertices:' info-again.out), a fresh run has $(grep '^vertices:' info-l.out)"
   expect_exit 2 noold.out "$lamina" layers s.msh --wall sphere --layers 3 --first-height 1e-3 --replace-layers -o x.msh
-  expect_grep 'no prisms stand on the wall, so no old layers were found' noold.out
+  expect_grep 'no old layers were found on the wall' noold.out
   expect_grep '^layer 3/3' layers.out
   expect_grep 'wall 7: .* full layers on 100%' layers.out
   expect_grep '^  column skew \(deg, lateral edge to base normal\): median [0-9.e-]+, 95% [0-9.e-]+, max [0-9.e-]+$' layers.out

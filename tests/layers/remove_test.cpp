@@ -86,6 +86,39 @@ TEST(RemoveLayers, StepWithASlidingPlane) {
   EXPECT_TRUE(again.report.valid);
 }
 
+// The same with the layer index the .msh output carries: every layer point
+// is found, also those next to gap cells and merged columns that no prism
+// record holds, and all of them go.
+TEST(RemoveLayers, StepWithTheLayerIndexGoesWhole) {
+  Mesh layered = test::gmsh_case("bl_step");
+  LayerOptions o;
+  o.wall_tags = {1};
+  o.slide_tags = {3};
+  o.layers = 5;
+  o.first_height = 4e-4;
+  const Index before = layered.num_verts();
+  const LayerRun run = build_layers(layered, o, false);
+  const std::string path = std::string(LAMINA_BINARY_DIR) + "/remove_step_index.msh";
+  io::MshWriteOptions wo;
+  wo.tet2layer = &run.tet2layer;
+  io::write_msh(layered, path, wo);
+  std::vector<int> tet2layer;
+  Mesh m = io::read_mesh(path, &tet2layer);
+  std::remove(path.c_str());
+  ASSERT_EQ(tet2layer.size(), static_cast<std::size_t>(m.num_tet_slots()));
+  EXPECT_TRUE(m.hybrids.empty());  // tets only: the index alone finds them
+  const LayerRemoval r = remove_layers(m, {1}, {3}, &tet2layer);
+  test::expect_valid(m);
+  EXPECT_EQ(r.depth, 5);
+  EXPECT_EQ(r.points, layered.num_verts() - before);
+  EXPECT_EQ(r.removed, r.points);
+  EXPECT_EQ(live_verts(m), before);
+  m.compact();
+  const LayerRun again = build_layers(m, o, false);
+  EXPECT_TRUE(again.report.valid);
+  EXPECT_EQ(again.report.coverage.at(1).full_fraction, run.report.coverage.at(1).full_fraction);
+}
+
 // A mesh without prisms has no layers to remove and is left as it is.
 TEST(RemoveLayers, NothingOnATetMesh) {
   SphereCaseOptions so;
