@@ -112,27 +112,65 @@ Index LayerBuilder::conform_hybrids() {
     }
     return n;
   };
-  // The cut element i needs on its quad q: the rule where another hybrid or
-  // flexible element shares it (or, for a hybrid, where it lies on the
-  // boundary: its triangles are re-cut too), else the cut it has (what
-  // fixed tets on the other side have).
-  auto wanted_02 = [&](Index i, const Quad& q) {
+  // Quads whose cut a flexible prism settled on where the rule left it no
+  // split (its partner across takes the same): quad -> its diagonal.
+  std::map<Quad, std::array<Index, 2>> pinned;
+  auto diagonal_02 = [](const Quad& q, bool c02) {
+    return c02 ? std::array<Index, 2>{std::min(q[0], q[2]), std::max(q[0], q[2])}
+               : std::array<Index, 2>{std::min(q[1], q[3]), std::max(q[1], q[3])};
+  };
+  auto shared_open = [&](Index i, const Quad& q) {
     for (Index j : quad2elements[key(q)])
-      if (j != i && state[j] != kFixed) return rule_02(q);
+      if (j != i && state[j] != kFixed) return true;
+    return false;
+  };
+  // The cut element i needs on its quad q: a pinned one; the rule where
+  // another hybrid or flexible element shares it (or, for a hybrid, where it
+  // lies on the boundary: its triangles are re-cut too); else the cut it has
+  // (what fixed tets on the other side have).
+  auto wanted_02 = [&](Index i, const Quad& q) {
+    if (const auto p = pinned.find(key(q)); p != pinned.end()) return diagonal_02(q, true) == p->second;
+    if (shared_open(i, q)) return rule_02(q);
     Index tris[2];
     if (state[i] == kHybrid && boundary_tris(elements_[i], q, tris) == 2) return rule_02(q);
     return cut_02(m_, elements_[i], q);
   };
-  // The flexible split of prism i, if its wanted cuts allow a positive one.
-  auto flexible_split = [&](Index i, Index t[3][4]) {
-    const LayerElement& e = elements_[i];
-    Quad q[3];
-    quads_of(e, q);
-    const std::array<bool, 3> diag{wanted_02(i, q[0]), wanted_02(i, q[1]), wanted_02(i, q[2])};
-    if (!prism_split_with(e.verts.data(), diag, t)) return false;
+  auto positive_split = [&](Index i, const std::array<bool, 3>& diag, Index t[3][4]) {
+    if (!prism_split_with(elements_[i].verts.data(), diag, t)) return false;
     for (int k = 0; k < 3; ++k)
       if (orient3d_sign(m_.point(t[k][0]), m_.point(t[k][1]), m_.point(t[k][2]), m_.point(t[k][3])) <= 0) return false;
     return true;
+  };
+  // The flexible split of prism i, if its wanted cuts allow a positive one.
+  auto flexible_split = [&](Index i, Index t[3][4]) {
+    Quad q[3];
+    quads_of(elements_[i], q);
+    return positive_split(i, {wanted_02(i, q[0]), wanted_02(i, q[1]), wanted_02(i, q[2])}, t);
+  };
+  // Where the wanted cuts give no split, the other cut of one quad shared
+  // with a hybrid or flexible element may: pin it there.
+  auto settle = [&](Index i) {
+    Quad q[3];
+    quads_of(elements_[i], q);
+    const std::array<bool, 3> want{wanted_02(i, q[0]), wanted_02(i, q[1]), wanted_02(i, q[2])};
+    for (int k = 0; k < 3; ++k) {
+      if (pinned.count(key(q[k])) || !shared_open(i, q[k])) continue;
+      std::array<bool, 3> d = want;
+      d[k] = !d[k];
+      Index t[3][4];
+      if (!positive_split(i, d, t)) continue;
+      pinned[key(q[k])] = diagonal_02(q[k], d[k]);
+      return true;
+    }
+    return false;
+  };
+  // Fixed: it keeps its cuts, and pins on its quads follow them.
+  auto make_fixed = [&](Index i) {
+    state[i] = kFixed;
+    Quad q[3];
+    for (int k = 0, nq = quads_of(elements_[i], q); k < nq; ++k)
+      if (const auto p = pinned.find(key(q[k])); p != pinned.end())
+        p->second = diagonal_02(q[k], cut_02(m_, elements_[i], q[k]));
   };
   // Hybrid -> flexible -> fixed, until every element can be cut as it wants.
   for (bool changed = true; changed;) {
@@ -142,16 +180,16 @@ Index LayerBuilder::conform_hybrids() {
         Quad q[3];
         for (int k = 0, nq = quads_of(elements_[i], q); k < nq; ++k)
           if (wanted_02(i, q[k]) != rule_02(q[k])) {
-            state[i] = elements_[i].type == HybridType::Prism ? kFlexible : kFixed;
+            if (elements_[i].type == HybridType::Prism) state[i] = kFlexible;
+            else make_fixed(i);
             changed = true;
             break;
           }
       }
       Index t[3][4];
-      if (state[i] == kFlexible && !flexible_split(i, t)) {
-        state[i] = kFixed;
-        changed = true;
-      }
+      if (state[i] != kFlexible || flexible_split(i, t)) continue;
+      changed = true;
+      if (!settle(i)) make_fixed(i);
     }
   }
   Index recut = 0;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <vector>
 
 #include "io/msh.hpp"
 #include "layer_test_util.hpp"
@@ -39,6 +40,39 @@ TEST(HybridOutput, MostCubePrismsAreWrittenWhole) {
   for (Index k = 0; k < m.num_tris(); ++k) wall += m.tri2tag[k] == 1;
   EXPECT_GT(prisms, wall * 6 / 2);
   test::expect_hybrid_roundtrip(m, "conform_cube_hybrid");
+}
+
+// Sharp cases with thick layers (pyramids where columns stop or merge, gap
+// cells, a sliding plane): what is written whole and what is written as
+// re-cut tets read back as exactly these tets, and the mesh stays valid.
+TEST(HybridOutput, SharpThickLayersReadBackAsWritten) {
+  struct Case {
+    const char* name;
+    std::vector<Index> slides;
+    double h0;
+  };
+  for (const Case& c : {Case{"bl_step", {3}, 4e-4}, Case{"bl_saddle", {}, 6e-4}}) {
+    Mesh m = test::gmsh_case(c.name);
+    LayerOptions o;
+    o.wall_tags = {1};
+    o.slide_tags = c.slides;
+    o.layers = 10;
+    o.growth = 1.3;
+    o.first_height = c.h0 * 8;  // thicker than the wall cells: merges and stops
+    const LayerRun run = build_layers(m, o, true);
+    ASSERT_TRUE(run.report.valid) << c.name;
+    Index prisms = 0, pyramids = 0;
+    for (const HybridElement& h : m.hybrids) {
+      prisms += h.type == HybridType::Prism;
+      pyramids += h.type == HybridType::Pyramid;
+    }
+    EXPECT_GT(prisms, 0) << c.name;
+    if (c.slides.empty()) {
+      EXPECT_GT(pyramids, 0) << c.name;  // the saddle's stopped columns
+    }
+    test::expect_valid(m);
+    test::expect_hybrid_roundtrip(m, std::string("conform_thick_") + c.name);
+  }
 }
 
 // Layers on a mesh that already has prisms elsewhere: records the cavities

@@ -56,7 +56,8 @@ ThickRun run_case(const std::string& name, double h0, std::vector<Index> slides,
     if (h.type == HybridType::Quad) continue;
     EXPECT_TRUE(hybrid_corners_consistent(m, h.type, h.verts.data())) << "layer " << h.layer;
   }
-  EXPECT_TRUE(check_mesh(m).ok());
+  const ValidityReport after = check_mesh(m);
+  EXPECT_TRUE(after.ok()) << "after record_hybrids: " << after.summary();
   r.columns = static_cast<Index>(b.column_stops().size());
   for (ColumnStop s : b.column_stops()) r.stopped += s != ColumnStop::Active;
   for (const auto& s : b.stats()) r.merged += s.merged;
