@@ -13,14 +13,6 @@
 namespace lamina {
 namespace {
 
-LayerOptions sphere_options() {
-  LayerOptions o;
-  o.wall_tags = {7};
-  o.layers = 6;
-  o.first_height = 2e-3;
-  return o;
-}
-
 // Hybrid output on sharp geometry: prisms next to the multi-normal gap cells
 // (written as tets) are cut to what those tets need, so the rest of the wall
 // is still written as prisms; before, one such cell cascaded to its whole
@@ -81,9 +73,9 @@ TEST(HybridOutput, PrismsOfTheInputReMeshedByTheLayersAreDropped) {
   SphereCaseOptions so;
   so.n = 8;
   Mesh layered = generate_sphere_in_box(so);
-  build_layers(layered, sphere_options(), true);
+  build_layers(layered, test::sphere_wall_options(), true);
   Mesh m = test::through_file(layered, "conform_relayer");
-  const LayerRun run = build_layers(m, sphere_options(), true);
+  const LayerRun run = build_layers(m, test::sphere_wall_options(), true);
   EXPECT_TRUE(run.report.valid);
   test::expect_valid(m);
   for (Index h = 0; h < static_cast<Index>(m.hybrids.size()); ++h) EXPECT_TRUE(hybrid_intact(m, h));

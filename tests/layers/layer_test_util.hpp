@@ -14,6 +14,7 @@
 #include "base/error.hpp"
 #include "io/mesh_io.hpp"
 #include "io/msh.hpp"
+#include "layers/layers.hpp"
 #include "mesh/check.hpp"
 #include "mesh/hybrid.hpp"
 
@@ -37,6 +38,15 @@ inline Mesh gmsh_case(const std::string& name, const std::string& args = "") {
   std::remove(out.c_str());
   std::remove((out + ".log").c_str());
   return m;
+}
+
+// Layers on the sphere of generate_sphere_in_box (tag 7).
+inline LayerOptions sphere_wall_options(int layers = 6, double first_height = 2e-3) {
+  LayerOptions o;
+  o.wall_tags = {7};
+  o.layers = layers;
+  o.first_height = first_height;
+  return o;
 }
 
 // m written as MSH and read back as every command reads it (adjacency

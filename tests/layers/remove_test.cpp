@@ -18,11 +18,13 @@ Index live_verts(const Mesh& m) {
   return n;
 }
 
-LayerOptions sphere_options() {
+// The step of tests/data with its sliding side, 5 thin layers.
+LayerOptions step_options() {
   LayerOptions o;
-  o.wall_tags = {7};
-  o.layers = 6;
-  o.first_height = 2e-3;
+  o.wall_tags = {1};
+  o.slide_tags = {3};
+  o.layers = 5;
+  o.first_height = 4e-4;
   return o;
 }
 
@@ -34,7 +36,7 @@ TEST(RemoveLayers, SphereLayersComeOutAndGoBackIn) {
   so.n = 8;
   const Mesh original = generate_sphere_in_box(so);
   Mesh layered = original;
-  build_layers(layered, sphere_options(), true);
+  build_layers(layered, test::sphere_wall_options(), true);
   ASSERT_GT(layered.num_verts(), original.num_verts());
   Mesh m = test::through_file(layered, "remove_sphere");
   const std::vector<int> depth = layer_depths(m, {7});
@@ -52,7 +54,7 @@ TEST(RemoveLayers, SphereLayersComeOutAndGoBackIn) {
   EXPECT_EQ(m.num_tris(), original.num_tris());
 
   m.compact();
-  const LayerRun again = build_layers(m, sphere_options(), true);
+  const LayerRun again = build_layers(m, test::sphere_wall_options(), true);
   EXPECT_TRUE(again.report.valid);
   EXPECT_EQ(again.report.coverage.at(7).full_fraction, 1.0);
 }
@@ -62,11 +64,7 @@ TEST(RemoveLayers, SphereLayersComeOutAndGoBackIn) {
 // points only in tets stay and the layers can be built again.
 TEST(RemoveLayers, StepWithASlidingPlane) {
   Mesh layered = test::gmsh_case("bl_step");
-  LayerOptions o;
-  o.wall_tags = {1};
-  o.slide_tags = {3};
-  o.layers = 5;
-  o.first_height = 4e-4;
+  const LayerOptions o = step_options();
   const Index before = layered.num_verts();
   build_layers(layered, o, true);
   Mesh m = test::through_file(layered, "remove_step");
@@ -91,11 +89,7 @@ TEST(RemoveLayers, StepWithASlidingPlane) {
 // record holds, and all of them go.
 TEST(RemoveLayers, StepWithTheLayerIndexGoesWhole) {
   Mesh layered = test::gmsh_case("bl_step");
-  LayerOptions o;
-  o.wall_tags = {1};
-  o.slide_tags = {3};
-  o.layers = 5;
-  o.first_height = 4e-4;
+  const LayerOptions o = step_options();
   const Index before = layered.num_verts();
   const LayerRun run = build_layers(layered, o, false);
   const std::string path = std::string(LAMINA_BINARY_DIR) + "/remove_step_index.msh";
