@@ -14,6 +14,7 @@
 #include "layers/remove.hpp"
 #include "layers/run.hpp"
 #include "mesh/check.hpp"
+#include "mesh/vec3.hpp"
 
 namespace lamina::cli {
 namespace {
@@ -160,6 +161,27 @@ void print_summary(const LayerReport& r, const std::map<Index, std::string>& nam
             << " face swaps, " << vi.moves << " vertex moves)\n";
 }
 
+// Median over the wall triangles of the height of the tet on each (over
+// the triangle's size): near 1 on a plain mesh, h0 / size with layers.
+double median_wall_cell_ratio(const Mesh& m, const std::vector<Index>& wall_tags) {
+  std::vector<double> ratio;
+  for (Index k = 0; k < m.num_tris(); ++k) {
+    if (std::find(wall_tags.begin(), wall_tags.end(), m.tri2tag[k]) == wall_tags.end()) continue;
+    const FaceLink f = m.tri2face[k];
+    if (!link_is_tet(f)) continue;
+    const Index* t = m.tet(link_tet(f));
+    const Vec3 a = m.point(m.tri(k)[0]), b = m.point(m.tri(k)[1]), c = m.point(m.tri(k)[2]);
+    const Vec3 n = cross(sub(b, a), sub(c, a));
+    const double area2 = norm(n);
+    if (!(area2 > 0)) continue;
+    const double height = std::fabs(dot(sub(m.point(t[link_face(f)]), a), n)) / area2;
+    ratio.push_back(height / std::sqrt(area2 / 2));
+  }
+  if (ratio.empty()) return 1;
+  std::nth_element(ratio.begin(), ratio.begin() + static_cast<std::ptrdiff_t>(ratio.size() / 2), ratio.end());
+  return ratio[ratio.size() / 2];
+}
+
 // Layers already on the wall: removed with --replace-layers, else refused
 // (new columns would start under the old points and leave them in the
 // volume as slivers).
@@ -171,6 +193,13 @@ void replace_old_layers(Mesh& m, const std::vector<int>& tet2layer, const LayerO
     if (old_points > 0)
       throw_error(path, ": the wall already has boundary layers (", old_points,
                   " layer points above it): give --replace-layers to remove them first");
+    // Without a layer index or prisms they cannot be found; thin cells on
+    // the wall are the sign of them.
+    const double ratio = median_wall_cell_ratio(m, o.wall_tags);
+    if (ratio < 0.05)
+      log::warning(path, ": the cells on the wall are thin (median height ", ratio,
+                   " of their width): if these are old boundary layers, new ones would start under them; "
+                   "Lamina finds old layers only from the layer index of its .msh output or from prisms");
     return;
   }
   if (old_points == 0)

@@ -322,6 +322,11 @@ layers)
     --replace-layers -o t2.msh
   expect_grep '^old layers: ([0-9]+) of \1 points removed \(3 layers\)$' tets-again.out
   expect_exit 0 check-t2.out "$lamina" check t2.msh
+  # Without the index (a file from elsewhere), thin wall cells are warned of.
+  awk '/^\$ElementData/ { skip = 1 } !skip { print } /^\$EndElementData/ { skip = 0 }' t.msh > t-noindex.msh
+  expect_exit 0 noindex.out "$lamina" layers t-noindex.msh --wall sphere --layers 2 --first-height 1e-3 -o x2.msh
+  expect_grep 'warning: t-noindex.msh: the cells on the wall are thin \(median height [0-9.e-]+ of their width\)' noindex.out
+  expect_no_grep 'cells on the wall are thin' tets.out
   expect_grep 'wall 7: .* full layers on 100%' again.out
   expect_exit 0 check-again.out "$lamina" check again.msh
   expect_exit 0 info-l.out "$lamina" info l.msh
