@@ -22,15 +22,17 @@ struct Format {
   std::function<Mesh(const std::string&)> read;
 };
 
+Mesh read_msh(const std::string& path) { return io::read_msh(path); }
+
 const Format kFormats[] = {
-    {"msh41_ascii.msh", [](const Mesh& m, const std::string& p) { io::write_msh(m, p); }, io::read_msh},
+    {"msh41_ascii.msh", [](const Mesh& m, const std::string& p) { io::write_msh(m, p); }, read_msh},
     {"msh41_binary.msh",
      [](const Mesh& m, const std::string& p) {
        io::MshWriteOptions o;
        o.binary = true;
        io::write_msh(m, p, o);
      },
-     io::read_msh},
+     read_msh},
     {"medit.mesh", io::write_medit, io::read_medit},
     {"medit.meshb", io::write_medit, io::read_medit},
 };
