@@ -63,11 +63,11 @@ struct Context {
 // Creates a directory (fine if it exists); Error when it cannot.
 void make_directory(const std::string& dir);
 // Reads .msh/.mesh/.meshb through io::read_mesh, .h5 through plex; with
-// tet2layer, the layer index a .msh carries (empty when none).
+// tet2layer, the layer index a .msh or .h5 carries (empty when none).
 Mesh read_any(const std::string& path, std::vector<int>* tet2layer = nullptr);
 // Writes by extension; .vtu gets quality cell data plus extra_vtu_data
 // (per volume cell, in io::volume_cells order; ignored by other formats);
-// .msh gets tet2layer (per tet slot) as its layer index when given.
+// .msh and .h5 get tet2layer (per tet slot) as their layer index when given.
 void write_any(const Mesh& m, const std::string& path, bool msh_binary = false,
                const std::vector<io::CellArray>& extra_vtu_data = {}, const std::vector<int>* tet2layer = nullptr);
 

@@ -65,7 +65,7 @@ void make_directory(const std::string& dir) {
 Mesh read_any(const std::string& path, std::vector<int>* tet2layer) {
   log::debug("reading ", path);
   if (tet2layer) tet2layer->clear();
-  if (io::extension(path) == ".h5") return plex::read_mesh_h5(path);
+  if (io::extension(path) == ".h5") return plex::read_mesh_h5(path, tet2layer);
   return io::read_mesh(path, tet2layer);
 }
 
@@ -74,7 +74,7 @@ void write_any(const Mesh& m, const std::string& path, bool msh_binary,
   log::debug("writing ", path);
   const std::string ext = io::extension(path);
   if (ext == ".h5") {
-    plex::write_mesh_h5(m, path);
+    plex::write_mesh_h5(m, path, tet2layer);
   } else if (ext == ".vtu") {
     std::vector<io::CellArray> arrays = quality_arrays(m);
     arrays.insert(arrays.end(), extra_vtu_data.begin(), extra_vtu_data.end());

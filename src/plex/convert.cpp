@@ -43,7 +43,7 @@ struct Contribution {
   std::vector<double> vert_coords;   // stride 3
   std::vector<PetscInt> vert_refs;   // "Vertex Sets" of the owned vertices
   std::vector<PetscInt> edges;       // stride 3: 2 gids (lower first) + tag, owned edges
-  std::vector<PetscInt> tets;        // stride 5: 4 gids + tag
+  std::vector<PetscInt> tets;        // stride 6: 4 gids + tag + layer (-1: none)
   std::vector<PetscInt> tris;        // stride 4: 3 gids + tag
 };
 
@@ -68,6 +68,7 @@ PetscErrorCode contribution(DM dm, Contribution* out) {
   for (std::size_t t = 0; t < view.tet2tag.size(); ++t) {
     for (int k = 0; k < 4; ++k) out->tets.push_back(gid[view.tet2verts[4 * t + k]]);
     out->tets.push_back(view.tet2tag[t]);
+    out->tets.push_back(view.tet2layer[t]);
   }
   for (std::size_t k = 0; k < view.tri2tag.size(); ++k) {
     for (int j = 0; j < 3; ++j) out->tris.push_back(gid[view.tri2verts[3 * k + j]]);
@@ -81,7 +82,7 @@ PetscErrorCode contribution(DM dm, Contribution* out) {
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode assemble_on_root(const Contribution& all, Mesh* m) {
+PetscErrorCode assemble_on_root(const Contribution& all, Mesh* m, std::vector<int>* tet2layer) {
   PetscFunctionBeginUser;
   const std::size_t nv = all.vert_gids.size();
   std::vector<double> coords(3 * nv, 0.0);
@@ -95,9 +96,15 @@ PetscErrorCode assemble_on_root(const Contribution& all, Mesh* m) {
     refs[g] = all.vert_refs[k];
   }
   for (std::size_t g = 0; g < nv; ++g) PetscCallCXX(m->add_vertex({coords[3 * g], coords[3 * g + 1], coords[3 * g + 2]}, refs[g]));
-  for (std::size_t t = 0; t < all.tets.size() / 5; ++t) {
-    const PetscInt* e = &all.tets[5 * t];
+  bool layers = false;
+  for (std::size_t t = 0; t < all.tets.size() / 6; ++t) {
+    const PetscInt* e = &all.tets[6 * t];
     PetscCallCXX(m->add_tet(e[0], e[1], e[2], e[3], e[4]));
+    layers = layers || e[5] >= 0;
+  }
+  if (tet2layer && layers) {
+    PetscCallCXX(tet2layer->resize(all.tets.size() / 6));
+    for (std::size_t t = 0; t < tet2layer->size(); ++t) (*tet2layer)[t] = static_cast<int>(all.tets[6 * t + 5]);
   }
   for (std::size_t k = 0; k < all.tris.size() / 4; ++k) {
     const PetscInt* e = &all.tris[4 * k];
@@ -129,9 +136,9 @@ PetscErrorCode label_root_mesh(DM dm, const Mesh& m) {
 
 }  // namespace
 
-PetscErrorCode mesh_to_dmplex(MPI_Comm comm, const Mesh& m, DM* dm) {
+PetscErrorCode mesh_to_dmplex(MPI_Comm comm, const Mesh& m, DM* dm, const std::vector<int>* tet2layer) {
   PetscMPIInt rank;
-  std::vector<PetscInt> cells, tags;
+  std::vector<PetscInt> cells, tags, layers;
   std::vector<PetscReal> coords;
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
@@ -145,8 +152,13 @@ PetscErrorCode mesh_to_dmplex(MPI_Comm comm, const Mesh& m, DM* dm) {
       // Swap the first two vertices: DMPlex wants the opposite orientation.
       PetscCallCXX(cells.insert(cells.end(), {v[1], v[0], v[2], v[3]}));
       PetscCallCXX(tags.push_back(m.tet2tag.empty() ? 0 : m.tet2tag[t]));
+      if (tet2layer && !tet2layer->empty())
+        PetscCallCXX(layers.push_back(t < static_cast<Index>(tet2layer->size()) ? (*tet2layer)[t] : -1));
     }
   }
+  // Rank 0 decides whether the DM gets the layer label.
+  int with_layers = layers.empty() ? 0 : 1;
+  PetscCallMPI(MPI_Bcast(&with_layers, 1, MPI_INT, 0, comm));
   const PetscInt nc = static_cast<PetscInt>(tags.size());
   PetscCall(DMPlexCreateFromCellListPetsc(comm, 3, nc, nv, 4, PETSC_TRUE, cells.data(), 3, coords.data(), dm));
   PetscCall(PetscObjectSetName((PetscObject)*dm, "lamina"));
@@ -157,12 +169,17 @@ PetscErrorCode mesh_to_dmplex(MPI_Comm comm, const Mesh& m, DM* dm) {
   PetscInt cStart, cEnd;
   PetscCall(DMPlexGetHeightStratum(*dm, 0, &cStart, &cEnd));
   for (PetscInt c = 0; c < nc; ++c) PetscCall(DMSetLabelValue(*dm, "Cell Sets", cStart + c, tags[c]));
+  if (with_layers) {
+    PetscCall(DMCreateLabel(*dm, detail::kLayerLabel));
+    for (PetscInt c = 0; c < static_cast<PetscInt>(layers.size()); ++c)
+      if (layers[c] >= 0) PetscCall(DMSetLabelValue(*dm, detail::kLayerLabel, cStart + c, layers[c]));
+  }
   const PetscErrorCode ierr = rank == 0 ? label_root_mesh(*dm, m) : 0;
   PetscCall(detail::agree(comm, ierr));
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode dmplex_to_mesh(DM dm, Mesh* m) {
+PetscErrorCode dmplex_to_mesh(DM dm, Mesh* m, std::vector<int>* tet2layer) {
   MPI_Comm comm = PetscObjectComm((PetscObject)dm);
   PetscMPIInt rank;
   Contribution mine, all;
@@ -176,7 +193,8 @@ PetscErrorCode dmplex_to_mesh(DM dm, Mesh* m) {
   PetscCall(gather_to_root(comm, mine.vert_refs, &all.vert_refs));
   PetscCall(gather_to_root(comm, mine.edges, &all.edges));
   PetscCallCXX(*m = Mesh());
-  const PetscErrorCode ierr = rank == 0 ? assemble_on_root(all, m) : 0;
+  if (tet2layer) tet2layer->clear();
+  const PetscErrorCode ierr = rank == 0 ? assemble_on_root(all, m, tet2layer) : 0;
   PetscCall(detail::agree(comm, ierr));
   PetscFunctionReturn(0);
 }

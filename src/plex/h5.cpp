@@ -167,22 +167,22 @@ PetscErrorCode read_dmplex_h5(MPI_Comm comm, const std::string& path, DM* dm) {
   PetscFunctionReturn(0);
 }
 
-void write_mesh_h5(const Mesh& m, const std::string& path) {
+void write_mesh_h5(const Mesh& m, const std::string& path, const std::vector<int>* tet2layer) {
   detail::ErrorCapture capture;
   DM dm = nullptr;
-  PetscErrorCode ierr = mesh_to_dmplex(PETSC_COMM_SELF, m, &dm);
+  PetscErrorCode ierr = mesh_to_dmplex(PETSC_COMM_SELF, m, &dm, tet2layer);
   if (!ierr) ierr = write_dmplex_h5(dm, path);
   DMDestroy(&dm);
   detail::throw_on_petsc_error(ierr, capture, path);
 }
 
-Mesh read_mesh_h5(const std::string& path) {
+Mesh read_mesh_h5(const std::string& path, std::vector<int>* tet2layer) {
   Mesh m;
   {
     detail::ErrorCapture capture;
     DM dm = nullptr;
     PetscErrorCode ierr = read_dmplex_h5(PETSC_COMM_SELF, path, &dm);
-    if (!ierr) ierr = dmplex_to_mesh(dm, &m);
+    if (!ierr) ierr = dmplex_to_mesh(dm, &m, tet2layer);
     DMDestroy(&dm);
     detail::throw_on_petsc_error(ierr, capture, path);
   }

@@ -210,6 +210,7 @@ PetscErrorCode read_local_view(DM dm, LocalView* view) {
   PetscCallCXX(view->vert2owner.assign(owner.begin() + (view->vStart - pStart), owner.begin() + (view->vEnd - pStart)));
   PetscCallCXX(view->tet2verts.assign(4 * ncells, 0));
   PetscCallCXX(view->tet2tag.assign(ncells, 0));
+  PetscCallCXX(view->tet2layer.assign(ncells, -1));
   PetscCallCXX(view->face2interface.assign(4 * ncells, 0));
   view->tri2verts.clear();
   view->tri2tag.clear();
@@ -221,6 +222,9 @@ PetscErrorCode read_local_view(DM dm, LocalView* view) {
     PetscCall(oriented_cell(dm, *view, c, scratch, &view->tet2verts[4 * t]));
     PetscCall(label_value(dm, "Cell Sets", c, 0, &tag));
     view->tet2tag[t] = static_cast<Index>(tag);
+    PetscInt layer;
+    PetscCall(label_value(dm, kLayerLabel, c, -1, &layer));
+    view->tet2layer[t] = static_cast<int>(layer);
     PetscCall(add_cell_faces(dm, view, shared, pStart, c, t, scratch));
   }
   PetscCall(read_vertex_and_edge_sets(dm, view, owner, pStart));

@@ -23,6 +23,7 @@ struct LocalView {
   std::vector<Index> vert2ref;            // "Vertex Sets" value, 0 when none
   std::vector<PetscInt> tet2verts;        // stride 4, local vertex ids, Mesh orientation
   std::vector<Index> tet2tag;             // "Cell Sets" value, 0 when none
+  std::vector<int> tet2layer;             // "lamina_layer" value, -1 when none
   std::vector<PetscInt> tri2verts;        // stride 3: true boundary faces, outward
   std::vector<Index> tri2tag;             // "Face Sets" value, 0 when none
   std::vector<PetscInt> tri2face;         // DM face point of each triangle
@@ -55,6 +56,9 @@ PetscErrorCode label_join(DM dm, const char* name, PetscInt n, const PetscInt pt
 // failed and an error on the others when any rank failed, so no rank goes on
 // to a collective call alone.
 PetscErrorCode agree(MPI_Comm comm, PetscErrorCode ierr);
+
+// The cell label of the boundary-layer index (values >= 0; -1: none).
+constexpr const char* kLayerLabel = "lamina_layer";
 
 // Label value or fallback when the label or value is absent.
 PetscErrorCode label_value(DM dm, const char* name, PetscInt point, PetscInt fallback, PetscInt* value);

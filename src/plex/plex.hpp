@@ -7,7 +7,7 @@
 // vertices each way. Labels: "Face Sets" (boundary triangle tags), "Cell
 // Sets" (region tags), "Edge Sets" (feature edge tags, on DM edges) and
 // "Vertex Sets" (non-zero vertex references), as the Gmsh reader and PETSc
-// adaptors use. Not carried by a DM: tag names, vertex classes, hybrid
+// adaptors use; "lamina_layer" (boundary-layer index of a cell) when given. Not carried by a DM: tag names, vertex classes, hybrid
 // records; feature edges come back lower vertex number first.
 //
 // Errors: a PETSc error code; a failure on one rank is agreed on (the other
@@ -25,13 +25,18 @@ namespace lamina::plex {
 
 // Collective. Builds an interpolated serial DMPlex on comm from m, which is
 // read on rank 0 only (other ranks may pass an empty mesh); distribute after.
-// Hybrid records are not carried (the DM holds tets).
-PetscErrorCode mesh_to_dmplex(MPI_Comm comm, const Mesh& m, DM* dm);
+// Hybrid records are not carried (the DM holds tets). With a non-empty
+// tet2layer on rank 0 (per tet slot: boundary-layer index or -1), the cells
+// of the layers get it in the label "lamina_layer" (it migrates with
+// DMPlexDistribute and round-trips through HDF5).
+PetscErrorCode mesh_to_dmplex(MPI_Comm comm, const Mesh& m, DM* dm, const std::vector<int>* tet2layer = nullptr);
 
 // Collective. Gathers dm (serial or distributed) onto rank 0 as a Mesh with
 // the same vertices, tets, boundary triangles and tags; other ranks get an
 // empty mesh. Adjacency is built. Vertex order: by global vertex number.
-PetscErrorCode dmplex_to_mesh(DM dm, Mesh* m);
+// With tet2layer: rank 0 gets the "lamina_layer" value of each tet (-1 where
+// none), or an empty vector when no cell has one.
+PetscErrorCode dmplex_to_mesh(DM dm, Mesh* m, std::vector<int>* tet2layer = nullptr);
 
 // A rank's share of a distributed mesh, handed to the local operators.
 struct PartitionInterior {
@@ -91,7 +96,7 @@ PetscErrorCode read_dmplex_h5(MPI_Comm comm, const std::string& path, DM* dm);
 
 // Convenience for the CLI and tests (PETSc must be initialised): file <-> Mesh
 // through DMPlex on PETSC_COMM_SELF. Throw lamina::Error on failure.
-void write_mesh_h5(const Mesh& m, const std::string& path);
-Mesh read_mesh_h5(const std::string& path);
+void write_mesh_h5(const Mesh& m, const std::string& path, const std::vector<int>* tet2layer = nullptr);
+Mesh read_mesh_h5(const std::string& path, std::vector<int>* tet2layer = nullptr);
 
 }  // namespace lamina::plex

@@ -322,6 +322,12 @@ layers)
     --replace-layers -o t2.msh
   expect_grep '^old layers: ([0-9]+) of \1 points removed \(3 layers\)$' tets-again.out
   expect_exit 0 check-t2.out "$lamina" check t2.msh
+  # The index as the DMPlex cell label "lamina_layer" in .h5.
+  expect_exit 0 th5.out "$lamina" convert t.msh t.h5
+  expect_exit 2 th5-again.out "$lamina" layers t.h5 --wall 7 --layers 3 --first-height 1e-3 -o x.msh
+  expect_grep 'already has boundary layers' th5-again.out
+  expect_exit 0 th5-again.out "$lamina" layers t.h5 --wall 7 --layers 3 --first-height 2e-3 --replace-layers -o t3.h5
+  expect_grep '^old layers: ([0-9]+) of \1 points removed \(3 layers\)$' th5-again.out
   # Without the index (a file from elsewhere), thin wall cells are warned of.
   awk '/^\$ElementData/ { skip = 1 } !skip { print } /^\$EndElementData/ { skip = 0 }' t.msh > t-noindex.msh
   expect_exit 0 noindex.out "$lamina" layers t-noindex.msh --wall sphere --layers 2 --first-height 1e-3 -o x2.msh

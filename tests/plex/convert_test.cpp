@@ -95,6 +95,36 @@ TEST(PlexConvert, LabelsCarryTags) {
   EXPECT_EQ(test::canonical_difference(back, box), "");
 }
 
+// The boundary-layer index as the cell label "lamina_layer": set where a tet
+// has one (>= 0), read back per tet; no label without an index.
+TEST(PlexConvert, LayerIndexIsACellLabel) {
+  const Mesh box = generate_box(3);
+  std::vector<int> layers(box.num_tet_slots());
+  for (Index t = 0; t < box.num_tet_slots(); ++t) layers[t] = t % 4 - 1;
+  DM dm = nullptr;
+  ASSERT_EQ(mesh_to_dmplex(PETSC_COMM_SELF, box, &dm, &layers), 0);
+  const auto strata = test::global_stratum_sizes(dm, "lamina_layer");
+  ASSERT_EQ(strata.size(), 3u);
+  Index labelled = 0;
+  for (const auto& [value, n] : strata) labelled += n;
+  EXPECT_EQ(labelled, static_cast<Index>(std::count_if(layers.begin(), layers.end(), [](int l) { return l >= 0; })));
+  Mesh back;
+  std::vector<int> back_layers;
+  ASSERT_EQ(dmplex_to_mesh(dm, &back, &back_layers), 0);
+  DMDestroy(&dm);
+  EXPECT_EQ(test::canonical_difference(back, box), "");
+  EXPECT_EQ(back_layers, layers);  // serial: the cells keep the tet order
+
+  ASSERT_EQ(mesh_to_dmplex(PETSC_COMM_SELF, box, &dm), 0);
+  PetscBool has = PETSC_TRUE;
+  DMHasLabel(dm, "lamina_layer", &has);
+  EXPECT_FALSE(has);
+  back_layers.assign(3, 7);
+  ASSERT_EQ(dmplex_to_mesh(dm, &back, &back_layers), 0);
+  DMDestroy(&dm);
+  EXPECT_TRUE(back_layers.empty());
+}
+
 TEST(PlexConvert, SplitTetRoundTrip) {
   Mesh box = generate_box(2);
   const Index before = box.num_live_tets();

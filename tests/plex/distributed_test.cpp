@@ -317,6 +317,40 @@ TEST(PlexDistributed, BadTriangleOnOneRankFailsEveryRank) {
   DMDestroy(&dm);
 }
 
+// The layer label migrates with DMPlexDistribute and comes back with each
+// tet when the distributed DM is gathered (tets matched by their centroid).
+TEST(PlexDistributed, LayerLabelMigratesAndGathers) {
+  const Mesh box = generate_box(3);
+  auto layer_at = [](const Mesh& m, Index t) {
+    double x = 0;
+    for (int k = 0; k < 4; ++k) x += m.point(m.tet(t)[k])[0] / 4;
+    return x < 0.5 ? static_cast<int>(x * 6) : -1;  // 0, 1, 2 near x = 0, none beyond
+  };
+  std::vector<int> layers(box.num_tet_slots());
+  for (Index t = 0; t < box.num_tet_slots(); ++t) layers[t] = layer_at(box, t);
+  DM serial = nullptr, dist = nullptr;
+  const Mesh empty;
+  ASSERT_EQ(mesh_to_dmplex(PETSC_COMM_WORLD, comm_rank() == 0 ? box : empty, &serial,
+                           comm_rank() == 0 ? &layers : nullptr), 0);
+  ASSERT_EQ(DMPlexDistribute(serial, 0, nullptr, &dist), 0);
+  ASSERT_NE(dist, nullptr);
+  DMDestroy(&serial);
+  // Both ranks hold labelled cells.
+  DMLabel label = nullptr;
+  DMGetLabel(dist, "lamina_layer", &label);
+  PetscInt local = 0;
+  if (label) DMLabelGetNumValues(label, &local);
+  EXPECT_GT(local, 0) << "rank " << comm_rank();
+  Mesh gathered;
+  std::vector<int> back;
+  ASSERT_EQ(dmplex_to_mesh(dist, &gathered, &back), 0);
+  DMDestroy(&dist);
+  if (comm_rank() == 0) {
+    ASSERT_EQ(back.size(), static_cast<std::size_t>(gathered.num_tet_slots()));
+    for (Index t = 0; t < gathered.num_tet_slots(); ++t) EXPECT_EQ(back[t], layer_at(gathered, t)) << "tet " << t;
+  }
+}
+
 TEST(PlexDistributed, ParallelH5WriteReadsBackOnRankZero) {
   const Mesh box = generate_box(3);
   DM dm = distributed_box(box);

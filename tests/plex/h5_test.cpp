@@ -58,6 +58,20 @@ TEST(PlexH5, MeshRoundTripKeepsMeshAndLabels) {
   fs::remove_all(dir);
 }
 
+TEST(PlexH5, LayerIndexRoundTrips) {
+  const Mesh box = generate_box(2);
+  std::vector<int> layers(box.num_tet_slots());
+  for (Index t = 0; t < box.num_tet_slots(); ++t) layers[t] = t % 3 - 1;
+  const std::string path = std::string(LAMINA_BINARY_DIR) + "/tests/plex_h5_layers.h5";
+  write_mesh_h5(box, path, &layers);
+  std::vector<int> back;
+  const Mesh m = read_mesh_h5(path, &back);
+  EXPECT_EQ(back, layers);
+  EXPECT_EQ(m.num_live_tets(), box.num_live_tets());
+  std::remove(path.c_str());
+  std::remove((path.substr(0, path.size() - 3) + ".xmf").c_str());
+}
+
 TEST(PlexH5, XdmfDescribesTheDatasets) {
   const std::string dir = scratch_dir();
   const std::string path = dir + "/cube.h5";
