@@ -6,6 +6,7 @@
 #include "adapt/reproject.hpp"
 #include "base/log.hpp"
 #include "cli.hpp"
+#include "layers/remove.hpp"
 #include "geometry/discrete.hpp"
 #include "geometry/mapping.hpp"
 #include "geometry/occ.hpp"
@@ -119,7 +120,9 @@ int cmd_project(const Context& ctx, const std::vector<std::string>& argv) {
   if (map_mode != "gmsh" && map_mode != "nearest") throw UsageError("--map must be gmsh or nearest");
   const ReprojectOptions options = project_options(args);
   if (args.has("--output")) io::check_writable(args.get("--output"));
-  Mesh m = read_any(args.positional[0]);
+  std::vector<int> tet2layer;
+  Mesh m = read_any(args.positional[0], &tet2layer);
+  const LayerIndexByVertices old_layers(m, tet2layer);
   double map_tolerance = 1e-2;
   if (args.has("--map-tolerance")) {
     map_tolerance = parse_double(args.get("--map-tolerance"), "--map-tolerance");
@@ -145,8 +148,14 @@ int cmd_project(const Context& ctx, const std::vector<std::string>& argv) {
   const ValidityReport v = check_mesh(m);
   if (!v.ok()) std::cout << "the projected mesh is INVALID:\n" << v.summary();
   if (args.has("--output")) {
-    m.compact();  // drop the vertices the moves removed
-    write_any(m, args.get("--output"), args.has("--binary"));
+    // The layer index goes on for the tets the moves kept (cavities re-mesh
+    // the others: they lose it).
+    std::vector<int> layers = old_layers.after(m);
+    const std::vector<Index> old2new = m.compact();  // drop the vertices the moves removed
+    std::vector<int> compacted(m.num_tet_slots(), -1);
+    for (std::size_t t = 0; t < old2new.size(); ++t)
+      if (old2new[t] != kInvalid) compacted[old2new[t]] = layers[t];
+    write_any(m, args.get("--output"), args.has("--binary"), {}, old_layers.empty() ? nullptr : &compacted);
   }
   return v.ok() ? kExitOk : kExitInvalid;
 }

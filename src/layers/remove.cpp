@@ -145,4 +145,33 @@ LayerRemoval remove_layers(Mesh& m, const std::vector<Index>& wall_tags, const s
   return r;
 }
 
+namespace {
+
+std::array<Index, 4> sorted_verts(const Mesh& m, Index t) {
+  std::array<Index, 4> v;
+  std::copy_n(m.tet(t), 4, v.begin());
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+}  // namespace
+
+LayerIndexByVertices::LayerIndexByVertices(const Mesh& m, const std::vector<int>& tet2layer) {
+  const Index n = std::min<Index>(m.num_tet_slots(), static_cast<Index>(tet2layer.size()));
+  for (Index t = 0; t < n; ++t)
+    if (m.tet_alive(t) && tet2layer[t] >= 0) by_verts_.emplace_back(sorted_verts(m, t), tet2layer[t]);
+  std::sort(by_verts_.begin(), by_verts_.end());
+}
+
+std::vector<int> LayerIndexByVertices::after(const Mesh& m) const {
+  std::vector<int> out(m.num_tet_slots(), -1);
+  for (Index t = 0; t < m.num_tet_slots(); ++t) {
+    if (!m.tet_alive(t)) continue;
+    const std::array<Index, 4> key = sorted_verts(m, t);
+    const auto it = std::lower_bound(by_verts_.begin(), by_verts_.end(), std::make_pair(key, -1));
+    if (it != by_verts_.end() && it->first == key) out[t] = it->second;
+  }
+  return out;
+}
+
 }  // namespace lamina

@@ -14,6 +14,8 @@
 // a volume vertex and is counted.
 #pragma once
 
+#include <array>
+#include <utility>
 #include <vector>
 
 #include "mesh/mesh.hpp"
@@ -41,5 +43,20 @@ std::vector<int> layer_depths(const Mesh& m, const std::vector<Index>& wall_tags
 // (adjacency kept up to date); removed vertices are Dead until compact().
 LayerRemoval remove_layers(Mesh& m, const std::vector<Index>& wall_tags, const std::vector<Index>& slide_tags,
                            const std::vector<int>* tet2layer = nullptr);
+
+// The layer index across an operator that moves vertices and re-meshes
+// cavities (surface reprojection): tets keep their index when the same
+// vertices still form a tet, new tets get -1. Vertex ids must not change in
+// between (compact afterwards).
+class LayerIndexByVertices {
+ public:
+  LayerIndexByVertices(const Mesh& m, const std::vector<int>& tet2layer);
+  // Per tet slot of m: the index of the tet with the same vertices, or -1.
+  std::vector<int> after(const Mesh& m) const;
+  bool empty() const { return by_verts_.empty(); }
+
+ private:
+  std::vector<std::pair<std::array<Index, 4>, int>> by_verts_;  // sorted
+};
 
 }  // namespace lamina

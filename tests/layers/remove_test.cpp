@@ -1,6 +1,7 @@
 // Removing old layers (layers/remove.hpp).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 #include "io/msh.hpp"
@@ -8,6 +9,7 @@
 #include "layers/remove.hpp"
 #include "layers/run.hpp"
 #include "mesh/generate.hpp"
+#include "operators/reinsert.hpp"
 
 namespace lamina {
 namespace {
@@ -111,6 +113,48 @@ TEST(RemoveLayers, StepWithTheLayerIndexGoesWhole) {
   const LayerRun again = build_layers(m, o, false);
   EXPECT_TRUE(again.report.valid);
   EXPECT_EQ(again.report.coverage.at(1).full_fraction, run.report.coverage.at(1).full_fraction);
+}
+
+// Across a reinsertion move (what `lamina project` does): the tets the move
+// did not create keep their index, the cavity's new tets lose theirs unless
+// they are an old tet again, and the carried index still removes the layers.
+TEST(RemoveLayers, LayerIndexIsCarriedAcrossAMove) {
+  SphereCaseOptions so;
+  so.n = 8;
+  Mesh m = generate_sphere_in_box(so);
+  const LayerRun run = build_layers(m, test::sphere_wall_options(), false);
+  const LayerIndexByVertices before(m, run.tet2layer);
+  // A wall vertex slides a little on the sphere, through its thin layers.
+  // Far enough (most of the way to a neighbour) for the cavity to grow.
+  Index w = kInvalid, q = kInvalid;
+  for (Index k = 0; k < m.num_tris() && w == kInvalid; ++k)
+    if (m.tri2tag[k] == 7) w = m.tri(k)[0], q = m.tri(k)[1];
+  ASSERT_NE(w, kInvalid);
+  const Vec3 p = m.point(w), pq = m.point(q);
+  Vec3 target;
+  for (int d = 0; d < 3; ++d) target[d] = p[d] + 0.45 * (pq[d] - p[d]);
+  const double radius = std::sqrt(target[0] * target[0] + target[1] * target[1] + target[2] * target[2]);
+  for (double& x : target) x *= 0.5 / radius;  // back onto the sphere
+  Reinserter reinserter(m);
+  ASSERT_EQ(reinserter.move(w, target, MoveConstraint::surface(7)), Status::Applied);
+  test::expect_valid(m);
+  const std::vector<int> after = before.after(m);
+  std::vector<char> created(m.num_tet_slots(), 0);
+  for (Index t : reinserter.last_new_tets()) created[t] = 1;
+  Index kept = 0, lost = 0;
+  for (Index t = 0; t < m.num_tet_slots(); ++t) {
+    if (!m.tet_alive(t)) continue;
+    if (!created[t] && t < static_cast<Index>(run.tet2layer.size())) {
+      EXPECT_EQ(after[t], run.tet2layer[t]) << "tet " << t;
+      kept += after[t] >= 0;
+    }
+    lost += created[t] && after[t] < 0;
+  }
+  EXPECT_GT(kept, 1000);
+  EXPECT_GT(lost, 0);
+  const LayerRemoval r = remove_layers(m, {7}, {}, &after);
+  test::expect_valid(m);
+  EXPECT_GT(r.removed, r.points * 9 / 10);
 }
 
 // A mesh without prisms has no layers to remove and is left as it is.
