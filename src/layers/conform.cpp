@@ -10,7 +10,6 @@
 // reader rebuilds is then exactly this one.
 #include <algorithm>
 #include <array>
-#include <map>
 
 #include "layers/layers.hpp"
 #include "mesh/hybrid.hpp"
@@ -79,7 +78,13 @@ Index LayerBuilder::conform_hybrids() {
   // its tets.
   enum : char { kFixed, kFlexible, kHybrid };
   std::vector<char> state(ne, kFixed);
-  std::map<Quad, std::vector<Index>> quad2elements;
+  struct QuadEntry {
+    Quad key;
+    Index element;
+    int side;
+    bool operator<(const QuadEntry& o) const { return key < o.key; }
+  };
+  std::vector<QuadEntry> quad_entries;
   for (Index i = 0; i < ne; ++i) {
     const LayerElement& e = elements_[i];
     if (e.is_tet || !e.complete || e.merged) continue;
@@ -94,8 +99,9 @@ Index LayerBuilder::conform_hybrids() {
     state[i] = positive ? kHybrid : e.type == HybridType::Prism ? kFlexible : kFixed;
     if (state[i] == kFixed) continue;
     Quad q[3];
-    for (int k = 0, nq = quads_of(e, q); k < nq; ++k) quad2elements[key(q[k])].push_back(i);
+    for (int k = 0, nq = quads_of(e, q); k < nq; ++k) quad_entries.push_back({key(q[k]), i, k});
   }
+  std::sort(quad_entries.begin(), quad_entries.end());
   // Quads on the boundary (two boundary triangles) are re-cut with them.
   auto boundary_tris = [&](const LayerElement& e, const Quad& q, Index out[2]) {
     int n = 0;
@@ -112,28 +118,51 @@ Index LayerBuilder::conform_hybrids() {
     }
     return n;
   };
+  // Per element quad, found once: the element across (or none), the quad's
+  // id, whether it lies on the boundary, and the cut it has now.
+  struct Side {
+    Index partner = kInvalid, quad = kInvalid;
+    bool boundary = false, cut02 = false;
+  };
+  std::vector<std::array<Side, 3>> sides(ne);
+  Index nquads = 0;
+  for (std::size_t a = 0; a < quad_entries.size(); ++nquads) {
+    std::size_t b = a + 1;
+    while (b < quad_entries.size() && quad_entries[b].key == quad_entries[a].key) ++b;
+    for (std::size_t x = a; x < b; ++x) {
+      const Index i = quad_entries[x].element;
+      const int c = quad_entries[x].side;
+      Quad q[3];
+      quads_of(elements_[i], q);
+      Side& sd = sides[i][c];
+      sd.quad = nquads;
+      for (std::size_t y = a; y < b; ++y)
+        if (y != x) sd.partner = quad_entries[y].element;
+      Index tris[2];
+      sd.boundary = sd.partner == kInvalid && boundary_tris(elements_[i], q[c], tris) == 2;
+      sd.cut02 = cut_02(m_, elements_[i], q[c]);
+    }
+    a = b;
+  }
   // Quads whose cut a flexible prism settled on where the rule left it no
-  // split (its partner across takes the same): quad -> its diagonal.
-  std::map<Quad, std::array<Index, 2>> pinned;
+  // split (its partner across takes the same): the pinned diagonal.
+  std::vector<std::array<Index, 2>> pinned(nquads, {kInvalid, kInvalid});
   auto diagonal_02 = [](const Quad& q, bool c02) {
     return c02 ? std::array<Index, 2>{std::min(q[0], q[2]), std::max(q[0], q[2])}
                : std::array<Index, 2>{std::min(q[1], q[3]), std::max(q[1], q[3])};
   };
-  auto shared_open = [&](Index i, const Quad& q) {
-    for (Index j : quad2elements[key(q)])
-      if (j != i && state[j] != kFixed) return true;
-    return false;
-  };
-  // The cut element i needs on its quad q: a pinned one; the rule where
+  auto is_pinned = [&](const Side& sd) { return pinned[sd.quad][0] != kInvalid; };
+  auto shared_open = [&](const Side& sd) { return sd.partner != kInvalid && state[sd.partner] != kFixed; };
+  // The cut element i needs on its quad c (q): a pinned one; the rule where
   // another hybrid or flexible element shares it (or, for a hybrid, where it
   // lies on the boundary: its triangles are re-cut too); else the cut it has
   // (what fixed tets on the other side have).
-  auto wanted_02 = [&](Index i, const Quad& q) {
-    if (const auto p = pinned.find(key(q)); p != pinned.end()) return diagonal_02(q, true) == p->second;
-    if (shared_open(i, q)) return rule_02(q);
-    Index tris[2];
-    if (state[i] == kHybrid && boundary_tris(elements_[i], q, tris) == 2) return rule_02(q);
-    return cut_02(m_, elements_[i], q);
+  auto wanted_02 = [&](Index i, int c, const Quad& q) {
+    const Side& sd = sides[i][c];
+    if (is_pinned(sd)) return diagonal_02(q, true) == pinned[sd.quad];
+    if (shared_open(sd)) return rule_02(q);
+    if (state[i] == kHybrid && sd.boundary) return rule_02(q);
+    return sd.cut02;
   };
   auto positive_split = [&](Index i, const std::array<bool, 3>& diag, Index t[3][4]) {
     if (!prism_split_with(elements_[i].verts.data(), diag, t)) return false;
@@ -141,25 +170,29 @@ Index LayerBuilder::conform_hybrids() {
       if (orient3d_sign(m_.point(t[k][0]), m_.point(t[k][1]), m_.point(t[k][2]), m_.point(t[k][3])) <= 0) return false;
     return true;
   };
+  auto wanted = [&](Index i, const Quad q[3]) {
+    return std::array<bool, 3>{wanted_02(i, 0, q[0]), wanted_02(i, 1, q[1]), wanted_02(i, 2, q[2])};
+  };
   // The flexible split of prism i, if its wanted cuts allow a positive one.
   auto flexible_split = [&](Index i, Index t[3][4]) {
     Quad q[3];
     quads_of(elements_[i], q);
-    return positive_split(i, {wanted_02(i, q[0]), wanted_02(i, q[1]), wanted_02(i, q[2])}, t);
+    return positive_split(i, wanted(i, q), t);
   };
   // Where the wanted cuts give no split, the other cut of one quad shared
   // with a hybrid or flexible element may: pin it there.
   auto settle = [&](Index i) {
     Quad q[3];
     quads_of(elements_[i], q);
-    const std::array<bool, 3> want{wanted_02(i, q[0]), wanted_02(i, q[1]), wanted_02(i, q[2])};
+    const std::array<bool, 3> want = wanted(i, q);
     for (int k = 0; k < 3; ++k) {
-      if (pinned.count(key(q[k])) || !shared_open(i, q[k])) continue;
+      const Side& sd = sides[i][k];
+      if (sd.quad == kInvalid || is_pinned(sd) || !shared_open(sd)) continue;
       std::array<bool, 3> d = want;
       d[k] = !d[k];
       Index t[3][4];
       if (!positive_split(i, d, t)) continue;
-      pinned[key(q[k])] = diagonal_02(q[k], d[k]);
+      pinned[sd.quad] = diagonal_02(q[k], d[k]);
       return true;
     }
     return false;
@@ -168,9 +201,10 @@ Index LayerBuilder::conform_hybrids() {
   auto make_fixed = [&](Index i) {
     state[i] = kFixed;
     Quad q[3];
-    for (int k = 0, nq = quads_of(elements_[i], q); k < nq; ++k)
-      if (const auto p = pinned.find(key(q[k])); p != pinned.end())
-        p->second = diagonal_02(q[k], cut_02(m_, elements_[i], q[k]));
+    for (int k = 0, nq = quads_of(elements_[i], q); k < nq; ++k) {
+      const Side& sd = sides[i][k];
+      if (sd.quad != kInvalid && is_pinned(sd)) pinned[sd.quad] = diagonal_02(q[k], sd.cut02);
+    }
   };
   // Hybrid -> flexible -> fixed, until every element can be cut as it wants.
   for (bool changed = true; changed;) {
@@ -179,7 +213,7 @@ Index LayerBuilder::conform_hybrids() {
       if (state[i] == kHybrid) {
         Quad q[3];
         for (int k = 0, nq = quads_of(elements_[i], q); k < nq; ++k)
-          if (wanted_02(i, q[k]) != rule_02(q[k])) {
+          if (wanted_02(i, k, q[k]) != rule_02(q[k])) {
             if (elements_[i].type == HybridType::Prism) state[i] = kFlexible;
             else make_fixed(i);
             changed = true;
