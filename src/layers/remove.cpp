@@ -14,7 +14,7 @@ bool contains(const std::vector<Index>& tags, Index tag) { return std::find(tags
 // Per vertex, the prism lateral edges (i, i+3) at it, as a compact graph.
 struct Lateral {
   std::vector<Index> start, next;
-  Lateral(const Mesh& m) : start(m.num_verts() + 1, 0) {
+  explicit Lateral(const Mesh& m) : start(m.num_verts() + 1, 0) {
     for (const HybridElement& h : m.hybrids)
       if (h.type == HybridType::Prism)
         for (int i = 0; i < 3; ++i) ++start[h.verts[i] + 1], ++start[h.verts[i + 3] + 1];
