@@ -51,6 +51,10 @@ PetscErrorCode extract_partition_interior(DM dm, PartitionInterior* part) {
   PetscCallCXX(mark_frozen(view, &part->tet2frozen));
   PetscCallCXX(part->face2interface = view.face2interface);
   PetscCallCXX(part->vert2owner = view.vert2owner);
+  PetscBool layers = PETSC_FALSE;
+  PetscCall(DMHasLabel(dm, detail::kLayerLabel, &layers));
+  if (layers) PetscCallCXX(part->tet2layer = view.tet2layer);
+  else part->tet2layer.clear();
   PetscCall(DMPlexGetVertexNumbering(dm, &numbering));
   PetscCall(ISGetIndices(numbering, &gnum));
   const PetscInt nv = view.vEnd - view.vStart;

@@ -45,6 +45,10 @@ struct PartitionInterior {
   std::vector<PetscInt> vert2global; // global vertex number of each local vertex
   std::vector<int> vert2owner;     // owner rank of each local vertex
   std::vector<char> face2interface;  // per 4*t+i: 1 when the face lies on the partition interface
+  // Per local tet: the "lamina_layer" value (-1: none); empty when the DM has
+  // no such label. Operators that change tets leave it to the caller to
+  // carry (layers/remove.hpp, LayerIndexByVertices).
+  std::vector<int> tet2layer;
 };
 
 // Collective. Extracts this rank's cells of a distributed (overlap 0) dm.
@@ -61,7 +65,8 @@ PetscErrorCode extract_partition_interior(DM dm, PartitionInterior* part);
 // Collective. Rebuilds one distributed DMPlex from every rank's (possibly
 // changed) partition: cells keep their rank, vertices keep their global
 // number where they had one and new vertices get fresh numbers; labels
-// "Face Sets" and "Cell Sets" are rebuilt.
+// "Face Sets" and "Cell Sets" are rebuilt, and "lamina_layer" from
+// part.tet2layer when any rank has one (per tet slot of part.mesh).
 // Input rules: live tets of part.mesh are the rank's cells (dead slots are
 // skipped); a vertex with vert2global < 0, or beyond the end of vert2global,
 // is new and owned by this rank; other vertices keep vert2owner. Shared

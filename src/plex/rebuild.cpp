@@ -146,7 +146,7 @@ PetscErrorCode renumber(MPI_Comm comm, const PartitionInterior& part, Renumberin
 
 // "Cell Sets" on cells (in input order) and "Face Sets" on boundary faces.
 PetscErrorCode rebuild_labels(DM dm, const Mesh& m, const std::vector<PetscInt>& live_tets, const std::vector<PetscInt>& sorted_gids,
-                              const Renumbering& rn) {
+                              const Renumbering& rn, const std::vector<int>* tet2layer) {
   PetscInt cStart, cEnd, vStart, vEnd;
   PetscFunctionBeginUser;
   PetscCall(DMCreateLabel(dm, "Cell Sets"));
@@ -158,6 +158,14 @@ PetscErrorCode rebuild_labels(DM dm, const Mesh& m, const std::vector<PetscInt>&
              (int)live_tets.size(), (int)sorted_gids.size());
   for (std::size_t c = 0; c < live_tets.size(); ++c)
     PetscCall(DMSetLabelValue(dm, "Cell Sets", cStart + (PetscInt)c, m.tet2tag.empty() ? 0 : m.tet2tag[live_tets[c]]));
+  if (tet2layer) {
+    PetscCall(DMCreateLabel(dm, detail::kLayerLabel));
+    for (std::size_t c = 0; c < live_tets.size(); ++c) {
+      const PetscInt t = live_tets[c];
+      const int layer = t < static_cast<PetscInt>(tet2layer->size()) ? (*tet2layer)[t] : -1;
+      if (layer >= 0) PetscCall(DMSetLabelValue(dm, detail::kLayerLabel, cStart + (PetscInt)c, layer));
+    }
+  }
   auto point_of = [&](Index v) {
     return vStart + static_cast<PetscInt>(std::lower_bound(sorted_gids.begin(), sorted_gids.end(), rn.new_gid[v]) - sorted_gids.begin());
   };
@@ -229,8 +237,11 @@ PetscErrorCode rebuild_distributed(MPI_Comm comm, const PartitionInterior& part,
                                                   rn.owned_coords.data(), &vertexSF, nullptr, dm));
   PetscCall(PetscSFDestroy(&vertexSF));
   PetscCall(PetscObjectSetName((PetscObject)*dm, "lamina"));
+  // The layer label on every rank when any rank carries an index.
+  int mine = part.tet2layer.empty() ? 0 : 1, layers = 0;
+  PetscCallMPI(MPI_Allreduce(&mine, &layers, 1, MPI_INT, MPI_MAX, comm));
   PetscErrorCode ierr = check_vertex_order(*dm, m, sorted_gids, rn);
-  if (!ierr) ierr = rebuild_labels(*dm, m, live, sorted_gids, rn);
+  if (!ierr) ierr = rebuild_labels(*dm, m, live, sorted_gids, rn, layers ? &part.tet2layer : nullptr);
   int failed = ierr != 0 ? 1 : 0, any = 0;
   PetscCallMPI(MPI_Allreduce(&failed, &any, 1, MPI_INT, MPI_MAX, comm));
   if (any) PetscCall(DMDestroy(dm));  // no half-labelled DM on any rank

@@ -130,9 +130,13 @@ TEST(PlexDistributed, RebuildWithoutChangeGivesTheSameMesh) {
   DM dm = distributed_box(box);
   PartitionInterior part;
   ASSERT_EQ(extract_partition_interior(dm, &part), 0);
+  EXPECT_TRUE(part.tet2layer.empty());  // no layer label, no index
   DM rebuilt = nullptr;
   ASSERT_EQ(rebuild_distributed(PETSC_COMM_WORLD, part, &rebuilt), 0);
   EXPECT_EQ(test::check_dm(rebuilt), 0);
+  PetscBool has_layers = PETSC_TRUE;
+  DMHasLabel(rebuilt, "lamina_layer", &has_layers);
+  EXPECT_FALSE(has_layers);
   EXPECT_EQ(test::global_stratum_sizes(rebuilt, "Face Sets"), test::global_stratum_sizes(dm, "Face Sets"));
   EXPECT_EQ(test::global_stratum_sizes(rebuilt, "Cell Sets"), test::global_stratum_sizes(dm, "Cell Sets"));
   EXPECT_EQ(test::global_stratum_sizes(rebuilt, "Edge Sets"), test::global_stratum_sizes(dm, "Edge Sets"));
@@ -319,22 +323,30 @@ TEST(PlexDistributed, BadTriangleOnOneRankFailsEveryRank) {
 
 // The layer label migrates with DMPlexDistribute and comes back with each
 // tet when the distributed DM is gathered (tets matched by their centroid).
-TEST(PlexDistributed, LayerLabelMigratesAndGathers) {
-  const Mesh box = generate_box(3);
-  auto layer_at = [](const Mesh& m, Index t) {
-    double x = 0;
-    for (int k = 0; k < 4; ++k) x += m.point(m.tet(t)[k])[0] / 4;
-    return x < 0.5 ? static_cast<int>(x * 6) : -1;  // 0, 1, 2 near x = 0, none beyond
-  };
+// A layer index made up from the tet's centroid: 0, 1, 2 near x = 0, none beyond.
+int layer_at(const Mesh& m, Index t) {
+  double x = 0;
+  for (int k = 0; k < 4; ++k) x += m.point(m.tet(t)[k])[0] / 4;
+  return x < 0.5 ? static_cast<int>(x * 6) : -1;
+}
+
+// box on rank 0 with the layer_at index, distributed with overlap 0.
+DM distributed_layered_box(const Mesh& box) {
   std::vector<int> layers(box.num_tet_slots());
   for (Index t = 0; t < box.num_tet_slots(); ++t) layers[t] = layer_at(box, t);
   DM serial = nullptr, dist = nullptr;
   const Mesh empty;
-  ASSERT_EQ(mesh_to_dmplex(PETSC_COMM_WORLD, comm_rank() == 0 ? box : empty, &serial,
+  EXPECT_EQ(mesh_to_dmplex(PETSC_COMM_WORLD, comm_rank() == 0 ? box : empty, &serial,
                            comm_rank() == 0 ? &layers : nullptr), 0);
-  ASSERT_EQ(DMPlexDistribute(serial, 0, nullptr, &dist), 0);
-  ASSERT_NE(dist, nullptr);
+  EXPECT_EQ(DMPlexDistribute(serial, 0, nullptr, &dist), 0);
   DMDestroy(&serial);
+  return dist;
+}
+
+TEST(PlexDistributed, LayerLabelMigratesAndGathers) {
+  const Mesh box = generate_box(3);
+  DM dist = distributed_layered_box(box);
+  ASSERT_NE(dist, nullptr);
   // Both ranks hold labelled cells.
   DMLabel label = nullptr;
   DMGetLabel(dist, "lamina_layer", &label);
@@ -349,6 +361,28 @@ TEST(PlexDistributed, LayerLabelMigratesAndGathers) {
     ASSERT_EQ(back.size(), static_cast<std::size_t>(gathered.num_tet_slots()));
     for (Index t = 0; t < gathered.num_tet_slots(); ++t) EXPECT_EQ(back[t], layer_at(gathered, t)) << "tet " << t;
   }
+}
+
+// Partition interiors carry the index, and a rebuild labels the cells again.
+TEST(PlexDistributed, LayerLabelSurvivesExtractAndRebuild) {
+  const Mesh box = generate_box(3);
+  DM dm = distributed_layered_box(box);
+  PartitionInterior part;
+  ASSERT_EQ(extract_partition_interior(dm, &part), 0);
+  ASSERT_EQ(part.tet2layer.size(), static_cast<std::size_t>(part.mesh.num_tet_slots()));
+  for (Index t = 0; t < part.mesh.num_tet_slots(); ++t) EXPECT_EQ(part.tet2layer[t], layer_at(part.mesh, t));
+  DM rebuilt = nullptr;
+  ASSERT_EQ(rebuild_distributed(PETSC_COMM_WORLD, part, &rebuilt), 0);
+  EXPECT_EQ(test::global_stratum_sizes(rebuilt, "lamina_layer"), test::global_stratum_sizes(dm, "lamina_layer"));
+  Mesh gathered;
+  std::vector<int> back;
+  ASSERT_EQ(dmplex_to_mesh(rebuilt, &gathered, &back), 0);
+  if (comm_rank() == 0) {
+    ASSERT_EQ(back.size(), static_cast<std::size_t>(gathered.num_tet_slots()));
+    for (Index t = 0; t < gathered.num_tet_slots(); ++t) EXPECT_EQ(back[t], layer_at(gathered, t)) << "tet " << t;
+  }
+  DMDestroy(&rebuilt);
+  DMDestroy(&dm);
 }
 
 TEST(PlexDistributed, ParallelH5WriteReadsBackOnRankZero) {
