@@ -187,7 +187,7 @@ double median_wall_cell_ratio(const Mesh& m, const std::vector<Index>& wall_tags
 // volume as slivers).
 void replace_old_layers(Mesh& m, const std::vector<int>& tet2layer, const LayerOptions& o, const std::string& path,
                         bool replace) {
-  const std::vector<int> depth = layer_depths(m, o.wall_tags, &tet2layer);
+  const std::vector<int> depth = layer_depths(m, o.wall_tags, o.slide_tags, &tet2layer);
   const Index old_points = static_cast<Index>(std::count_if(depth.begin(), depth.end(), [](int d) { return d > 0; }));
   if (!replace) {
     if (old_points > 0)

@@ -51,10 +51,57 @@ void collapse_targets(const Mesh& m, const Lateral& lat, const std::vector<int>&
   std::sort(out.begin() + static_cast<std::ptrdiff_t>(own), out.end(), by_distance);
 }
 
+// Depths from the layer index, for the layers standing on these walls only.
+// A vertex of layer tets lies at level 1 + the lowest of their layers, or 0
+// on a wall (a boundary that is not a sliding plane). Going up from the
+// walls' vertices, a layer-l tet belongs to them when all its level-l
+// vertices do; its level-(l+1) vertices then do too. So another wall's
+// layers are left out, also where the walls meet.
+void depth_from_index(const Mesh& m, const std::vector<Index>& wall_tags, const std::vector<Index>& slide_tags,
+                      const std::vector<int>& tet2layer, std::vector<int>& depth) {
+  const Index n = std::min<Index>(m.num_tet_slots(), static_cast<Index>(tet2layer.size()));
+  std::vector<char> on_wall(m.num_verts(), 0), fixed(m.num_verts(), 0);
+  for (Index k = 0; k < m.num_tris(); ++k)
+    for (int i = 0; i < 3; ++i) {
+      on_wall[m.tri(k)[i]] |= contains(wall_tags, m.tri2tag[k]);
+      fixed[m.tri(k)[i]] |= !contains(slide_tags, m.tri2tag[k]);
+    }
+  std::vector<int> level(m.num_verts(), -1);
+  std::vector<std::vector<Index>> by_layer;
+  for (Index t = 0; t < n; ++t) {
+    const int layer = tet2layer[t];
+    if (layer < 0 || !m.tet_alive(t)) continue;
+    if (layer >= static_cast<int>(by_layer.size())) by_layer.resize(layer + 1);
+    by_layer[layer].push_back(t);
+    for (int i = 0; i < 4; ++i) {
+      int& l = level[m.tet(t)[i]];
+      l = l < 0 ? layer + 1 : std::min(l, layer + 1);
+    }
+  }
+  std::vector<char> ours(m.num_verts(), 0);
+  for (Index v = 0; v < m.num_verts(); ++v) {
+    if (level[v] >= 0 && fixed[v]) level[v] = 0;
+    ours[v] = on_wall[v];
+  }
+  for (int l = 0; l < static_cast<int>(by_layer.size()); ++l)
+    for (Index t : by_layer[l]) {
+      bool standing = true;
+      for (int i = 0; i < 4; ++i) {
+        const Index v = m.tet(t)[i];
+        standing = standing && (level[v] != l || ours[v]);
+      }
+      if (!standing) continue;
+      for (int i = 0; i < 4; ++i)
+        if (level[m.tet(t)[i]] == l + 1) ours[m.tet(t)[i]] = 1;
+    }
+  for (Index v = 0; v < m.num_verts(); ++v)
+    if (ours[v] && level[v] > 0) depth[v] = level[v];
+}
+
 }  // namespace
 
 std::vector<int> layer_depths(const Mesh& m, const std::vector<Index>& wall_tags,
-                              const std::vector<int>* tet2layer) {
+                              const std::vector<Index>& slide_tags, const std::vector<int>* tet2layer) {
   std::vector<int> depth(m.num_verts(), -1);
   std::vector<Index> queue;
   for (Index k = 0; k < m.num_tris(); ++k)
@@ -64,15 +111,7 @@ std::vector<int> layer_depths(const Mesh& m, const std::vector<Index>& wall_tags
         if (depth[v] < 0) depth[v] = 0, queue.push_back(v);
       }
   if (tet2layer && !tet2layer->empty()) {
-    const Index n = std::min<Index>(m.num_tet_slots(), static_cast<Index>(tet2layer->size()));
-    for (Index t = 0; t < n; ++t) {
-      const int layer = (*tet2layer)[t];
-      if (layer < 0 || !m.tet_alive(t)) continue;
-      for (int i = 0; i < 4; ++i) {
-        int& d = depth[m.tet(t)[i]];
-        if (d != 0) d = d < 0 ? layer + 1 : std::min(d, layer + 1);
-      }
-    }
+    depth_from_index(m, wall_tags, slide_tags, *tet2layer, depth);
     return depth;
   }
   const Lateral lat(m);
@@ -89,7 +128,7 @@ std::vector<int> layer_depths(const Mesh& m, const std::vector<Index>& wall_tags
 LayerRemoval remove_layers(Mesh& m, const std::vector<Index>& wall_tags, const std::vector<Index>& slide_tags,
                            const std::vector<int>* tet2layer) {
   LayerRemoval r;
-  std::vector<int> depth = layer_depths(m, wall_tags, tet2layer);
+  std::vector<int> depth = layer_depths(m, wall_tags, slide_tags, tet2layer);
   const Lateral lat(m);
   // Points on a boundary other than the sliding planes stay (the wall, or a
   // surface the layers met).

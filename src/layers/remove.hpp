@@ -32,11 +32,13 @@ struct LayerRemoval {
   StatusCounts kept;   // per point left: the last reason its collapse was declined
 };
 
-// Per vertex: its layer above the wall (0 on the wall), -1 off the layers.
-// tet2layer (per tet slot, -1 outside the layers) is used when non-empty,
-// else the prism records.
+// Per vertex: its layer above the wall (0 on the wall), -1 off the layers
+// of these walls. tet2layer (per tet slot, -1 outside the layers) is used
+// when non-empty, else the prism records. Layer points may lie on the
+// sliding tags; any other boundary is a wall (another wall's layers are not
+// counted, also where it meets these).
 std::vector<int> layer_depths(const Mesh& m, const std::vector<Index>& wall_tags,
-                              const std::vector<int>* tet2layer = nullptr);
+                              const std::vector<Index>& slide_tags = {}, const std::vector<int>* tet2layer = nullptr);
 
 // Removes the layers standing on the wall tags. Points on a sliding tag
 // collapse within it; points on any other boundary stay. m stays valid

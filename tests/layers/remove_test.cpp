@@ -1,6 +1,7 @@
 // Removing old layers (layers/remove.hpp).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -155,6 +156,23 @@ TEST(RemoveLayers, LayerIndexIsCarriedAcrossAMove) {
   const LayerRemoval r = remove_layers(m, {7}, {}, &after);
   test::expect_valid(m);
   EXPECT_GT(r.removed, r.points * 9 / 10);
+}
+
+// The index finds only the layers of the walls asked for: layers on the
+// sphere are no layers of a box side, and nothing is removed there.
+TEST(RemoveLayers, AnotherWallsLayersAreLeftAlone) {
+  SphereCaseOptions so;
+  so.n = 8;
+  Mesh m = generate_sphere_in_box(so);
+  const Index before = m.num_verts();
+  const LayerRun run = build_layers(m, test::sphere_wall_options(), false);
+  const std::vector<int> sphere = layer_depths(m, {7}, {}, &run.tet2layer);
+  EXPECT_EQ(std::count_if(sphere.begin(), sphere.end(), [](int d) { return d > 0; }), m.num_verts() - before);
+  const std::vector<int> side = layer_depths(m, {1}, {}, &run.tet2layer);
+  EXPECT_EQ(std::count_if(side.begin(), side.end(), [](int d) { return d > 0; }), 0);
+  const LayerRemoval r = remove_layers(m, {1}, {}, &run.tet2layer);
+  EXPECT_EQ(r.points, 0);
+  EXPECT_EQ(live_verts(m), m.num_verts());
 }
 
 // A mesh without prisms has no layers to remove and is left as it is.
