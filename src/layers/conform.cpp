@@ -48,18 +48,10 @@ bool cut_02(const Mesh& m, const LayerElement& e, const Quad& q) {
   return false;
 }
 
-// Are the element's tets these n (as vertex sets)?
-bool same_tets(const Mesh& m, const std::array<Index, 3>& tets, const Index t[3][4], int n) {
-  std::array<Quad, 3> want{}, have{};
-  for (int k = 0; k < n; ++k) {
-    std::copy_n(t[k], 4, want[k].begin());
-    std::copy_n(m.tet(tets[k]), 4, have[k].begin());
-    std::sort(want[k].begin(), want[k].end());
-    std::sort(have[k].begin(), have[k].end());
-  }
-  // Every wanted tet among the n it has (the tets of one element differ).
+// All n tets positive (exact).
+bool all_positive(const Mesh& m, const Index t[][4], int n) {
   for (int k = 0; k < n; ++k)
-    if (std::find(have.begin(), have.begin() + n, want[k]) == have.begin() + n) return false;
+    if (orient3d_sign(m.point(t[k][0]), m.point(t[k][1]), m.point(t[k][2]), m.point(t[k][3])) <= 0) return false;
   return true;
 }
 
@@ -92,10 +84,7 @@ Index LayerBuilder::conform_hybrids() {
     for (int p = 0; p < hybrid_num_parts(e.type); ++p) alive = alive && m_.tet_alive(e.tets[p]);
     if (!alive) continue;
     Index t[3][4];
-    const int n = canonical_split(e.type, e.verts.data(), t);
-    bool positive = true;
-    for (int k = 0; k < n && positive; ++k)
-      positive = orient3d_sign(m_.point(t[k][0]), m_.point(t[k][1]), m_.point(t[k][2]), m_.point(t[k][3])) > 0;
+    const bool positive = all_positive(m_, t, canonical_split(e.type, e.verts.data(), t));
     state[i] = positive ? kHybrid : e.type == HybridType::Prism ? kFlexible : kFixed;
     if (state[i] == kFixed) continue;
     Quad q[3];
@@ -165,10 +154,7 @@ Index LayerBuilder::conform_hybrids() {
     return sd.cut02;
   };
   auto positive_split = [&](Index i, const std::array<bool, 3>& diag, Index t[3][4]) {
-    if (!prism_split_with(elements_[i].verts.data(), diag, t)) return false;
-    for (int k = 0; k < 3; ++k)
-      if (orient3d_sign(m_.point(t[k][0]), m_.point(t[k][1]), m_.point(t[k][2]), m_.point(t[k][3])) <= 0) return false;
-    return true;
+    return prism_split_with(elements_[i].verts.data(), diag, t) && all_positive(m_, t, 3);
   };
   auto wanted = [&](Index i, const Quad q[3]) {
     return std::array<bool, 3>{wanted_02(i, 0, q[0]), wanted_02(i, 1, q[1]), wanted_02(i, 2, q[2])};
@@ -187,7 +173,7 @@ Index LayerBuilder::conform_hybrids() {
     const std::array<bool, 3> want = wanted(i, q);
     for (int k = 0; k < 3; ++k) {
       const Side& sd = sides[i][k];
-      if (sd.quad == kInvalid || is_pinned(sd) || !shared_open(sd)) continue;
+      if (is_pinned(sd) || !shared_open(sd)) continue;
       std::array<bool, 3> d = want;
       d[k] = !d[k];
       Index t[3][4];
@@ -203,7 +189,7 @@ Index LayerBuilder::conform_hybrids() {
     Quad q[3];
     for (int k = 0, nq = quads_of(elements_[i], q); k < nq; ++k) {
       const Side& sd = sides[i][k];
-      if (sd.quad != kInvalid && is_pinned(sd)) pinned[sd.quad] = diagonal_02(q[k], sd.cut02);
+      if (is_pinned(sd)) pinned[sd.quad] = diagonal_02(q[k], sd.cut02);
     }
   };
   // Hybrid -> flexible -> fixed, until every element can be cut as it wants.
@@ -232,7 +218,7 @@ Index LayerBuilder::conform_hybrids() {
     if (state[i] == kFixed) continue;
     Index t[3][4];
     const int n = state[i] == kHybrid ? canonical_split(e.type, e.verts.data(), t) : (flexible_split(i, t), 3);
-    if (same_tets(m_, e.tets, t, n)) continue;
+    if (parts_are(m_, e.tets.data(), t, n)) continue;
     const Index tag = m_.tet2tag[e.tets[0]];
     // Boundary quads of a hybrid: their triangles follow the new cut (a
     // flexible element keeps the cut it has there).

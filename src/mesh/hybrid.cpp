@@ -152,9 +152,7 @@ bool hybrid_corners_consistent(const Mesh& m, HybridType type, const Index* vert
   return true;
 }
 
-bool split_matches(const Mesh& m, HybridType type, const Index* verts, const Index* parts) {
-  Index t[3][4];
-  const int n = canonical_split(type, verts, t);
+bool parts_are(const Mesh& m, const Index* parts, const Index t[][4], int n) {
   if (n == 0) return false;
   std::vector<std::array<Index, 4>> want, have;
   for (int k = 0; k < n; ++k) {
@@ -170,6 +168,12 @@ bool split_matches(const Mesh& m, HybridType type, const Index* verts, const Ind
   std::sort(want.begin(), want.end());
   std::sort(have.begin(), have.end());
   return want == have;
+}
+
+bool split_matches(const Mesh& m, HybridType type, const Index* verts, const Index* parts) {
+  Index t[3][4];
+  const int n = canonical_split(type, verts, t);
+  return parts_are(m, parts, t, n);
 }
 
 Index add_hybrid(Mesh& m, HybridType type, const Index* verts, Index tag, Index layer) {

@@ -41,6 +41,8 @@ int canonical_split(HybridType type, const Index* verts, Index out[3][4]);
 // reader) makes of this prism or pyramid: writing it as one element and
 // reading it back then gives the same tets.
 bool split_matches(const Mesh& m, HybridType type, const Index* verts, const Index* parts);
+// True when the live tets `parts` are exactly the n tets t (as vertex sets).
+bool parts_are(const Mesh& m, const Index* parts, const Index t[][4], int n);
 
 // True when every corner of the prism or pyramid (a vertex and its three
 // neighbours in the element; the base corners of a pyramid with its apex)
