@@ -57,8 +57,6 @@ Status collapse_vertex(Mesh& m, Index v, Index u, const FrozenSet* frozen, const
   if (v < 0 || v >= nv || u < 0 || u >= nv || u == v || !m.vert_alive(v) || !m.vert_alive(u) ||
       !(options.max_surface_turn_deg >= 0 && options.max_surface_turn_deg <= 180))
     return Status::InvalidInput;
-  for (Index e = 0; e < m.num_edges(); ++e)
-    if (m.edge2verts[2 * e] == v || m.edge2verts[2 * e + 1] == v) return Status::Topology;
   thread_local std::vector<Index> ball, shell, keep, tris;
   m.ball(v, ball);
   if (ball.empty()) return Status::InvalidInput;
@@ -94,6 +92,9 @@ Status collapse_vertex(Mesh& m, Index v, Index u, const FrozenSet* frozen, const
     if (!link_is_tet(g.across_v) && !link_is_tet(g.across_u)) return Status::Topology;
     glue.push_back(g);
   }
+  // Last (a scan of all feature edges): v must be on none.
+  for (Index e = 0; e < m.num_edges(); ++e)
+    if (m.edge2verts[2 * e] == v || m.edge2verts[2 * e + 1] == v) return Status::Topology;
 
   // Apply. The triangles on u-v go (found before v turns into u).
   thread_local std::vector<Index> gone;
@@ -123,7 +124,7 @@ Status collapse_vertex(Mesh& m, Index v, Index u, const FrozenSet* frozen, const
     const Index t = link_tet(link_is_tet(g.across_u) ? g.across_u : g.across_v);
     for (int i = 0; i < 4; ++i) m.vert2tet[m.tet(t)[i]] = t;
   }
-  for (Index t : keep) m.vert2tet[u] = t;
+  if (!keep.empty()) m.vert2tet[u] = keep.back();
   m.kill_vertex(v);
   if (!m.hybrids.empty())
     m.hybrids.erase(std::remove_if(m.hybrids.begin(), m.hybrids.end(),
