@@ -11,6 +11,23 @@ namespace {
 
 bool contains(const std::vector<Index>& tags, Index tag) { return std::find(tags.begin(), tags.end(), tag) != tags.end(); }
 
+// Per vertex: on a boundary triangle that is not on a sliding plane (a wall,
+// or a surface the layers met): such points never move.
+std::vector<char> off_slide_boundary(const Mesh& m, const std::vector<Index>& slide_tags) {
+  std::vector<char> fixed(m.num_verts(), 0);
+  for (Index k = 0; k < m.num_tris(); ++k)
+    if (!contains(slide_tags, m.tri2tag[k]))
+      for (int i = 0; i < 3; ++i) fixed[m.tri(k)[i]] = 1;
+  return fixed;
+}
+
+std::array<Index, 4> sorted_verts(const Mesh& m, Index t) {
+  std::array<Index, 4> v;
+  std::copy_n(m.tet(t), 4, v.begin());
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
 // Per vertex, the prism lateral edges (i, i+3) at it, as a compact graph.
 struct Lateral {
   std::vector<Index> start, next;
@@ -60,12 +77,7 @@ void collapse_targets(const Mesh& m, const Lateral& lat, const std::vector<int>&
 void depth_from_index(const Mesh& m, const std::vector<Index>& wall_tags, const std::vector<Index>& slide_tags,
                       const std::vector<int>& tet2layer, std::vector<int>& depth) {
   const Index n = std::min<Index>(m.num_tet_slots(), static_cast<Index>(tet2layer.size()));
-  std::vector<char> on_wall(m.num_verts(), 0), fixed(m.num_verts(), 0);
-  for (Index k = 0; k < m.num_tris(); ++k)
-    for (int i = 0; i < 3; ++i) {
-      on_wall[m.tri(k)[i]] |= contains(wall_tags, m.tri2tag[k]);
-      fixed[m.tri(k)[i]] |= !contains(slide_tags, m.tri2tag[k]);
-    }
+  const std::vector<char> fixed = off_slide_boundary(m, slide_tags);
   std::vector<int> level(m.num_verts(), -1);
   std::vector<std::vector<Index>> by_layer;
   for (Index t = 0; t < n; ++t) {
@@ -78,10 +90,10 @@ void depth_from_index(const Mesh& m, const std::vector<Index>& wall_tags, const 
       l = l < 0 ? layer + 1 : std::min(l, layer + 1);
     }
   }
-  std::vector<char> ours(m.num_verts(), 0);
+  std::vector<char> ours(m.num_verts(), 0);  // of these walls: depth 0 in `depth` so far
   for (Index v = 0; v < m.num_verts(); ++v) {
     if (level[v] >= 0 && fixed[v]) level[v] = 0;
-    ours[v] = on_wall[v];
+    ours[v] = depth[v] == 0;
   }
   for (int l = 0; l < static_cast<int>(by_layer.size()); ++l)
     for (Index t : by_layer[l]) {
@@ -98,10 +110,8 @@ void depth_from_index(const Mesh& m, const std::vector<Index>& wall_tags, const 
     if (ours[v] && level[v] > 0) depth[v] = level[v];
 }
 
-}  // namespace
-
-std::vector<int> layer_depths(const Mesh& m, const std::vector<Index>& wall_tags,
-                              const std::vector<Index>& slide_tags, const std::vector<int>* tet2layer) {
+std::vector<int> depths(const Mesh& m, const std::vector<Index>& wall_tags, const std::vector<Index>& slide_tags,
+                        const std::vector<int>* tet2layer, const Lateral& lat) {
   std::vector<int> depth(m.num_verts(), -1);
   std::vector<Index> queue;
   for (Index k = 0; k < m.num_tris(); ++k)
@@ -114,7 +124,6 @@ std::vector<int> layer_depths(const Mesh& m, const std::vector<Index>& wall_tags
     depth_from_index(m, wall_tags, slide_tags, *tet2layer, depth);
     return depth;
   }
-  const Lateral lat(m);
   for (std::size_t q = 0; q < queue.size(); ++q) {
     const Index v = queue[q];
     for (Index k = lat.start[v]; k < lat.start[v + 1]; ++k) {
@@ -125,17 +134,19 @@ std::vector<int> layer_depths(const Mesh& m, const std::vector<Index>& wall_tags
   return depth;
 }
 
+}  // namespace
+
+std::vector<int> layer_depths(const Mesh& m, const std::vector<Index>& wall_tags,
+                              const std::vector<Index>& slide_tags, const std::vector<int>* tet2layer) {
+  return depths(m, wall_tags, slide_tags, tet2layer, Lateral(m));
+}
+
 LayerRemoval remove_layers(Mesh& m, const std::vector<Index>& wall_tags, const std::vector<Index>& slide_tags,
                            const std::vector<int>* tet2layer) {
   LayerRemoval r;
-  std::vector<int> depth = layer_depths(m, wall_tags, slide_tags, tet2layer);
   const Lateral lat(m);
-  // Points on a boundary other than the sliding planes stay (the wall, or a
-  // surface the layers met).
-  std::vector<char> fixed(m.num_verts(), 0);
-  for (Index k = 0; k < m.num_tris(); ++k)
-    if (!contains(slide_tags, m.tri2tag[k]))
-      for (int i = 0; i < 3; ++i) fixed[m.tri(k)[i]] = 1;
+  std::vector<int> depth = depths(m, wall_tags, slide_tags, tet2layer, lat);
+  const std::vector<char> fixed = off_slide_boundary(m, slide_tags);
   std::vector<Index> points;
   for (Index v = 0; v < m.num_verts(); ++v)
     if (depth[v] > 0 && !fixed[v] && m.vert_alive(v)) points.push_back(v);
@@ -179,21 +190,9 @@ LayerRemoval remove_layers(Mesh& m, const std::vector<Index>& wall_tags, const s
     if (left.size() == points.size()) break;
     points.swap(left);
   }
-  for (Index v : points)
-    if (m.vert_alive(v) && depth[v] > 0) r.kept.add(last[v]);
+  for (Index v : points) r.kept.add(last[v]);  // those still there
   return r;
 }
-
-namespace {
-
-std::array<Index, 4> sorted_verts(const Mesh& m, Index t) {
-  std::array<Index, 4> v;
-  std::copy_n(m.tet(t), 4, v.begin());
-  std::sort(v.begin(), v.end());
-  return v;
-}
-
-}  // namespace
 
 LayerIndexByVertices::LayerIndexByVertices(const Mesh& m, const std::vector<int>& tet2layer) {
   const Index n = std::min<Index>(m.num_tet_slots(), static_cast<Index>(tet2layer.size()));
