@@ -510,6 +510,7 @@ bool LayerBuilder::next_layer() {
   if (opt_.swap_diagonals) swap_diagonals(st);
   // Gap elements after the swaps, which re-cut face prisms only.
   collect_gap_elements(st);
+  drop_stale_input_hybrids();
   st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   log::info("layer ", layer_ + 1, "/", opt_.layers, ": inserted ", st.inserted, " of ", st.attempted, " points, ",
             st.prisms, " prisms, ", st.pyramids, " pyramids, ", st.tets, " tets, ", st.edge_elements, " edge- and ",
@@ -627,6 +628,16 @@ void LayerBuilder::run() {
   while (next_layer()) {
   }
   improve_volume();
+  drop_stale_input_hybrids();
+}
+
+// Prisms and pyramids the input had where cavities went are plain tets now
+// (the builder's own are recorded only by record_hybrids): their records go,
+// so the mesh checks valid after every layer.
+void LayerBuilder::drop_stale_input_hybrids() {
+  if (m_.hybrids.empty()) return;
+  const Index stale = drop_broken_hybrids(m_);
+  if (stale > 0) log::info("hybrid elements of the input re-meshed by the layers (now tets): ", stale);
 }
 
 void LayerBuilder::improve_volume() {

@@ -212,6 +212,7 @@ class LayerBuilder {
   Status insert_thinning(const Vec3& base, const Vec3& q, const MoveConstraint& mc, Index* nv,
                          Index quarter = kInvalid);
   void freeze_new_tets(Index w);
+  void drop_stale_input_hybrids();
   void collect_elements(LayerStats& st);
   void smooth_layer(LayerStats& st);
   void swap_diagonals(LayerStats& st);
