@@ -7,6 +7,7 @@
 #include "base/log.hpp"
 #include "cli.hpp"
 #include "layers/remove.hpp"
+#include "layers/run.hpp"
 #include "geometry/discrete.hpp"
 #include "geometry/mapping.hpp"
 #include "geometry/occ.hpp"
@@ -150,11 +151,9 @@ int cmd_project(const Context& ctx, const std::vector<std::string>& argv) {
   if (args.has("--output")) {
     // The layer index goes on for the tets the moves kept (cavities re-mesh
     // the others: they lose it).
-    std::vector<int> layers = old_layers.after(m);
+    const std::vector<int> layers = old_layers.after(m);
     const std::vector<Index> old2new = m.compact();  // drop the vertices the moves removed
-    std::vector<int> compacted(m.num_tet_slots(), -1);
-    for (std::size_t t = 0; t < old2new.size(); ++t)
-      if (old2new[t] != kInvalid) compacted[old2new[t]] = layers[t];
+    const std::vector<int> compacted = compacted_layers(layers, old2new, m.num_tet_slots());
     write_any(m, args.get("--output"), args.has("--binary"), {}, old_layers.empty() ? nullptr : &compacted);
   }
   return v.ok() ? kExitOk : kExitInvalid;

@@ -1,18 +1,14 @@
 #include "layers/run.hpp"
 
-#include "base/log.hpp"
+#include <algorithm>
+
 #include "io/vtu.hpp"
-#include "mesh/hybrid.hpp"
 
 namespace lamina {
 
 LayerRun build_layers(Mesh& m, const LayerOptions& options, bool hybrid) {
   LayerBuilder b(m, options);
   b.run();
-  // Prisms and pyramids the input had where the layers' cavities went are
-  // plain tets now: their records go before the mesh is checked.
-  const Index stale = drop_broken_hybrids(m);
-  if (stale > 0) log::info("hybrid elements of the input re-meshed by the layers (now tets): ", stale);
   LayerRun run;
   run.report = make_layer_report(m, b, options);
   if (hybrid) b.record_hybrids();
@@ -23,10 +19,17 @@ LayerRun build_layers(Mesh& m, const LayerOptions& options, bool hybrid) {
     for (Index t : e.gap_tets) slot2layer[t] = e.layer;
   }
   const std::vector<Index> old2new = m.compact();
-  run.tet2layer.assign(m.num_tet_slots(), -1);
-  for (Index t = 0; t < static_cast<Index>(old2new.size()); ++t)
-    if (old2new[t] != kInvalid) run.tet2layer[old2new[t]] = slot2layer[t];
+  run.tet2layer = compacted_layers(slot2layer, old2new, m.num_tet_slots());
   return run;
+}
+
+std::vector<int> compacted_layers(const std::vector<int>& slot2layer, const std::vector<Index>& old2new,
+                                  Index num_slots) {
+  std::vector<int> out(num_slots, -1);
+  const Index n = std::min(static_cast<Index>(old2new.size()), static_cast<Index>(slot2layer.size()));
+  for (Index t = 0; t < n; ++t)
+    if (old2new[t] != kInvalid) out[old2new[t]] = slot2layer[t];
+  return out;
 }
 
 std::vector<double> layer_cell_data(const Mesh& m, const std::vector<int>& tet2layer) {

@@ -19,6 +19,11 @@ struct LayerRun {
 // (removed vertices and tet slots go).
 LayerRun build_layers(Mesh& m, const LayerOptions& options, bool hybrid);
 
+// A per-tet-slot layer index (-1: none) carried through Mesh::compact:
+// old2new is what compact returned, num_slots the tet slots after it.
+std::vector<int> compacted_layers(const std::vector<int>& slot2layer, const std::vector<Index>& old2new,
+                                  Index num_slots);
+
 // Per volume cell as io::volume_cells(m) orders them: the layer index, -1
 // for cells outside the layers.
 std::vector<double> layer_cell_data(const Mesh& m, const std::vector<int>& tet2layer);
