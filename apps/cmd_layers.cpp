@@ -55,9 +55,10 @@ const char* kLayersUsage =
     "                      (default 0.2; 0: off; layer elements are never touched)\n"
     "  --hybrid            write prisms and pyramids (default: tets only)\n"
     "  --replace-layers    remove the layers MESH already has on the wall first\n"
-    "                      (found from its prisms: a --hybrid output, or another\n"
-    "                      mesher's prism layers), then insert the new ones; a\n"
-    "                      mesh with prisms on the wall is refused without it\n"
+    "                      (found from the layer index of a .msh or .h5 written\n"
+    "                      by Lamina, else from prisms standing on the wall),\n"
+    "                      then insert the new ones; a wall with layers is\n"
+    "                      refused without it\n"
     "  -o, --output OUT    output mesh (.msh .mesh .meshb .vtu .h5)\n"
     "  --report R.json     write the layer report as JSON\n"
     "  -h, --help          this help\n";

@@ -253,6 +253,21 @@ void skip_section(TextReader& tr, const std::string& name) {
   tr.set_offset(at + end.size());
 }
 
+// Runs a 4.1 section body through the text or binary input.
+template <typename F>
+void run4(TextReader& tr, const Format& f, Builder& b, F body) {
+  if (!f.binary) {
+    TextInput in(tr);
+    body(in, b);
+    return;
+  }
+  BinaryReader br(tr.source(), tr.text(), binary_start(tr), f.swap);
+  BinaryInput in(br, f.size_bytes);
+  in.source = tr.source();
+  body(in, b);
+  tr.set_offset(br.offset());
+}
+
 // The entries of a "lamina_layer" $ElementData: element tag, layer index.
 void read_layer_entries(MshInput& in, Builder& b, std::int64_t count) {
   in.check_count(count, in.binary() ? 12 : 4, "element data entry");
@@ -319,32 +334,8 @@ bool read_element_data(TextReader& tr, const Format& f, Builder& b) {
   }
   if (ints[1] != 1) tr.fail("$ElementData \"", kLayerView, "\": expected 1 component, found ", ints[1]);
   const std::int64_t count = ints[2];
-  if (!f.binary) {
-    TextInput in(tr);
-    read_layer_entries(in, b, count);
-    return true;
-  }
-  BinaryReader br(tr.source(), tr.text(), binary_start(tr), f.swap);
-  BinaryInput in(br, f.size_bytes);
-  in.source = tr.source();
-  read_layer_entries(in, b, count);
-  tr.set_offset(br.offset());
+  run4(tr, f, b, [count](MshInput& in, Builder& bb) { read_layer_entries(in, bb, count); });
   return true;
-}
-
-// Runs a 4.1 section body through the text or binary input.
-template <typename F>
-void run4(TextReader& tr, const Format& f, Builder& b, F body) {
-  if (!f.binary) {
-    TextInput in(tr);
-    body(in, b);
-    return;
-  }
-  BinaryReader br(tr.source(), tr.text(), binary_start(tr), f.swap);
-  BinaryInput in(br, f.size_bytes);
-  in.source = tr.source();
-  body(in, b);
-  tr.set_offset(br.offset());
 }
 
 void read_section(TextReader& tr, const Format& f, const std::string& name, Builder& b) {

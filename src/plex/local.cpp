@@ -215,6 +215,8 @@ PetscErrorCode read_local_view(DM dm, LocalView* view) {
   view->tri2verts.clear();
   view->tri2tag.clear();
   view->tri2face.clear();
+  DMLabel layer_label = nullptr;  // looked up once: it is read for every cell
+  PetscCall(DMGetLabel(dm, kLayerLabel, &layer_label));
   for (PetscInt c = view->cStart; c < view->cEnd; ++c) {
     PetscCheck(!shared[c - pStart], PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "cell %" PetscInt_FMT " is shared with another rank: the DM must be distributed with overlap 0", c);
     const Index t = static_cast<Index>(c - view->cStart);
@@ -222,8 +224,8 @@ PetscErrorCode read_local_view(DM dm, LocalView* view) {
     PetscCall(oriented_cell(dm, *view, c, scratch, &view->tet2verts[4 * t]));
     PetscCall(label_value(dm, "Cell Sets", c, 0, &tag));
     view->tet2tag[t] = static_cast<Index>(tag);
-    PetscInt layer;
-    PetscCall(label_value(dm, kLayerLabel, c, -1, &layer));
+    PetscInt layer = -1;
+    if (layer_label) PetscCall(DMLabelGetValue(layer_label, c, &layer));
     view->tet2layer[t] = static_cast<int>(layer);
     PetscCall(add_cell_faces(dm, view, shared, pStart, c, t, scratch));
   }
