@@ -25,7 +25,7 @@ std::vector<std::array<Index, N + 1>> tagged(const std::vector<Index>& a2v, cons
   return out;
 }
 
-using HybridKey = std::tuple<int, std::array<Index, 6>, Index, Index>;
+using HybridKey = std::tuple<int, std::array<Index, kMaxHybridVerts>, Index, Index>;
 std::vector<HybridKey> hybrid_keys(const Mesh& m) {
   std::vector<HybridKey> out;
   for (const auto& h : m.hybrids) out.emplace_back(static_cast<int>(h.type), h.verts, h.tag, h.layer);

@@ -84,6 +84,28 @@ void split_pyramid(const Index* v, Index out[2][4]) {
   }
 }
 
+// Gmsh hex faces, outward: bottom, top, then the sides from edge 0-1 on.
+constexpr int kHexFaces[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4},
+                                 {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
+
+// The 6 tets of a hex: every quad face is cut from its smallest vertex s,
+// so the three faces at s are cut through s and the hex is the cone from s
+// over the triangles of the three faces away from it.
+void split_hex(const Index* v, Index out[6][4]) {
+  const int s = argmin(v, 8);
+  int n = 0;
+  for (const auto& f : kHexFaces) {
+    if (f[0] == s || f[1] == s || f[2] == s || f[3] == s) continue;
+    const Index q[4] = {v[f[0]], v[f[1]], v[f[2]], v[f[3]]};
+    const int k = argmin(q, 4) % 2;  // the diagonal q[k] - q[k+2]
+    const Index a = q[k], b = q[k + 1], c = q[k + 2], d = q[(k + 3) % 4];
+    // (a, b, c) is outward, so the apex lies below it: (b, a, c, apex).
+    const Index t[2][4] = {{b, a, c, v[s]}, {c, a, d, v[s]}};
+    std::copy_n(&t[0][0], 8, &out[n][0]);
+    n += 2;
+  }
+}
+
 void split_quad(const Index* v, Index out[2][3]) {
   int k = argmin(v, 4);
   if (k == 0 || k == 2) {
@@ -122,7 +144,11 @@ bool parts_cover(const Mesh& m, const HybridElement& h) {
 
 }  // namespace
 
-int canonical_split(HybridType type, const Index* verts, Index out[3][4]) {
+int canonical_split(HybridType type, const Index* verts, Index out[kMaxHybridParts][4]) {
+  if (type == HybridType::Hex) {
+    split_hex(verts, out);
+    return 6;
+  }
   if (type == HybridType::Prism) {
     split_prism(verts, out);
     return 3;
@@ -139,8 +165,10 @@ int canonical_split(HybridType type, const Index* verts, Index out[3][4]) {
 bool hybrid_corners_consistent(const Mesh& m, HybridType type, const Index* verts) {
   static const int prism[6][4] = {{0, 1, 2, 3}, {1, 2, 0, 4}, {2, 0, 1, 5}, {3, 5, 4, 0}, {4, 3, 5, 1}, {5, 4, 3, 2}};
   static const int pyramid[4][4] = {{0, 1, 3, 4}, {1, 2, 0, 4}, {2, 3, 1, 4}, {3, 0, 2, 4}};
-  const int(*corners)[4] = type == HybridType::Prism ? prism : pyramid;
-  const int n = type == HybridType::Prism ? 6 : type == HybridType::Pyramid ? 4 : 0;
+  static const int hex[8][4] = {{0, 1, 3, 4}, {1, 2, 0, 5}, {2, 3, 1, 6}, {3, 0, 2, 7},
+                                {4, 7, 5, 0}, {5, 4, 6, 1}, {6, 5, 7, 2}, {7, 6, 4, 3}};
+  const int(*corners)[4] = type == HybridType::Prism ? prism : type == HybridType::Hex ? hex : pyramid;
+  const int n = type == HybridType::Prism ? 6 : type == HybridType::Pyramid ? 4 : type == HybridType::Hex ? 8 : 0;
   if (n == 0) return false;
   int first = 0;
   for (int k = 0; k < n; ++k) {
@@ -171,7 +199,7 @@ bool parts_are(const Mesh& m, const Index* parts, const Index t[][4], int n) {
 }
 
 bool split_matches(const Mesh& m, HybridType type, const Index* verts, const Index* parts) {
-  Index t[3][4];
+  Index t[kMaxHybridParts][4];
   const int n = canonical_split(type, verts, t);
   return parts_are(m, parts, t, n);
 }
@@ -182,14 +210,10 @@ Index add_hybrid(Mesh& m, HybridType type, const Index* verts, Index tag, Index 
   h.tag = tag;
   h.layer = layer;
   std::copy_n(verts, hybrid_num_verts(type), h.verts.begin());
-  if (type == HybridType::Prism) {
-    Index t[3][4];
-    split_prism(verts, t);
-    for (int k = 0; k < 3; ++k) h.parts[k] = m.add_tet(t[k][0], t[k][1], t[k][2], t[k][3], tag);
-  } else if (type == HybridType::Pyramid) {
-    Index t[2][4];
-    split_pyramid(verts, t);
-    for (int k = 0; k < 2; ++k) h.parts[k] = m.add_tet(t[k][0], t[k][1], t[k][2], t[k][3], tag);
+  if (type != HybridType::Quad) {
+    Index t[kMaxHybridParts][4];
+    const int n = canonical_split(type, verts, t);
+    for (int k = 0; k < n; ++k) h.parts[k] = m.add_tet(t[k][0], t[k][1], t[k][2], t[k][3], tag);
   } else {
     Index t[2][3];
     split_quad(verts, t);

@@ -1,4 +1,4 @@
-// Hybrid elements (prism, pyramid, quad face) as groups of simplices.
+// Hybrid elements (prism, pyramid, hexahedron, quad face) as groups of simplices.
 //
 // Splitting follows Dompierre et al. (the paper's [5]): each quad face is cut
 // by the diagonal from its smallest vertex id, so neighbouring elements always
@@ -33,18 +33,19 @@ Index record_hybrid(Mesh& m, HybridType type, const Index* verts, const Index* p
 // (Schonhardt's prism has no split).
 bool prism_split_with(const Index* verts, const std::array<bool, 3>& diag, Index out[3][4]);
 
-// The tets add_hybrid (and every reader) cuts a prism (3) or pyramid (2)
-// into; returns their number (0 for a quad).
-int canonical_split(HybridType type, const Index* verts, Index out[3][4]);
+// The tets add_hybrid (and every reader) cuts a prism (3), pyramid (2) or
+// hex (6: the cone from its smallest vertex) into; returns their number (0
+// for a quad).
+int canonical_split(HybridType type, const Index* verts, Index out[kMaxHybridParts][4]);
 
 // True when the tets `parts` are exactly the split add_hybrid (and so every
-// reader) makes of this prism or pyramid: writing it as one element and
+// reader) makes of this prism, pyramid or hex: writing it as one element and
 // reading it back then gives the same tets.
 bool split_matches(const Mesh& m, HybridType type, const Index* verts, const Index* parts);
 // True when the live tets `parts` are exactly the n tets t (as vertex sets).
 bool parts_are(const Mesh& m, const Index* parts, const Index t[][4], int n);
 
-// True when every corner of the prism or pyramid (a vertex and its three
+// True when every corner of the prism, pyramid or hex (a vertex and its three
 // neighbours in the element; the base corners of a pyramid with its apex)
 // makes a tet of the same, nonzero orientation (exact predicate): a solver
 // that takes the element whole then sees no inverted corner, which a valid

@@ -12,11 +12,14 @@ int hybrid_num_verts(HybridType type) {
     case HybridType::Prism: return 6;
     case HybridType::Pyramid: return 5;
     case HybridType::Quad: return 4;
+    case HybridType::Hex: return 8;
   }
   return 0;
 }
 
-int hybrid_num_parts(HybridType type) { return type == HybridType::Prism ? 3 : 2; }
+int hybrid_num_parts(HybridType type) {
+  return type == HybridType::Hex ? 6 : type == HybridType::Prism ? 3 : 2;
+}
 
 void Mesh::set_point(Index v, const Vec3& p) {
   for (int d = 0; d < 3; ++d) vert2coords[3 * v + d] = p[d];

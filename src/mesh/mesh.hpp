@@ -49,19 +49,23 @@ inline Index link_tri_index(FaceLink l) { return -l - 2; }
 // Dead: removed by an operator (no live tet references it); compact() drops it.
 enum class VertexClass : std::uint8_t { Unknown = 0, Interior, Surface, Ridge, Corner, Dead = 255 };
 
-// A prism, pyramid or quad face recorded as a group of simplices. The core
+// A prism, pyramid, hexahedron or quad face recorded as a group of simplices. The core
 // records, recovers (checks the group is still present) and writes these as
 // one element. Vertex order follows Gmsh:
 //  - Prism: bottom triangle 0,1,2 and top 3,4,5 with i+3 above i.
 //  - Pyramid: quad base 0,1,2,3 and apex 4.
+//  - Hex: bottom quad 0,1,2,3 and top 4,5,6,7 with i+4 above i.
 //  - Quad: 0,1,2,3 around the face (outward like triangles).
-enum class HybridType : std::uint8_t { Prism = 0, Pyramid = 1, Quad = 2 };
+enum class HybridType : std::uint8_t { Prism = 0, Pyramid = 1, Quad = 2, Hex = 3 };
+constexpr int kMaxHybridVerts = 8;
+constexpr int kMaxHybridParts = 6;
 
 struct HybridElement {
   HybridType type = HybridType::Prism;
-  std::array<Index, 6> verts{kInvalid, kInvalid, kInvalid, kInvalid, kInvalid, kInvalid};
-  // Tets (prism: 3, pyramid: 2) or boundary triangles (quad: 2) forming it.
-  std::array<Index, 3> parts{kInvalid, kInvalid, kInvalid};
+  std::array<Index, kMaxHybridVerts> verts{kInvalid, kInvalid, kInvalid, kInvalid,
+                                           kInvalid, kInvalid, kInvalid, kInvalid};
+  // Tets (prism: 3, pyramid: 2, hex: 6) or boundary triangles (quad: 2) forming it.
+  std::array<Index, kMaxHybridParts> parts{kInvalid, kInvalid, kInvalid, kInvalid, kInvalid, kInvalid};
   Index tag = 0;    // region tag (volume) or surface tag (quad)
   Index layer = -1; // boundary-layer index, -1 when not from a layer
 };

@@ -73,7 +73,7 @@ inline void expect_hybrid_roundtrip(const Mesh& m, const std::string& name) {
   expect_valid(back);
   EXPECT_EQ(back.vert2coords, compact.vert2coords);
   auto hybrids = [](const Mesh& x) {
-    std::multiset<std::array<Index, 6>> s;
+    std::multiset<std::array<Index, kMaxHybridVerts>> s;
     for (const auto& h : x.hybrids) s.insert(h.verts);
     return s;
   };

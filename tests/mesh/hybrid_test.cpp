@@ -180,3 +180,91 @@ TEST(Hybrid, CornerCheckFindsShearedPrismsWithAPositiveSplit) {
   EXPECT_TRUE(hybrid_corners_consistent(p, HybridType::Pyramid, q));
   EXPECT_FALSE(hybrid_corners_consistent(p, HybridType::Quad, q));
 }
+
+namespace {
+
+Mesh cube_vertices(double x0 = 0) {
+  Mesh m;
+  for (double z : {0.0, 1.0}) {
+    m.add_vertex({x0, 0, z});
+    m.add_vertex({x0 + 1, 0, z});
+    m.add_vertex({x0 + 1, 1, z});
+    m.add_vertex({x0, 1, z});
+  }
+  return m;
+}
+
+}  // namespace
+
+// Every numbering of the unit cube: 6 positive tets filling it, each face cut
+// from its smallest vertex, corners consistent, the record intact.
+TEST(Hybrid, HexSplitIsPositiveForEveryNumbering) {
+  std::vector<Index> order(8);
+  std::iota(order.begin(), order.end(), 0);
+  const Mesh base = cube_vertices();
+  const int faces[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
+  int cases = 0;
+  do {
+    Mesh m;
+    for (int i = 0; i < 8; ++i) m.add_vertex({0, 0, 0});
+    Index verts[8];
+    for (int i = 0; i < 8; ++i) {
+      verts[i] = order[i];
+      m.set_point(order[i], base.point(i));
+    }
+    const Index h = add_hybrid(m, HybridType::Hex, verts, 2);
+    ASSERT_EQ(m.num_live_tets(), 6);
+    double vol = 0;
+    for (Index t = 0; t < 6; ++t) {
+      ASSERT_GT(tet_volume(m, t), 0);
+      vol += tet_volume(m, t);
+    }
+    ASSERT_NEAR(vol, 1.0, 1e-14);
+    ASSERT_TRUE(hybrid_intact(m, h));
+    ASSERT_TRUE(split_matches(m, HybridType::Hex, verts, m.hybrids[h].parts.data()));
+    ASSERT_TRUE(hybrid_corners_consistent(m, HybridType::Hex, verts));
+    for (auto& f : faces) {
+      Index v[4] = {verts[f[0]], verts[f[1]], verts[f[2]], verts[f[3]]};
+      const int k = static_cast<int>(std::min_element(v, v + 4) - v);
+      ASSERT_EQ(quad_diagonal(m, v[0], v[1], v[2], v[3]), k % 2);
+    }
+    ++cases;
+  } while (std::next_permutation(order.begin(), order.end()));
+  EXPECT_EQ(cases, 40320);
+}
+
+TEST(Hybrid, NeighbouringHexesAndPrismsConform) {
+  // Hex 0-7 on [0,1]^3, hex on [1,2] x [0,1]^2 sharing the face x = 1, and
+  // two prisms splitting [2,3] x [0,1]^2 diagonally; ids scattered.
+  Mesh m = cube_vertices();
+  Mesh b = cube_vertices(2);
+  for (Index v = 0; v < 8; ++v) m.add_vertex(b.point(v));  // 8-15 at x in {2, 3}
+  const Index a[8] = {0, 1, 2, 3, 4, 5, 6, 7};
+  const Index h[8] = {1, 8, 11, 2, 5, 12, 15, 6};
+  const Index p1[6] = {8, 9, 10, 12, 13, 14}, p2[6] = {8, 10, 11, 12, 14, 15};
+  add_hybrid(m, HybridType::Hex, a, 1);
+  add_hybrid(m, HybridType::Hex, h, 1);
+  add_hybrid(m, HybridType::Prism, p1, 1);
+  add_hybrid(m, HybridType::Prism, p2, 1);
+  ASSERT_EQ(m.num_live_tets(), 18);
+  for (Index t = 0; t < 18; ++t) EXPECT_GT(tet_volume(m, t), 0);
+  m.build_adjacency();
+  // Half-faces with a tet across: 2 per interior face of each element's
+  // split (hex 6: the edges inside its three far faces; prism 2) plus 4 per
+  // shared quad (hex-hex, hex-prism, prism-prism); an unmatched cut leaves 4
+  // open.
+  int internal = 0;
+  for (Index t = 0; t < 18; ++t)
+    for (int i = 0; i < 4; ++i) internal += link_is_tet(m.mirror(t, i));
+  EXPECT_EQ(internal, 2 * (6 + 6 + 2 + 2) + 4 * 3);
+}
+
+TEST(Hybrid, HexCornerCheckFindsInvertedCorners) {
+  Mesh m = cube_vertices();
+  const Index v[8] = {0, 1, 2, 3, 4, 5, 6, 7};
+  EXPECT_TRUE(hybrid_corners_consistent(m, HybridType::Hex, v));
+  m.set_point(6, {1, 1, -0.5});  // a top corner pushed below the bottom
+  EXPECT_FALSE(hybrid_corners_consistent(m, HybridType::Hex, v));
+  m.set_point(6, {1.2, 1.1, 1.3});  // moved, not inverted
+  EXPECT_TRUE(hybrid_corners_consistent(m, HybridType::Hex, v));
+}
