@@ -88,22 +88,39 @@ void split_pyramid(const Index* v, Index out[2][4]) {
 constexpr int kHexFaces[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4},
                                  {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
 
-// The 6 tets of a hex: every quad face is cut from its smallest vertex s,
-// so the three faces at s are cut through s and the hex is the cone from s
-// over the triangles of the three faces away from it.
-void split_hex(const Index* v, Index out[6][4]) {
-  const int s = argmin(v, 8);
+// The cone from local vertex s over the hex faces away from it, face k cut
+// from f[k][0] to f[k][2] when d02[k]: 6 tets.
+void hex_cone(const Index* v, int s, const std::array<bool, 6>& d02, Index out[6][4]) {
   int n = 0;
-  for (const auto& f : kHexFaces) {
+  for (int k = 0; k < 6; ++k) {
+    const int* f = kHexFaces[k];
     if (f[0] == s || f[1] == s || f[2] == s || f[3] == s) continue;
     const Index q[4] = {v[f[0]], v[f[1]], v[f[2]], v[f[3]]};
-    const int k = argmin(q, 4) % 2;  // the diagonal q[k] - q[k+2]
-    const Index a = q[k], b = q[k + 1], c = q[k + 2], d = q[(k + 3) % 4];
+    const int j = d02[k] ? 0 : 1;  // the diagonal q[j] - q[j+2]
+    const Index a = q[j], b = q[j + 1], c = q[j + 2], d = q[(j + 3) % 4];
     // (a, b, c) is outward, so the apex lies below it: (b, a, c, apex).
     const Index t[2][4] = {{b, a, c, v[s]}, {c, a, d, v[s]}};
     std::copy_n(&t[0][0], 8, &out[n][0]);
     n += 2;
   }
+}
+
+// The hex's face cuts from the smallest-vertex rule.
+std::array<bool, 6> hex_rule_cuts(const Index* v) {
+  std::array<bool, 6> d{};
+  for (int k = 0; k < 6; ++k) {
+    const Index q[4] = {v[kHexFaces[k][0]], v[kHexFaces[k][1]], v[kHexFaces[k][2]], v[kHexFaces[k][3]]};
+    d[k] = argmin(q, 4) % 2 == 0;
+  }
+  return d;
+}
+
+// Every face at local vertex s is cut through s.
+bool cuts_through(int s, const std::array<bool, 6>& d02) {
+  for (int k = 0; k < 6; ++k)
+    for (int p = 0; p < 4; ++p)
+      if (kHexFaces[k][p] == s && (p % 2 == 0) != d02[k]) return false;
+  return true;
 }
 
 void split_quad(const Index* v, Index out[2][3]) {
@@ -144,9 +161,65 @@ bool parts_cover(const Mesh& m, const HybridElement& h) {
 
 }  // namespace
 
+const int (&hex_faces())[6][4] { return kHexFaces; }
+
+std::vector<HexSplit> hex_splits_with(const Index* v, const std::array<bool, 6>& d02) {
+  std::vector<HexSplit> out;
+  HexSplit t;
+  auto take = [&](const Index (*tets)[4], int from, int n) {
+    for (int k = 0; k < n; ++k) std::copy_n(tets[k], 4, t[from + k].begin());
+  };
+  // Cones from a vertex all of whose faces are cut through it.
+  for (int s = 0; s < 8; ++s)
+    if (cuts_through(s, d02)) {
+      Index c[6][4];
+      hex_cone(v, s, d02, c);
+      take(c, 0, 6);
+      out.push_back(t);
+    }
+  // Two prisms across a diagonal plane: for each pair of opposite faces
+  // (as bottom 0-3 and top 4-7 of an orientation-preserving renumbering),
+  // the plane through a diagonal of both.
+  static const int frame[3][8] = {{0, 1, 2, 3, 4, 5, 6, 7}, {0, 4, 5, 1, 3, 7, 6, 2}, {0, 3, 7, 4, 1, 2, 6, 5}};
+  std::vector<std::array<Index, 2>> cut;  // the prescribed diagonals
+  for (int k = 0; k < 6; ++k) {
+    const int* f = kHexFaces[k];
+    const Index a = v[d02[k] ? f[0] : f[1]], b = v[d02[k] ? f[2] : f[3]];
+    cut.push_back({std::min(a, b), std::max(a, b)});
+  }
+  auto is_cut = [&](Index a, Index b) {
+    return std::find(cut.begin(), cut.end(), std::array<Index, 2>{std::min(a, b), std::max(a, b)}) != cut.end();
+  };
+  for (const auto& fr : frame) {
+    Index w[8];
+    for (int i = 0; i < 8; ++i) w[i] = v[fr[i]];
+    for (int p = 0; p < 2; ++p) {
+      // Plane through w[p]-w[p+2] and w[p+4]-w[p+6].
+      if (!is_cut(w[p], w[p + 2]) || !is_cut(w[p + 4], w[p + 6])) continue;
+      const int r = p, s1 = p + 1, s2 = p + 2, s3 = (p + 3) % 4;
+      const Index A[6] = {w[r], w[s1], w[s2], w[r + 4], w[s1 + 4], w[s2 + 4]};
+      const Index B[6] = {w[r], w[s2], w[s3], w[r + 4], w[s2 + 4], w[s3 + 4]};
+      for (bool inner : {false, true}) {
+        // Quad k of a prism (k, k+1, k+4, k+3) is cut 0-2 when its k - k+4
+        // diagonal is prescribed; the inner quad (A's 2, B's 0) takes `inner`.
+        const std::array<bool, 3> da{is_cut(A[0], A[4]), is_cut(A[1], A[5]), inner};
+        const std::array<bool, 3> db{!inner, is_cut(B[1], B[5]), is_cut(B[2], B[3])};
+        Index ta[3][4], tb[3][4];
+        if (!prism_split_with(A, da, ta) || !prism_split_with(B, db, tb)) continue;
+        take(ta, 0, 3);
+        take(tb, 3, 3);
+        out.push_back(t);
+      }
+    }
+  }
+  return out;
+}
+
 int canonical_split(HybridType type, const Index* verts, Index out[kMaxHybridParts][4]) {
   if (type == HybridType::Hex) {
-    split_hex(verts, out);
+    // Every face is cut from its smallest vertex s, so the three faces at s
+    // are cut through s and the hex is the cone from s over the other three.
+    hex_cone(verts, argmin(verts, 8), hex_rule_cuts(verts), out);
     return 6;
   }
   if (type == HybridType::Prism) {

@@ -33,6 +33,18 @@ Index record_hybrid(Mesh& m, HybridType type, const Index* verts, const Index* p
 // (Schonhardt's prism has no split).
 bool prism_split_with(const Index* verts, const std::array<bool, 3>& diag, Index out[3][4]);
 
+// The faces of a hex (Gmsh order), outward: bottom, top, then the sides
+// from edge 0-1 on.
+const int (&hex_faces())[6][4];
+
+// Every split of a hex (Gmsh order) into 6 tets whose cut of face k
+// (hex_faces order) joins its corners 0 and 2 when d02[k], else 1 and 3:
+// the cones from a vertex whose three faces are all cut through it, and the
+// pairs of prisms across a diagonal plane. Empty when there is none without
+// an added point. Orientation is not checked.
+using HexSplit = std::array<std::array<Index, 4>, 6>;
+std::vector<HexSplit> hex_splits_with(const Index* verts, const std::array<bool, 6>& d02);
+
 // The tets add_hybrid (and every reader) cuts a prism (3), pyramid (2) or
 // hex (6: the cone from its smallest vertex) into; returns their number (0
 // for a quad).

@@ -268,3 +268,43 @@ TEST(Hybrid, HexCornerCheckFindsInvertedCorners) {
   m.set_point(6, {1.2, 1.1, 1.3});  // moved, not inverted
   EXPECT_TRUE(hybrid_corners_consistent(m, HybridType::Hex, v));
 }
+
+// Every one of the 64 ways to cut a cube's faces: each split found is 6
+// positive tets filling the cube with exactly those cuts. The cube has 74
+// triangulations without an added point (De Loera, Rambau, Santos); they
+// realise 46 of the 64 cut patterns (counted by brute force over all sets
+// of corner tets), so 18 patterns have none.
+TEST(Hybrid, HexSplitsWithPrescribedCuts) {
+  const Mesh m = cube_vertices();
+  const Index v[8] = {0, 1, 2, 3, 4, 5, 6, 7};
+  const auto& faces = hex_faces();
+  int none = 0;
+  for (int code = 0; code < 64; ++code) {
+    std::array<bool, 6> d{};
+    for (int k = 0; k < 6; ++k) d[k] = (code >> k) & 1;
+    const std::vector<HexSplit> splits = hex_splits_with(v, d);
+    none += splits.empty();
+    for (const HexSplit& s : splits) {
+      Mesh x = m;
+      double vol = 0;
+      for (const auto& t : s) {
+        ASSERT_GT(orient3d_sign(x.point(t[0]), x.point(t[1]), x.point(t[2]), x.point(t[3])), 0) << code;
+        const Index id = x.add_tet(t[0], t[1], t[2], t[3], 1);
+        vol += tet_volume(x, id);
+      }
+      ASSERT_NEAR(vol, 1.0, 1e-14) << code;
+      for (int k = 0; k < 6; ++k) {
+        const int* f = faces[k];
+        ASSERT_EQ(quad_diagonal(x, f[0], f[1], f[2], f[3]), d[k] ? 0 : 1) << "config " << code << " face " << k;
+      }
+    }
+  }
+  EXPECT_EQ(none, 18);
+  // The rule's cuts: the canonical split is among them.
+  Index t[kMaxHybridParts][4];
+  canonical_split(HybridType::Hex, v, t);
+  std::array<bool, 6> rule{};
+  for (int k = 0; k < 6; ++k) rule[k] = std::min({faces[k][0], faces[k][1], faces[k][2], faces[k][3]}) == faces[k][0] ||
+                                        std::min({faces[k][0], faces[k][1], faces[k][2], faces[k][3]}) == faces[k][2];
+  EXPECT_FALSE(hex_splits_with(v, rule).empty());
+}
