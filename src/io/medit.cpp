@@ -14,42 +14,13 @@ namespace lamina::io {
 namespace medit_detail {
 namespace {
 
-struct BlockInfo {
-  int verts;
-  int keyword;
-  const char* name;
-  const char* element;
-};
-constexpr BlockInfo kBlocks[kNumBlocks] = {
-    {6, kPrisms, "Prisms", "prism"},           {5, kPyramids, "Pyramids", "pyramid"},
-    {4, kTetrahedra, "Tetrahedra", "tetrahedron"}, {4, kQuadrilaterals, "Quadrilaterals", "quadrilateral"},
-    {3, kTriangles, "Triangles", "triangle"},  {2, kEdges, "Edges", "edge"},
-};
-
-struct Unsupported {
-  int code;
-  const char* name;
-};
-constexpr Unsupported kUnsupported[] = {{kHexahedra, "Hexahedra"},
-                                        {kTrianglesP2, "TrianglesP2"},
-                                        {kQuadrilateralsQ2, "QuadrilateralsQ2"},
-                                        {kTetrahedraP2, "TetrahedraP2"},
-                                        {kHexahedraQ2, "HexahedraQ2"}};
-
-std::string location(const MeditData& d, std::int64_t where) {
-  std::ostringstream os;
-  if (d.binary) os << d.source << ": byte " << where << ": ";
-  else os << d.source << ":" << where << ": ";
-  return os.str();
-}
-
-
 // Vertex order. medit (libMeshb) prisms are bottom triangle 0,1,2 and top
-// 3,4,5 with i+3 above i; pyramids are quad base 0,1,2,3 and apex 4: the same
-// slots as Gmsh, so the index map is the identity. The handedness of the
-// base is normalised by geometry to Gmsh's (base normal, by the right-hand
-// rule, pointing into the element, like face 0,1,2 of a positive tet):
-// elements given with the opposite base orientation are mirrored.
+// 3,4,5 with i+3 above i; pyramids are quad base 0,1,2,3 and apex 4;
+// hexahedra are bottom quad 0,1,2,3 and top 4,5,6,7 with i+4 above i: the
+// same slots as Gmsh, so the index map is the identity. The handedness of
+// the base is normalised by geometry to Gmsh's (base normal, by the
+// right-hand rule, pointing into the element, like face 0,1,2 of a positive
+// tet): elements given with the opposite base orientation are mirrored.
 void orient_prism(const Mesh& m, Index* v) {
   Vec3 p[6];
   for (int i = 0; i < 6; ++i) p[i] = m.point(v[i]);
@@ -71,12 +42,73 @@ void orient_pyramid(const Mesh& m, Index* v) {
   if (dot(n, h) < 0) std::swap(v[1], v[3]);
 }
 
+// The bottom's normal (from its diagonals) against bottom-to-top centroids;
+// mirrored by swapping 1 <-> 3 and 5 <-> 7, so i+4 stays above i.
+void orient_hex(const Mesh& m, Index* v) {
+  Vec3 p[8];
+  for (int i = 0; i < 8; ++i) p[i] = m.point(v[i]);
+  Vec3 n = cross(sub(p[2], p[0]), sub(p[3], p[1]));
+  Vec3 h{};
+  for (int k = 0; k < 3; ++k)
+    h[k] = (p[4][k] + p[5][k] + p[6][k] + p[7][k] - p[0][k] - p[1][k] - p[2][k] - p[3][k]) / 4.0;
+  if (dot(n, h) < 0) {
+    std::swap(v[1], v[3]);
+    std::swap(v[5], v[7]);
+  }
+}
+
+// Per block: its keyword, and for hybrid blocks the record type and the
+// reader's orientation fix (nullptr: kept as given).
+struct BlockInfo {
+  int verts;
+  int keyword;
+  const char* name;
+  const char* element;
+  bool hybrid;
+  HybridType type;
+  void (*orient)(const Mesh&, Index*);
+};
+constexpr BlockInfo kBlocks[kNumBlocks] = {
+    {6, kPrisms, "Prisms", "prism", true, HybridType::Prism, orient_prism},
+    {5, kPyramids, "Pyramids", "pyramid", true, HybridType::Pyramid, orient_pyramid},
+    {8, kHexahedra, "Hexahedra", "hexahedron", true, HybridType::Hex, orient_hex},
+    {4, kTetrahedra, "Tetrahedra", "tetrahedron", false, HybridType::Prism, nullptr},
+    {4, kQuadrilaterals, "Quadrilaterals", "quadrilateral", true, HybridType::Quad, nullptr},
+    {3, kTriangles, "Triangles", "triangle", false, HybridType::Prism, nullptr},
+    {2, kEdges, "Edges", "edge", false, HybridType::Prism, nullptr},
+};
+constexpr int kMaxBlockVerts = 8;
+
+struct Unsupported {
+  int code;
+  const char* name;
+};
+constexpr Unsupported kUnsupported[] = {{kTrianglesP2, "TrianglesP2"},
+                                        {kQuadrilateralsQ2, "QuadrilateralsQ2"},
+                                        {kTetrahedraP2, "TetrahedraP2"},
+                                        {kHexahedraQ2, "HexahedraQ2"}};
+
+std::string location(const MeditData& d, std::int64_t where) {
+  std::ostringstream os;
+  if (d.binary) os << d.source << ": byte " << where << ": ";
+  else os << d.source << ":" << where << ": ";
+  return os.str();
+}
+
+void add_element(const BlockInfo& info, int b, Index* v, Index tag, Mesh& m) {
+  if (info.orient) info.orient(m, v);
+  if (info.hybrid) add_hybrid(m, info.type, v, tag);
+  else if (b == kTetBlock) m.add_tet(v[0], v[1], v[2], v[3], tag);
+  else if (b == kTriBlock) m.add_tri(v[0], v[1], v[2], tag);
+  else m.add_edge(v[0], v[1], tag);
+}
+
 void add_block(const MeditData& d, int b, Mesh& m) {
   const ElementBlock& e = d.blocks[b];
   const int nv = block_verts(b);
   const std::int64_t nverts = static_cast<std::int64_t>(d.coords.size() / 3);
   const std::size_t n = e.refs.size();
-  Index v[6];
+  Index v[kMaxBlockVerts];
   for (std::size_t k = 0; k < n; ++k) {
     for (int i = 0; i < nv; ++i) {
       std::int64_t id = e.verts[nv * k + i];
@@ -85,16 +117,15 @@ void add_block(const MeditData& d, int b, Mesh& m) {
                     " out of range 1..", nverts);
       v[i] = static_cast<Index>(id - 1);
     }
-    Index tag = e.refs[k];
-    switch (b) {
-      case kPrismBlock: orient_prism(m, v); add_hybrid(m, HybridType::Prism, v, tag); break;
-      case kPyramidBlock: orient_pyramid(m, v); add_hybrid(m, HybridType::Pyramid, v, tag); break;
-      case kTetBlock: m.add_tet(v[0], v[1], v[2], v[3], tag); break;
-      case kQuadBlock: add_hybrid(m, HybridType::Quad, v, tag); break;
-      case kTriBlock: m.add_tri(v[0], v[1], v[2], tag); break;
-      default: m.add_edge(v[0], v[1], tag); break;
-    }
+    add_element(kBlocks[b], b, v, e.refs[k], m);
   }
+}
+
+// The block a hybrid record is written in.
+int block_of_hybrid(HybridType type) {
+  for (int b = 0; b < kNumBlocks; ++b)
+    if (kBlocks[b].hybrid && kBlocks[b].type == type) return b;
+  return -1;
 }
 
 }  // namespace
@@ -154,7 +185,7 @@ MeditOut collect(const Mesh& m) {
   for (Index h = 0; h < nh; ++h) {
     if (!intact[h]) continue;
     const HybridElement& e = m.hybrids[h];
-    int b = e.type == HybridType::Prism ? kPrismBlock : e.type == HybridType::Pyramid ? kPyramidBlock : kQuadBlock;
+    const int b = block_of_hybrid(e.type);
     out.verts[b].insert(out.verts[b].end(), e.verts.begin(), e.verts.begin() + block_verts(b));
     out.refs[b].push_back(e.tag);
   }

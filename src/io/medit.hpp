@@ -1,24 +1,25 @@
 // INRIA/Gamma medit meshes: .mesh (ASCII) and .meshb (binary, versions 1-4),
 // read and write, with references (vertex refs, element refs as tags).
 // Keywords: Vertices, Tetrahedra, Triangles, Edges, Prisms, Pyramids,
-// Quadrilaterals; others are skipped (ASCII: to the next keyword; binary: by
-// the next-keyword offset). Prisms / pyramids / quads are split and recorded
-// as HybridElement as in msh.hpp.
+// Hexahedra, Quadrilaterals; others are skipped (ASCII: to the next keyword;
+// binary: by the next-keyword offset). Prisms / pyramids / hexahedra / quads
+// are split and recorded as HybridElement as in msh.hpp.
 //
 // Details:
-//  - Only Dimension 3. Hexahedra and high-order elements (TrianglesP2,
-//    QuadrilateralsQ2, TetrahedraP2, HexahedraQ2) are an Error, not skipped.
+//  - Only Dimension 3. High-order elements (TrianglesP2, QuadrilateralsQ2,
+//    TetrahedraP2, HexahedraQ2) are an Error, not skipped.
 //  - ASCII: an unknown keyword is skipped token by token up to the next
 //    keyword this reader knows (or End); '#' starts a comment line where a
 //    keyword is expected. End is optional.
 //  - Binary: an unknown keyword is skipped by its next-keyword position,
 //    which must move forward and stay inside the file; End (or a keyword
 //    whose next position is 0) is required.
-//  - Vertex order: medit prisms / pyramids use Gmsh's slots (bottom 0,1,2,
-//    top 3,4,5 with i+3 above i; base 0..3, apex 4). Elements whose base is
-//    mirrored (normal pointing away from the top / apex) are re-ordered to
-//    Gmsh's handedness on reading.
-//  - Blocks are built in the order Prisms, Pyramids, Tetrahedra,
+//  - Vertex order: medit prisms / pyramids / hexahedra use Gmsh's slots
+//    (bottom 0,1,2, top 3,4,5 with i+3 above i; base 0..3, apex 4; bottom
+//    0..3, top 4..7 with i+4 above i). Elements whose base is mirrored
+//    (normal pointing away from the top / apex) are re-ordered to Gmsh's
+//    handedness on reading.
+//  - Blocks are built in the order Prisms, Pyramids, Hexahedra, Tetrahedra,
 //    Quadrilaterals, Triangles, Edges. Broken hybrid records
 //    (!hybrid_intact) are written as their live parts. The medit format has
 //    no layer index or tag names: HybridElement::layer reads back as -1 and
@@ -57,14 +58,19 @@ enum Keyword : int {
 
 // Element blocks, in the order the reader builds them (so that re-reading a
 // written file gives the same tet/triangle slot order for canonical meshes).
-enum Block : int { kPrismBlock = 0, kPyramidBlock, kTetBlock, kQuadBlock, kTriBlock, kEdgeBlock, kNumBlocks };
+enum Block : int {
+  kPrismBlock = 0, kPyramidBlock, kHexBlock, kTetBlock, kQuadBlock, kTriBlock, kEdgeBlock, kNumBlocks
+};
+// The order the writers emit the blocks in.
+constexpr Block kWriteOrder[kNumBlocks] = {kEdgeBlock,  kTriBlock,     kQuadBlock, kTetBlock,
+                                           kPrismBlock, kPyramidBlock, kHexBlock};
 int block_verts(int block);          // vertices per element
 int block_keyword(int block);        // libMeshb code
 const char* block_name(int block);   // keyword name ("Tetrahedra")
 const char* block_element(int block);  // singular ("tetrahedron")
 int block_of_keyword(int code);      // -1 if not an element keyword we read
 int block_of_name(const std::string& name);
-// Name of an element keyword we refuse (hexahedra, high order), else nullptr.
+// Name of an element keyword we refuse (high order), else nullptr.
 const char* unsupported_keyword(int code);
 bool unsupported_name(const std::string& name);
 

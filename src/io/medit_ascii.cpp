@@ -129,7 +129,7 @@ void write_ascii(const Mesh& m, const MeditOut& out, const std::string& path) {
     f.printf("%.17g %.17g %.17g %d\n", m.vert2coords[3 * v], m.vert2coords[3 * v + 1], m.vert2coords[3 * v + 2],
              ref);
   }
-  for (int b : {kEdgeBlock, kTriBlock, kQuadBlock, kTetBlock, kPrismBlock, kPyramidBlock}) print_block(f, out, b);
+  for (int b : kWriteOrder) print_block(f, out, b);
   f.printf("\nEnd\n");
   f.commit();
 }

@@ -177,8 +177,7 @@ void write_binary(const Mesh& m, const MeditOut& out, const std::string& path) {
     if (w.buf.size() > (1u << 20)) flush(f, w);
   }
   at = next;
-  for (int b : {kEdgeBlock, kTriBlock, kQuadBlock, kTetBlock, kPrismBlock, kPyramidBlock})
-    write_block(f, w, at, out, b);
+  for (int b : kWriteOrder) write_block(f, w, at, out, b);
   w.i32(kEnd);
   w.pos(0);
   flush(f, w);

@@ -1,10 +1,11 @@
 // Gmsh MSH files: 4.1 ASCII and binary (read and write), 2.2 ASCII/binary (read).
 //
-// Elements read: tetrahedra (4), triangles (2), prisms (6), pyramids (7),
-// quadrangles (3, boundary faces of hybrid cells) and lines (1, feature
-// curves). Points (15) are skipped. Any other type is an error naming it.
-// Prisms, pyramids and quads are split into tets / triangles and recorded as
-// HybridElement (see mesh/hybrid.hpp) so they are written back as such.
+// Elements read: tetrahedra (4), triangles (2), hexahedra (5), prisms (6),
+// pyramids (7), quadrangles (3, boundary faces of hybrid cells) and lines (1,
+// feature curves). Points (15) are skipped. Any other type (second-order
+// ones too) is an error naming it. Hexahedra, prisms, pyramids and quads are
+// split into tets / triangles and recorded as HybridElement (see
+// mesh/hybrid.hpp) so they are written back as such.
 // Tags: the physical group of an element when it has one, else its entity
 // tag. $PhysicalNames fill Mesh::{region,surface,curve}_names. Node tags may
 // be sparse and in any order; they are renumbered 0..n-1 in file order.

@@ -122,11 +122,18 @@ class NodeMap {
 };
 
 // Gmsh element types the reader understands.
-constexpr int kGmshLine = 1, kGmshTri = 2, kGmshQuad = 3, kGmshTet = 4, kGmshPrism = 6,
+constexpr int kGmshLine = 1, kGmshTri = 2, kGmshQuad = 3, kGmshTet = 4, kGmshHex = 5, kGmshPrism = 6,
               kGmshPyramid = 7, kGmshPoint = 15;
+// The most nodes an element of a supported type has (a hexahedron's).
+constexpr int kGmshMaxNodes = 8;
 // Nodes per element, or 0 when the type is not supported.
 int gmsh_num_nodes(int type);
 int gmsh_dim(int type);
+// True for the types read as a HybridElement (quad, hex, prism, pyramid);
+// sets *out to its HybridType.
+bool gmsh_hybrid_type(int type, HybridType* out);
+// The Gmsh type of a hybrid record.
+int gmsh_type_of(HybridType type);
 
 // Accumulates the mesh while a file is parsed.
 struct Builder {

@@ -111,27 +111,58 @@ Index NodeMap::find(std::int64_t tag) const {
 
 // ----------------------------------------------------------------- Builder
 
+namespace {
+
+// The supported Gmsh types: nodes, dimension, and the hybrid record they
+// become (hybrid false: a point, line, triangle or tet).
+struct GmshType {
+  int type, nodes, dim;
+  bool hybrid;
+  HybridType hybrid_type;
+};
+constexpr GmshType kGmshTypes[] = {
+    {kGmshPoint, 1, 0, false, HybridType::Prism},  {kGmshLine, 2, 1, false, HybridType::Prism},
+    {kGmshTri, 3, 2, false, HybridType::Prism},    {kGmshQuad, 4, 2, true, HybridType::Quad},
+    {kGmshTet, 4, 3, false, HybridType::Prism},    {kGmshHex, 8, 3, true, HybridType::Hex},
+    {kGmshPrism, 6, 3, true, HybridType::Prism},   {kGmshPyramid, 5, 3, true, HybridType::Pyramid},
+};
+
+constexpr bool nodes_fit() {
+  for (const GmshType& t : kGmshTypes)
+    if (t.nodes > kGmshMaxNodes) return false;
+  return true;
+}
+static_assert(nodes_fit(), "kGmshMaxNodes must hold every supported element");
+
+const GmshType* find_type(int type) {
+  for (const GmshType& t : kGmshTypes)
+    if (t.type == type) return &t;
+  return nullptr;
+}
+
+}  // namespace
+
 int gmsh_num_nodes(int type) {
-  switch (type) {
-    case kGmshLine: return 2;
-    case kGmshTri: return 3;
-    case kGmshQuad: return 4;
-    case kGmshTet: return 4;
-    case kGmshPrism: return 6;
-    case kGmshPyramid: return 5;
-    case kGmshPoint: return 1;
-    default: return 0;
-  }
+  const GmshType* t = find_type(type);
+  return t ? t->nodes : 0;
 }
 
 int gmsh_dim(int type) {
-  switch (type) {
-    case kGmshPoint: return 0;
-    case kGmshLine: return 1;
-    case kGmshTri:
-    case kGmshQuad: return 2;
-    default: return 3;
-  }
+  const GmshType* t = find_type(type);
+  return t ? t->dim : 3;
+}
+
+bool gmsh_hybrid_type(int type, HybridType* out) {
+  const GmshType* t = find_type(type);
+  if (!t || !t->hybrid) return false;
+  *out = t->hybrid_type;
+  return true;
+}
+
+int gmsh_type_of(HybridType type) {
+  for (const GmshType& t : kGmshTypes)
+    if (t.hybrid && t.hybrid_type == type) return t.type;
+  return 0;
 }
 
 Index checked_tag(MshInput& in, std::int64_t value, const char* what) {
@@ -147,23 +178,25 @@ Index Builder::tag_of(int dim, Index entity) const {
 
 void Builder::add_element(MshInput& in, Pos p, int type, const std::int64_t* node_tags, Index tag,
                           std::int64_t element_tag) {
-  Index v[6];
+  Index v[kGmshMaxNodes];
   int n = gmsh_num_nodes(type);
+  if (n == 0) in.fail_at(p, cat("unsupported element type ", type));
   for (int i = 0; i < n; ++i) {
     v[i] = nodes.find(node_tags[i]);
     if (v[i] == kInvalid)
       in.fail_at(p, cat("element of type ", type, " uses undefined node tag ", node_tags[i]));
   }
-  switch (type) {
-    case kGmshPoint: break;
-    case kGmshLine: mesh.add_edge(v[0], v[1], tag); break;
-    case kGmshTri: mesh.add_tri(v[0], v[1], v[2], tag); break;
-    case kGmshTet: volume_ids.push_back(mesh.add_tet(v[0], v[1], v[2], v[3], tag)); break;
-    case kGmshQuad: add_hybrid(mesh, HybridType::Quad, v, tag); break;
-    case kGmshPrism: volume_ids.push_back(-(add_hybrid(mesh, HybridType::Prism, v, tag) + 2)); break;
-    case kGmshPyramid: volume_ids.push_back(-(add_hybrid(mesh, HybridType::Pyramid, v, tag) + 2)); break;
-    default: in.fail_at(p, cat("unsupported element type ", type));
-  }
+  HybridType hybrid;
+  if (gmsh_hybrid_type(type, &hybrid)) {
+    const Index h = add_hybrid(mesh, hybrid, v, tag);
+    if (hybrid != HybridType::Quad) volume_ids.push_back(-(h + 2));
+  } else if (type == kGmshLine) {
+    mesh.add_edge(v[0], v[1], tag);
+  } else if (type == kGmshTri) {
+    mesh.add_tri(v[0], v[1], v[2], tag);
+  } else if (type == kGmshTet) {
+    volume_ids.push_back(mesh.add_tet(v[0], v[1], v[2], v[3], tag));
+  }  // a point: nothing
   if (gmsh_dim(type) == 3) volume_tags.push_back(element_tag);
 }
 

@@ -33,7 +33,7 @@ void read_element2_ascii(MshInput& in, Builder& b) {
   int npe = gmsh_num_nodes(static_cast<int>(type));
   if (npe == 0 || type != static_cast<int>(type)) in.fail_at(p, cat("unsupported element type ", type));
   if (ntags < 0 || ntags > 64) in.fail_at(p, cat("bad number of tags ", ntags));
-  std::int64_t tags[2] = {0, 0}, nodes[6];
+  std::int64_t tags[2] = {0, 0}, nodes[kGmshMaxNodes];
   for (std::int64_t k = 0; k < ntags; ++k) {
     std::int64_t t = in.integer("element tag");
     if (k < 2) tags[k] = t;
@@ -55,7 +55,7 @@ std::int64_t read_elements2_block(MshInput& in, Builder& b, std::int64_t left) {
   if (count < 1 || count > left)
     in.fail_at(p, cat("element block size ", count, " inconsistent with the ", left, " elements left"));
   in.check_count(count, 4 * static_cast<std::size_t>(1 + ntags + npe), "element");
-  std::int64_t tags[2] = {0, 0}, nodes[6];
+  std::int64_t tags[2] = {0, 0}, nodes[kGmshMaxNodes];
   for (std::int64_t i = 0; i < count; ++i) {
     Pos pe = in.pos();
     const std::int64_t number = in.integer("element number");

@@ -98,7 +98,7 @@ void read_element_block(MshInput& in, Builder& b, const BlockHeader& h, std::int
   if (h.count > total - seen)
     in.fail_at(h.pos, cat("element blocks hold more than the ", total, " elements declared in $Elements"));
   Index tag = b.tag_of(static_cast<int>(h.dim), checked_tag(in, h.entity, "entity tag"));
-  std::int64_t nodes[6];
+  std::int64_t nodes[kGmshMaxNodes];
   for (std::int64_t i = 0; i < h.count; ++i) {
     in.check_not_marker(i, h.count, "element");
     Pos p = in.pos();

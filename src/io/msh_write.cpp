@@ -5,8 +5,8 @@
 // themselves when positive, else fresh ids above them. All nodes go in one
 // block on the first entity of the highest dimension. Elements are written
 // in mesh order (runs of the same entity and type form one block), with the
-// hybrid records as prisms / pyramids / quads in record order, so a read of
-// the file rebuilds the same arrays.
+// hybrid records as prisms / pyramids / hexahedra / quads in record order,
+// so a read of the file rebuilds the same arrays.
 #include <algorithm>
 #include <map>
 
@@ -18,9 +18,6 @@ namespace lamina::io {
 namespace {
 
 using msh::kGmshLine;
-using msh::kGmshPrism;
-using msh::kGmshPyramid;
-using msh::kGmshQuad;
 using msh::kGmshTet;
 using msh::kGmshTri;
 
@@ -33,14 +30,11 @@ struct Elem {
   Index tet = kInvalid;  // volume elements: the tet (a hybrid: its first part)
 };
 
-int gmsh_type(HybridType t) {
-  return t == HybridType::Prism ? kGmshPrism : t == HybridType::Pyramid ? kGmshPyramid : kGmshQuad;
-}
-
 Elem hybrid_elem(const Mesh& m, Index h) {
   const HybridElement& r = m.hybrids[h];
-  return {r.type == HybridType::Quad ? 2 : 3, r.tag, gmsh_type(r.type), r.verts.data(), hybrid_num_verts(r.type),
-          r.type == HybridType::Quad ? kInvalid : r.parts[0]};
+  const bool quad = r.type == HybridType::Quad;
+  return {quad ? 2 : 3, r.tag, msh::gmsh_type_of(r.type), r.verts.data(), hybrid_num_verts(r.type),
+          quad ? kInvalid : r.parts[0]};
 }
 
 // A simplex or the hybrid record it starts (the record's smallest part).

@@ -1,12 +1,14 @@
 // VTK XML UnstructuredGrid (.vtu) writer, ASCII data arrays.
 //
-// Cells: volume cells (volume_cells order: intact prisms / pyramids, then
-// live tets not covered by an intact hybrid record), then surface cells
-// (intact quad records, then triangles not covered by one). VTK types: tet
-// 10, wedge 13, pyramid 14, triangle 5, quad 9. VTK's wedge has its base
-// triangle 0,1,2 with the right-hand normal pointing away from 3,4,5, the
-// opposite of Gmsh's prism: written as (0,2,1,3,5,4). Tets, pyramids, quads
-// and triangles keep their order.
+// Cells: volume cells (volume_cells order: intact prisms / pyramids /
+// hexahedra, then live tets not covered by an intact hybrid record), then
+// surface cells (intact quad records, then triangles not covered by one).
+// VTK types: tet 10, hexahedron 12, wedge 13, pyramid 14, triangle 5, quad 9.
+// VTK's wedge has its base triangle 0,1,2 with the right-hand normal pointing
+// away from 3,4,5, the opposite of Gmsh's prism: written as (0,2,1,3,5,4).
+// VTK's hexahedron has its base 0,1,2,3 with the normal pointing towards
+// 4,5,6,7 and i+4 above i, as Gmsh's. Tets, hexahedra, pyramids, quads and
+// triangles keep their order.
 #include "io/vtu.hpp"
 
 #include <cstdint>
@@ -17,8 +19,20 @@
 namespace lamina::io {
 namespace {
 
-constexpr int kVtkTriangle = 5, kVtkQuad = 9, kVtkTet = 10, kVtkWedge = 13, kVtkPyramid = 14;
+constexpr int kVtkTriangle = 5, kVtkQuad = 9, kVtkTet = 10, kVtkHex = 12, kVtkWedge = 13, kVtkPyramid = 14;
 constexpr int kWedgeFromGmsh[6] = {0, 2, 1, 3, 5, 4};
+
+// Per HybridType (Prism, Pyramid, Quad, Hex): the VTK cell type and the
+// Gmsh slot of each VTK vertex (nullptr: the same order).
+struct VtkCell {
+  int type;
+  const int* order;
+};
+constexpr VtkCell kVtkOfHybrid[] = {
+    {kVtkWedge, kWedgeFromGmsh}, {kVtkPyramid, nullptr}, {kVtkQuad, nullptr}, {kVtkHex, nullptr}};
+static_assert(static_cast<int>(HybridType::Prism) == 0 && static_cast<int>(HybridType::Pyramid) == 1 &&
+                  static_cast<int>(HybridType::Quad) == 2 && static_cast<int>(HybridType::Hex) == 3,
+              "kVtkOfHybrid is indexed by HybridType");
 
 struct Cells {
   std::vector<std::int64_t> conn;
@@ -30,6 +44,10 @@ struct Cells {
     types.push_back(type);
     tags.push_back(tag);
     dims.push_back(dim);
+  }
+  void add(const HybridElement& e, int dim) {
+    const VtkCell& c = kVtkOfHybrid[static_cast<int>(e.type)];
+    add(e.verts.data(), hybrid_num_verts(e.type), c.order, c.type, e.tag, dim);
   }
 };
 
@@ -46,14 +64,12 @@ Cells build_cells(const Mesh& m, const std::vector<VolumeCell>& vol) {
       c.add(m.tet(vc.id), 4, nullptr, kVtkTet, m.tet2tag[vc.id], 3);
       continue;
     }
-    const HybridElement& e = m.hybrids[vc.id];
-    if (e.type == HybridType::Prism) c.add(e.verts.data(), 6, kWedgeFromGmsh, kVtkWedge, e.tag, 3);
-    else c.add(e.verts.data(), 5, nullptr, kVtkPyramid, e.tag, 3);
+    c.add(m.hybrids[vc.id], 3);
   }
   std::vector<char> intact = intact_flags(m);
   for (Index h = 0; h < static_cast<Index>(m.hybrids.size()); ++h) {
     const HybridElement& e = m.hybrids[h];
-    if (e.type == HybridType::Quad && intact[h]) c.add(e.verts.data(), 4, nullptr, kVtkQuad, e.tag, 2);
+    if (e.type == HybridType::Quad && intact[h]) c.add(e, 2);
   }
   std::vector<Index> k2h = tri2hybrid(m);
   for (Index k = 0; k < m.num_tris(); ++k)

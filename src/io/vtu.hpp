@@ -1,6 +1,7 @@
 // VTK XML unstructured grid (.vtu) writer for ParaView: mixed cell types
-// (tets, prisms, pyramids from HybridElement records, boundary triangles and
-// quads), cell data "tag" and "dim" always, plus any caller-supplied arrays.
+// (tets, prisms, pyramids, hexahedra from HybridElement records, boundary
+// triangles and quads), cell data "tag" and "dim" always, plus any
+// caller-supplied arrays.
 #pragma once
 
 #include <string>
@@ -11,7 +12,7 @@
 namespace lamina::io {
 
 // A per-volume-cell array, in the order of volume_cells(): hybrid records
-// first (prisms and pyramids, in Mesh::hybrids order), then live tets not
+// first (prisms, pyramids and hexahedra, in Mesh::hybrids order), then live tets not
 // covered by a hybrid, in slot order. Surface cells get 0.
 struct CellArray {
   std::string name;
@@ -19,7 +20,7 @@ struct CellArray {
 };
 
 struct VolumeCell {
-  HybridType type;   // Prism or Pyramid, or (is_tet) a plain tet
+  HybridType type;   // Prism, Pyramid or Hex, or (is_tet) a plain tet
   bool is_tet = false;
   Index id = kInvalid; // hybrid record index or tet slot
 };

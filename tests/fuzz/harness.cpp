@@ -78,7 +78,8 @@ std::string check_vertices(const Mesh& m) {
 std::string check_hybrids(const Mesh& m) {
   for (std::size_t h = 0; h < m.hybrids.size(); ++h) {
     const HybridElement& e = m.hybrids[h];
-    if (e.type != HybridType::Prism && e.type != HybridType::Pyramid && e.type != HybridType::Quad)
+    if (e.type != HybridType::Prism && e.type != HybridType::Pyramid && e.type != HybridType::Quad &&
+        e.type != HybridType::Hex)
       return cat("hybrid ", h, ": bad type ", int(e.type));
     for (int i = 0; i < hybrid_num_verts(e.type); ++i)
       if (e.verts[i] < 0 || e.verts[i] >= m.num_verts()) return cat("hybrid ", h, ": vertex id ", e.verts[i]);

@@ -62,6 +62,26 @@ TEST(FuzzSeeds, EverySeedParsesBackToItsSource) {
   }
 }
 
+TEST(FuzzSeeds, HexSeedsReadBackTheHexahedron) {
+  const HybridElement hex = seed_hex().hybrids[0];
+  int checked = 0;
+  for (const Seed& s : seeds()) {
+    if (s.name.rfind("hex.", 0) != 0) continue;
+    SCOPED_TRACE(s.name);
+    const Mesh m = s.format == Format::Msh ? io::parse_msh(s.contents, s.name)
+                                           : io::parse_medit(s.contents, s.name, s.format == Format::MeditBinary);
+    int hexes = 0;
+    for (const HybridElement& h : m.hybrids) {
+      if (h.type != HybridType::Hex) continue;
+      ++hexes;
+      EXPECT_EQ(h.verts, hex.verts);
+    }
+    EXPECT_EQ(hexes, 1);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 8);  // msh 4.1 (2), with layers (2), 2.2 (2), .mesh, .meshb
+}
+
 // The sanity rules must be able to fail, or accepted mutants prove nothing.
 TEST(FuzzHarness, SanityRulesCatchBrokenData) {
   EXPECT_EQ(mesh_problem(seed_box()), "");
@@ -81,6 +101,13 @@ TEST(FuzzHarness, SanityRulesCatchBrokenData) {
   Mesh bad_hybrid = seed_hybrid();
   bad_hybrid.hybrids[0].parts[1] = 99;
   EXPECT_NE(mesh_problem(bad_hybrid), "");
+  EXPECT_EQ(mesh_problem(seed_hex()), "");
+  Mesh bad_hex = seed_hex();
+  bad_hex.hybrids[0].parts[5] = 99;  // the last of a hex's 6 parts
+  EXPECT_NE(mesh_problem(bad_hex), "");
+  bad_hex = seed_hex();
+  bad_hex.hybrids[0].verts[7] = bad_hex.num_verts();
+  EXPECT_NE(mesh_problem(bad_hex), "");
 
   io::SolField f;
   f.type = io::SolType::SymMatrix;

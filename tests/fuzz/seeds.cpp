@@ -44,7 +44,32 @@ Mesh seed_hybrid() {
   return m;
 }
 
+// A hexahedron on the unit cube (ids scattered, so its smallest vertex 0 is
+// its corner 6) with a pyramid on its top face (apex 2 above), the hex's
+// bottom as a quad and the pyramid's sides as triangles.
+Mesh seed_hex() {
+  Mesh m;
+  const Vec3 pts[9] = {{1, 1, 1}, {0, 0, 0}, {0.5, 0.5, 2}, {1, 0, 0}, {0, 1, 1},
+                       {1, 1, 0}, {0, 0, 1}, {0, 1, 0}, {1, 0, 1}};
+  for (int i = 0; i < 9; ++i) m.add_vertex(pts[i], i % 2);
+  const Index hex[8] = {1, 3, 5, 7, 6, 8, 0, 4};
+  const Index pyramid[5] = {6, 8, 0, 4, 2};
+  const Index bottom[4] = {1, 7, 5, 3};  // outward -z
+  add_hybrid(m, HybridType::Hex, hex, 1);
+  add_hybrid(m, HybridType::Pyramid, pyramid, 2);
+  add_hybrid(m, HybridType::Quad, bottom, 3);
+  const Index sides[4][3] = {{6, 8, 2}, {8, 0, 2}, {0, 4, 2}, {4, 6, 2}};
+  for (const auto& s : sides) m.add_tri(s[0], s[1], s[2], 4);
+  m.add_edge(1, 3, 1);
+  m.region_names = {{1, "hex"}, {2, "cap"}};
+  m.surface_names = {{3, "floor"}, {4, "roof"}};
+  return m;
+}
+
 namespace {
+
+// Gmsh element type per HybridType (Prism, Pyramid, Quad, Hex).
+constexpr int kGmshOfHybrid[] = {6, 7, 3, 5};
 
 struct Element22 {
   int type;
@@ -62,8 +87,8 @@ std::vector<Element22> elements22(const Mesh& m) {
   for (Index t = 0; t < m.num_tet_slots(); ++t)
     if (m.tet_alive(t) && t2h[t] == kInvalid) out.push_back({4, m.tet2tag[t], {m.tet(t), m.tet(t) + 4}});
   for (const HybridElement& h : m.hybrids) {
-    const int type = h.type == HybridType::Prism ? 6 : h.type == HybridType::Pyramid ? 7 : 3;
-    out.push_back({type, h.tag, {h.verts.begin(), h.verts.begin() + hybrid_num_verts(h.type)}});
+    out.push_back({kGmshOfHybrid[static_cast<int>(h.type)], h.tag,
+                   {h.verts.begin(), h.verts.begin() + hybrid_num_verts(h.type)}});
   }
   std::stable_sort(out.begin(), out.end(), [](const Element22& a, const Element22& b) { return a.type < b.type; });
   return out;
@@ -235,6 +260,7 @@ std::vector<Seed> make_seeds(const std::string& workdir) {
   const Mesh box = seed_box();
   add_mesh_seeds(workdir, "box2", box, seeds);
   add_mesh_seeds(workdir, "hybrid", seed_hybrid(), seeds);
+  add_mesh_seeds(workdir, "hex", seed_hex(), seeds);
   add_sol_seeds(workdir, box.num_verts(), seeds);
   return seeds;
 }

@@ -1,7 +1,8 @@
 // Seed inputs for the reader fuzzing, produced by our own writers from small
 // generated meshes (never hand-edited files):
-//  - box n=2 (tags, physical names) and a prism + pyramid mesh with feature
-//    edges (lamina::add_hybrid), in MSH 4.1 ASCII and binary, .mesh, .meshb;
+//  - box n=2 (tags, physical names), a prism + pyramid mesh with feature
+//    edges and a hexahedron + pyramid mesh (lamina::add_hybrid), in MSH 4.1
+//    ASCII and binary, .mesh, .meshb;
 //  - the same meshes as MSH 2.2 ASCII and binary, written by a small 2.2
 //    emitter here (we do not write 2.2 in the library), with sparse node
 //    tags in shuffled order;
@@ -28,6 +29,7 @@ struct Seed {
 // The small source meshes.
 Mesh seed_box();
 Mesh seed_hybrid();  // one prism and one pyramid on it, quads, edges, names
+Mesh seed_hex();     // one hexahedron and a pyramid on its top, a quad, names
 
 // MSH 2.2 text (binary = false) or binary; node tags are 7 + 3 * a shuffled
 // permutation, so they are sparse and out of order.

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <limits>
 
+#include "hex_mesh.hpp"
 #include "mesh/hybrid.hpp"
 
 namespace lamina::io {
@@ -220,6 +221,49 @@ TEST(Medit, MirroredPrismAndPyramidAreNormalised) {
   for (Index t = 0; t < m.num_tet_slots(); ++t) EXPECT_GT(tet_volume(m, t), 0);
 }
 
+TEST(Medit, RoundTripHexahedraAsciiAndBinary) {
+  const Mesh m = test::hex_mesh();
+  for (const char* ext : {".mesh", ".meshb"}) {
+    SCOPED_TRACE(ext);
+    const std::string path = kOut + "hex" + ext;
+    write_medit(m, path);
+    const Mesh r = read_medit(path);
+    EXPECT_EQ(r.vert2coords, m.vert2coords);
+    EXPECT_EQ(r.vert2ref, m.vert2ref);
+    EXPECT_TRUE(test::sorted_records(r) == test::sorted_records(m));  // read back by block: prism first
+    EXPECT_EQ(test::count_records(r, HybridType::Hex), 2);
+    EXPECT_EQ(test::tet_sets(r), test::tet_sets(m));
+    EXPECT_EQ(r.num_live_tets(), 15);
+    EXPECT_EQ(r.num_tris(), 7);  // 3 quads + the cap
+    for (Index t = 0; t < r.num_tet_slots(); ++t) EXPECT_GT(tet_volume(r, t), 0);
+  }
+  std::ifstream in(kOut + "hex.mesh");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // hex_mesh's first hex (vertex ids 9 4 13 1 3 10 11 7, 1-based in the file), region 1.
+  EXPECT_NE(text.find("\nHexahedra\n2\n10 5 14 2 4 11 12 8 1\n"), std::string::npos) << text;
+}
+
+TEST(Medit, MirroredHexahedronIsNormalised) {
+  // The unit cube with its bottom given clockwise seen from above (1 4 3 2):
+  // read back as 1 2 3 4 / 5 6 7 8.
+  std::string text = "MeshVersionFormatted 2\nDimension 3\nVertices\n8\n";
+  for (const char* p : {"0 0 0", "1 0 0", "1 1 0", "0 1 0", "0 0 1", "1 0 1", "1 1 1", "0 1 1"})
+    text += std::string(p) + " 0\n";
+  text += "Hexahedra\n1\n1 4 3 2 5 8 7 6 3\nEnd\n";
+  const Mesh m = parse_medit(text, "t.mesh", false);
+  ASSERT_EQ(m.hybrids.size(), 1u);
+  EXPECT_EQ(m.hybrids[0].type, HybridType::Hex);
+  EXPECT_EQ(m.hybrids[0].tag, 3);
+  for (int i = 0; i < 8; ++i) EXPECT_EQ(m.hybrids[0].verts[i], i);
+  ASSERT_EQ(m.num_live_tets(), 6);
+  double volume = 0;
+  for (Index t = 0; t < m.num_tet_slots(); ++t) {
+    EXPECT_GT(tet_volume(m, t), 0);
+    volume += tet_volume(m, t);
+  }
+  EXPECT_NEAR(volume, 1.0, 1e-14);
+}
+
 TEST(Medit, WriterIsAtomic) {
   Mesh m = hybrid_mesh();
   EXPECT_THROW(write_medit(m, kOut + "no/such/dir/x.meshb"), Error);
@@ -292,7 +336,7 @@ TEST(MeditBad, BinaryCounts) {
   expect_error(b.end(), true, "exceeds the 32-bit index range", "byte ");
 }
 
-TEST(MeditBad, BinaryMissingKeywordsAndHexahedra) {
+TEST(MeditBad, BinaryMissingKeywordsAndHighOrder) {
   Meshb nodim(2, false);
   nodim.keyword(13);
   nodim.integer(0);
@@ -301,12 +345,12 @@ TEST(MeditBad, BinaryMissingKeywordsAndHexahedra) {
   noverts.keyword(3);
   noverts.i32(3);
   expect_error(noverts.end(), true, "no Vertices", "");
-  Meshb hex(2, false);
-  hex.keyword(3);
-  hex.i32(3);
-  hex.keyword(10);
-  hex.integer(0);
-  expect_error(hex.end(), true, "unsupported element keyword Hexahedra", "byte ");
+  Meshb q2(2, false);
+  q2.keyword(3);
+  q2.i32(3);
+  q2.keyword(33);
+  q2.integer(0);
+  expect_error(q2.end(), true, "unsupported element keyword HexahedraQ2 (33)", "byte ");
 }
 
 const std::string kHead = "MeshVersionFormatted 2\nDimension 3\nVertices\n4\n0 0 0 0\n1 0 0 0\n0 1 0 0\n0 0 1 0\n";
@@ -319,12 +363,42 @@ TEST(MeditBad, AsciiErrorsNameFileAndLine) {
   expect_error(kHead + "Tetrahedra\n2\n1 2 3 4 1\n", false, "end of file", "tetrahedron");
   expect_error(kHead + "Tetrahedra\n-3\n", false, ":10:", "negative count");
   expect_error(kHead + "Tetrahedra\n99999999999\n", false, ":10:", "cannot fit");
-  expect_error(kHead + "Hexahedra\n0\n", false, ":9:", "unsupported element keyword Hexahedra");
+  expect_error(kHead + "HexahedraQ2\n0\n", false, ":9:", "unsupported element keyword HexahedraQ2");
   expect_error("MeshVersionFormatted 2\nDimension 3\nVertices\n1\nnan 0 0 0\n", false, ":5:", "non-finite");
   expect_error("MeshVersionFormatted 2\nDimension 2\n", false, ":2:", "only Dimension 3");
   expect_error("MeshVersionFormatted 2\nVertices\n0\n", false, ":2:", "Vertices before Dimension");
   expect_error("MeshVersionFormatted 2\nDimension 3\nTetrahedra 0\n", false, "no Vertices", "");
   expect_error("MeshVersionFormatted 2\nDimension 3\nVertices\n1\n0 0 0 99999999999\n", false, "32 bits", ":5:");
+}
+
+TEST(MeditBad, HexahedronErrorsNameFileAndLineOrByte) {
+  std::string head = "MeshVersionFormatted 2\nDimension 3\nVertices\n8\n";
+  for (int v = 0; v < 8; ++v) head += std::to_string(v & 1) + " " + std::to_string((v >> 1) & 1) + " " +
+                                      std::to_string(v >> 2) + " 0\n";
+  // Lines: 13 Hexahedra, 14 the count, 15 the first hex.
+  expect_error(head + "Hexahedra\n1\n1 2 4 3 5 6 8 9 1\n", false, "bad.input:15: hexahedron 1: vertex index 9",
+               "out of range 1..8");
+  expect_error(head + "Hexahedra\n2\n1 2 4 3 5 6 8 7 1\n1 2 4 3 5 6 8 0 1\n", false,
+               "bad.input:16: hexahedron 2: vertex index 0", "");
+  // A hex line one vertex short: its reference is taken from the next line.
+  expect_error(head + "Hexahedra\n1\n1 2 4 3 5 6 8 7\nEnd\n", false, "bad.input:16:", "expected an integer");
+  expect_error(head + "Hexahedra\n1\n1 2 4 3 5 6 8\n", false, "end of file", "hexahedron");
+  Meshb b(2, false);
+  b.keyword(3);
+  b.i32(3);
+  b.keyword(4);
+  b.integer(8);
+  for (int v = 0; v < 8; ++v) {
+    for (int k : {v & 1, (v >> 1) & 1, v >> 2}) b.real(k);
+    b.integer(0);
+  }
+  b.keyword(10);
+  b.integer(1);
+  const std::size_t hex_at = b.buf.size();
+  for (int v : {1, 2, 4, 3, 5, 6, 8, 12}) b.integer(v);
+  b.integer(1);
+  expect_error(b.end(), true, "bad.input: byte " + std::to_string(hex_at) + ": hexahedron 1: vertex index 12",
+               "out of range 1..8");
 }
 
 TEST(MeditBad, AsciiEveryTruncationInsideABlockFails) {

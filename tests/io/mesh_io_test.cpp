@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "base/error.hpp"
+#include "hex_mesh.hpp"
 #include "mesh/check.hpp"
 #include "mesh/generate.hpp"
 
@@ -31,6 +32,27 @@ TEST(MeshIo, RoundTripsEveryWritableFormatWithAdjacency) {
     std::string why;
     EXPECT_TRUE(back.same_content(expect, &why)) << ext << ": " << why;
     EXPECT_TRUE(check_mesh(back).ok()) << ext;
+  }
+}
+
+TEST(MeshIo, HexahedraRoundTripEveryReadableFormat) {
+  const Mesh m = test::hex_mesh();
+  for (const char* ext : {".msh", ".mesh", ".meshb"}) {
+    SCOPED_TRACE(ext);
+    const std::string path = temp("hex") + ext;
+    io::write_mesh(m, path);
+    Mesh back = io::read_mesh(path);
+    std::remove(path.c_str());
+    EXPECT_EQ(back.vert2coords, m.vert2coords);
+    EXPECT_TRUE(test::sorted_records(back) == test::sorted_records(m));
+    EXPECT_EQ(test::tet_sets(back), test::tet_sets(m));
+    EXPECT_EQ(io::orient_boundary_outward(back), 0) << "the quads and the cap stay outward";
+    // Adjacency is built: the hexes' shared face x = 1 and the hex-prism
+    // face x = 2 join tets (4 half-faces each).
+    int across = 0;
+    for (Index t = 0; t < back.num_tet_slots(); ++t)
+      for (int i = 0; i < 4; ++i) across += link_is_tet(back.mirror(t, i));
+    EXPECT_EQ(across, 2 * (6 + 6 + 2) + 4 * 2);
   }
 }
 

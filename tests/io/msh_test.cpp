@@ -18,6 +18,7 @@
 #include "io/msh.hpp"
 #include "mesh/generate.hpp"
 #include "mesh/hybrid.hpp"
+#include "hex_mesh.hpp"
 
 namespace fs = std::filesystem;
 using namespace lamina;
@@ -340,7 +341,7 @@ TEST(MshBadAscii, UndefinedNodeAndUnknownType) {
   std::string undef = s;
   replace_line(undef, tet, "1000 1 2 3 999");
   expect_line_error(undef, line_at(s, tet), "undefined node tag 999");
-  for (const char* type : {"5", "11", "-2"}) {
+  for (const char* type : {"12", "11", "-2"}) {  // 12: a second-order hexahedron
     std::string unk = s;
     replace_line(unk, hdr, std::string("3 1 ") + type + " 6");
     expect_line_error(unk, line_at(s, hdr), std::string("unsupported element type ") + type);
@@ -683,4 +684,190 @@ TEST(MshLayers, BadLayerDataIsAnErrorAtItsLine) {
     s.insert(b, s.substr(a, b - a));
     expect_line_error(s, line_at(s, s.find("$ElementData", a + 1)) + 2, "second $ElementData");
   }
+}
+
+// ------------------------------------------------------------ hexahedra
+
+namespace {
+
+using test::hex_mesh;
+using test::record_layers;
+using test::records;
+using test::tet_sets;
+
+// Gmsh element type per HybridType (Prism, Pyramid, Quad, Hex).
+constexpr int kGmshOfHybrid[] = {6, 7, 3, 5};
+
+template <typename T>
+void put(std::string& s, T v) {
+  s.append(reinterpret_cast<const char*>(&v), sizeof v);
+}
+
+// MSH 2.2 (ASCII or binary, one element per binary block) of m's vertices
+// (node tags 1000 + 7v), hybrid records, then the triangles and tets no
+// record covers; element numbers from 100, both tags the element's tag.
+std::string msh22_hybrid(const Mesh& m, bool binary) {
+  auto tag_of = [](Index v) { return 1000 + 7 * v; };
+  std::string s = binary ? "$MeshFormat\n2.2 1 8\n" : "$MeshFormat\n2.2 0 8\n";
+  if (binary) {
+    put<int>(s, 1);
+    s += "\n";
+  }
+  s += "$EndMeshFormat\n$Nodes\n" + std::to_string(m.num_verts()) + "\n";
+  std::ostringstream os;
+  os.precision(17);
+  for (Index v = 0; v < m.num_verts(); ++v) {
+    const Vec3 p = m.point(v);
+    if (binary) {
+      put<int>(s, tag_of(v));
+      for (double x : p) put<double>(s, x);
+    } else {
+      os.str("");
+      os << tag_of(v) << " " << p[0] << " " << p[1] << " " << p[2] << "\n";
+      s += os.str();
+    }
+  }
+  struct El {
+    int type;
+    Index tag;
+    std::vector<Index> verts;
+  };
+  std::vector<El> els;
+  for (const HybridElement& h : m.hybrids)
+    els.push_back({kGmshOfHybrid[static_cast<int>(h.type)], h.tag,
+                   {h.verts.begin(), h.verts.begin() + hybrid_num_verts(h.type)}});
+  const std::vector<Index> k2h = tri2hybrid(m), t2h = tet2hybrid(m);
+  for (Index k = 0; k < m.num_tris(); ++k)
+    if (k2h[k] == kInvalid) els.push_back({2, m.tri2tag[k], {m.tri(k), m.tri(k) + 3}});
+  for (Index t = 0; t < m.num_tet_slots(); ++t)
+    if (m.tet_alive(t) && t2h[t] == kInvalid) els.push_back({4, m.tet2tag[t], {m.tet(t), m.tet(t) + 4}});
+  s += std::string(binary ? "\n" : "") + "$EndNodes\n$Elements\n" + std::to_string(els.size()) + "\n";
+  for (std::size_t e = 0; e < els.size(); ++e) {
+    const int number = static_cast<int>(100 + e);
+    if (binary) {
+      for (int x : {els[e].type, 1, 2, number, int(els[e].tag), int(els[e].tag)}) put<int>(s, x);
+      for (Index v : els[e].verts) put<int>(s, tag_of(v));
+      continue;
+    }
+    s += std::to_string(number) + " " + std::to_string(els[e].type) + " 2 " + std::to_string(els[e].tag) + " " +
+         std::to_string(els[e].tag);
+    for (Index v : els[e].verts) s += " " + std::to_string(tag_of(v));
+    s += "\n";
+  }
+  return s + (binary ? "\n$EndElements\n" : "$EndElements\n");
+}
+
+// What a reader must give back of hex_mesh: the vertices, the records (type,
+// vertex lists, tags) in order and the tets as vertex sets with their tags.
+void expect_same_hex_mesh(const Mesh& m, const Mesh& r) {
+  EXPECT_EQ(r.vert2coords, m.vert2coords);
+  EXPECT_TRUE(records(r) == records(m));
+  EXPECT_EQ(test::count_records(r, HybridType::Hex), 2);
+  EXPECT_EQ(tet_sets(r), tet_sets(m));
+  ASSERT_EQ(r.num_live_tets(), 15);  // 6 + 6 + 3
+  for (Index t = 0; t < r.num_tet_slots(); ++t) EXPECT_GT(tet_volume(r, t), 0) << "tet " << t;
+  for (Index h = 0; h < static_cast<Index>(r.hybrids.size()); ++h) EXPECT_TRUE(hybrid_intact(r, h)) << h;
+}
+
+std::string hex_file(bool binary) {
+  const Mesh m = hex_mesh();
+  const std::vector<int> layer = record_layers(m);
+  io::MshWriteOptions o;
+  o.binary = binary;
+  o.tet2layer = &layer;
+  const std::string path = tmp_dir() + (binary ? "/hex.bin.msh" : "/hex.msh");
+  io::write_msh(m, path, o);
+  return io::read_file(path);
+}
+
+}  // namespace
+
+TEST(MshHex, Msh41AsciiAndBinaryKeepHexesAndTheirLayers) {
+  const Mesh m = hex_mesh();
+  const std::vector<int> layer = record_layers(m);
+  for (bool binary : {false, true}) {
+    SCOPED_TRACE(binary ? "binary" : "ascii");
+    const std::string text = hex_file(binary);
+    std::vector<int> back;
+    const Mesh r = io::parse_msh(text, "hex.msh", &back);
+    expect_same_hex_mesh(m, r);
+    for (std::size_t h = 0; h < r.hybrids.size(); ++h) EXPECT_EQ(r.hybrids[h].layer, m.hybrids[h].layer) << h;
+    ASSERT_EQ(back.size(), static_cast<std::size_t>(r.num_tet_slots()));
+    EXPECT_EQ(tet_sets(r, back), tet_sets(m, layer));  // all 6 parts of each hex
+    EXPECT_EQ(std::count(back.begin(), back.end(), 1), 6);
+  }
+  // One block of two type-5 elements on entity 1; the layer view lists
+  // elements 1, 2 (the hexes) and 3 (the prism).
+  const std::string ascii = hex_file(false);
+  EXPECT_NE(ascii.find("\n3 1 5 2\n"), std::string::npos);
+  EXPECT_NE(ascii.find("\n1 0\n2 1\n3 2\n$EndElementData"), std::string::npos);
+}
+
+TEST(MshHex, Msh22AsciiAndBinaryReadHexes) {
+  const Mesh m = hex_mesh();
+  for (bool binary : {false, true}) {
+    SCOPED_TRACE(binary ? "binary" : "ascii");
+    expect_same_hex_mesh(m, io::parse_msh(msh22_hybrid(m, binary), "hex22.msh"));
+  }
+}
+
+TEST(MshHex, SecondOrderHexIsUnsupported) {
+  const std::string s = hex_file(false);
+  const std::size_t hdr = s.find("\n3 1 5 2\n") + 1;
+  std::string t = s;
+  replace_line(t, hdr, "3 1 12 2");
+  expect_line_error(t, line_at(s, hdr), "unsupported element type 12");
+  const std::string s22 = msh22_hybrid(hex_mesh(), false);
+  const std::size_t first = s22.find("\n100 5 2 ") + 1;
+  t = s22;
+  t.replace(first, 5, "100 12");
+  expect_line_error(t, line_at(s22, first), "unsupported element type 12");
+  std::string b = hex_file(true);
+  const std::size_t block = b.find("$Elements\n") + 10 + 32;
+  poke<std::int32_t>(b, block + 8, 12);
+  expect_byte_error(b, block, "unsupported element type 12");
+}
+
+TEST(MshHex, BadHexLinesNameFileAndLine) {
+  const std::string s = hex_file(false);
+  const std::size_t hex = line_after(s, "\n3 1 5 2\n", 1);  // the first hex
+  const std::string line = s.substr(hex, s.find('\n', hex) - hex);
+  ASSERT_EQ(std::count(line.begin(), line.end(), ' '), 8) << line;  // tag + 8 nodes
+  const int at = line_at(s, hex);
+  std::string t = s;
+  replace_line(t, hex, line.substr(0, line.rfind(' ')));
+  expect_line_error(t, at, "too few values");
+  t = s;
+  replace_line(t, hex, line + " 3");
+  expect_line_error(t, at, "extra values");
+  for (const char* bad : {"15", "0"}) {
+    t = s;
+    replace_line(t, hex, line.substr(0, line.rfind(' ') + 1) + bad);
+    expect_line_error(t, at, std::string("element of type 5 uses undefined node tag ") + bad);
+  }
+  const std::string s22 = msh22_hybrid(hex_mesh(), false);
+  const std::size_t first = s22.find("\n100 5 2 ") + 1;
+  const std::string line22 = s22.substr(first, s22.find('\n', first) - first);
+  t = s22;
+  replace_line(t, first, line22.substr(0, line22.rfind(' ')));
+  expect_line_error(t, line_at(s22, first), "too few values");
+  t = s22;
+  replace_line(t, first, line22.substr(0, line22.rfind(' ') + 1) + "999");
+  expect_line_error(t, line_at(s22, first), "undefined node tag 999");
+}
+
+TEST(MshHex, BadHexInBinaryNamesTheByte) {
+  const std::string s = hex_file(true);
+  const std::size_t element = s.find("$Elements\n") + 10 + 32 + 20;  // totals, block header
+  std::string t = s;
+  poke<std::uint64_t>(t, element + 8 * 8, 77);  // the hex's last node
+  expect_byte_error(t, element, "element of type 5 uses undefined node tag 77");
+  const std::string cut = s.substr(0, element + 8 * 5);
+  const std::string msg = error_of(cut);
+  EXPECT_NE(msg.find("bad.msh: byte "), std::string::npos) << msg;
+  const std::string s22 = msh22_hybrid(hex_mesh(), true);
+  const std::size_t data = s22.find('\n', s22.find("$Elements\n") + 10) + 1;  // first block: hex A
+  t = s22;
+  poke<std::int32_t>(t, data + 4 * 6, 5);  // its first node tag
+  expect_byte_error(t, data + 12, "undefined node tag 5");
 }

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "base/error.hpp"
+#include "hex_mesh.hpp"
 #include "mesh/hybrid.hpp"
 
 namespace lamina::io {
@@ -99,6 +100,41 @@ TEST(Vtu, WritesHybridMeshThatParsesBack) {
   EXPECT_EQ(array(xml, "Name=\"quality\""), (std::vector<double>{0.5, 0.25, 0, 0}));
   EXPECT_NE(xml.find("Name=\"tag\" format"), std::string::npos);
   EXPECT_NE(xml.find("type=\"Int32\" Name=\"dim\""), std::string::npos);
+}
+
+TEST(Vtu, HexahedraAreVtkType12InGmshOrder) {
+  const Mesh m = test::hex_mesh();
+  const std::vector<VolumeCell> vol = volume_cells(m);
+  ASSERT_EQ(vol.size(), 3u);  // the two hexes and the prism; no tet is left uncovered
+  EXPECT_EQ(vol[0].type, HybridType::Hex);
+  EXPECT_EQ(vol[1].type, HybridType::Hex);
+  EXPECT_EQ(vol[2].type, HybridType::Prism);
+  const std::string path = kOut + "hex.vtu";
+  write_vtu(m, path, {{"layer", {0, 1, 2}}});
+  const std::string xml = slurp(path);
+  EXPECT_EQ(attribute(xml, "NumberOfCells"), "7");
+  EXPECT_EQ(array(xml, "Name=\"types\""), (std::vector<double>{12, 12, 13, 9, 9, 9, 5}));
+  EXPECT_EQ(array(xml, "Name=\"offsets\""), (std::vector<double>{8, 16, 22, 26, 30, 34, 37}));
+  EXPECT_EQ(array(xml, "Name=\"tag\""), (std::vector<double>{1, 1, 2, 11, 12, 13, 14}));
+  EXPECT_EQ(array(xml, "Name=\"layer\""), (std::vector<double>{0, 1, 2, 0, 0, 0, 0}));
+  const std::vector<double> conn = array(xml, "Name=\"connectivity\"");
+  const std::vector<double> pts = array(xml, "NumberOfComponents=\"3\"");
+  ASSERT_EQ(conn.size(), 37u);
+  for (int c = 0; c < 2; ++c) {
+    const HybridElement& h = m.hybrids[c];
+    EXPECT_EQ(std::vector<double>(conn.begin() + 8 * c, conn.begin() + 8 * c + 8),
+              std::vector<double>(h.verts.begin(), h.verts.end()));
+    // VTK's rule: the right-hand normal of 0,1,2,3 points towards 4,5,6,7.
+    auto P = [&](int i, int k) { return pts[3 * static_cast<int>(conn[8 * c + i]) + k]; };
+    double u[3], w[3], up[3];
+    for (int k = 0; k < 3; ++k) {
+      u[k] = P(1, k) - P(0, k);
+      w[k] = P(3, k) - P(0, k);
+      up[k] = P(4, k) - P(0, k);
+    }
+    const double n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+    EXPECT_GT(n[0] * up[0] + n[1] * up[1] + n[2] * up[2], 0) << "hex " << c;
+  }
 }
 
 TEST(Vtu, WrongLengthCellArrayThrowsAndWritesNothing) {
