@@ -53,7 +53,7 @@ const char* kLayersUsage =
     "  --volume-quality Q  after the layers, improve the tets outside them whose\n"
     "                      mean ratio is below Q by swaps and vertex moves\n"
     "                      (default 0.2; 0: off; layer elements are never touched)\n"
-    "  --hybrid            write prisms and pyramids (default: tets only)\n"
+    "  --hybrid            write prisms, pyramids and hexahedra (default: tets only)\n"
     "  --replace-layers    remove the layers MESH already has on the wall first\n"
     "                      (found from the layer index of a .msh or .h5 written\n"
     "                      by Lamina, else from prisms standing on the wall),\n"
@@ -209,7 +209,8 @@ void replace_old_layers(Mesh& m, const std::vector<int>& tet2layer, const LayerO
   const LayerRemoval r = remove_layers(m, o.wall_tags, o.slide_tags, &tet2layer);
   m.compact();
   std::cout << "old layers: " << r.removed << " of " << r.points << " points removed (" << r.depth << " layers";
-  if (r.prisms + r.pyramids > 0) std::cout << ", " << r.prisms << " prisms, " << r.pyramids << " pyramids";
+  if (r.prisms + r.pyramids + r.hexes > 0)
+    std::cout << ", " << r.prisms << " prisms, " << r.pyramids << " pyramids, " << r.hexes << " hexahedra";
   std::cout << ")";
   if (r.kept.total() > 0) std::cout << "; left in the volume: " << r.kept.total() << " (" << r.kept.summary() << ")";
   std::cout << "\n";

@@ -27,11 +27,12 @@ void count_elements(const Mesh& m, MeshInfo& info) {
   for (const auto& h : m.hybrids) {
     if (h.type == HybridType::Prism) ++info.prisms;
     if (h.type == HybridType::Pyramid) ++info.pyramids;
+    if (h.type == HybridType::Hex) ++info.hexes;
     if (h.type == HybridType::Quad) ++info.quads;
   }
   info.simplex_tets = m.num_live_tets();
   info.simplex_triangles = m.num_tris();
-  info.tets = info.simplex_tets - 3 * info.prisms - 2 * info.pyramids;
+  info.tets = info.simplex_tets - 3 * info.prisms - 2 * info.pyramids - 6 * info.hexes;
   info.triangles = info.simplex_triangles - 2 * info.quads;
   info.edges = m.num_edges();
   info.vertices = m.num_verts();
@@ -173,7 +174,7 @@ void print_info_text(const MeshInfo& info, std::ostream& os) {
   }
   os << "vertices: " << info.vertices << "\n";
   os << "elements: tets " << info.tets << ", prisms " << info.prisms << ", pyramids " << info.pyramids
-     << ", triangles " << info.triangles << ", quads " << info.quads << ", edges " << info.edges << "\n";
+     << ", hexahedra " << info.hexes << ", triangles " << info.triangles << ", quads " << info.quads << ", edges " << info.edges << "\n";
   os << "simplices: " << info.simplex_tets << " tets, " << info.simplex_triangles << " triangles\n";
   os << "regions (tag name: tets):\n";
   for (const auto& t : info.regions) os << "  " << t.tag << ' ' << (t.name.empty() ? "-" : t.name) << ": " << t.count << "\n";
@@ -198,7 +199,7 @@ void print_info_json(const MeshInfo& info, std::ostream& os) {
   j.key("counts").begin_object();
   j.key("vertices").value(static_cast<long long>(info.vertices));
   j.key("tets").value(static_cast<long long>(info.tets)).key("prisms").value(static_cast<long long>(info.prisms));
-  j.key("pyramids").value(static_cast<long long>(info.pyramids));
+  j.key("pyramids").value(static_cast<long long>(info.pyramids)).key("hexahedra").value(static_cast<long long>(info.hexes));
   j.key("triangles").value(static_cast<long long>(info.triangles)).key("quads").value(static_cast<long long>(info.quads));
   j.key("edges").value(static_cast<long long>(info.edges));
   j.key("simplex_tets").value(static_cast<long long>(info.simplex_tets));

@@ -23,7 +23,7 @@ struct MeshInfo {
   std::string path;
   int ranks = 1;
   // Elements as written (a prism counts once, not as its 3 tets).
-  std::int64_t vertices = 0, tets = 0, prisms = 0, pyramids = 0, triangles = 0, quads = 0, edges = 0;
+  std::int64_t vertices = 0, tets = 0, prisms = 0, pyramids = 0, hexes = 0, triangles = 0, quads = 0, edges = 0;
   // All simplices, including those forming hybrid elements.
   std::int64_t simplex_tets = 0, simplex_triangles = 0;
   std::vector<TagCount> regions;   // simplex tets per region tag

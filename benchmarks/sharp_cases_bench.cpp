@@ -392,8 +392,8 @@ long split_columns(const B& b) {
 }
 
 struct Counts {
-  Index prisms = 0, pyramids = 0, tets = 0, merged = 0;
-  Index inverted_corners = 0;  // complete prisms and pyramids with a corner of the wrong sign (written as tets)
+  Index prisms = 0, pyramids = 0, hexes = 0, tets = 0, merged = 0;
+  Index inverted_corners = 0;  // complete elements with a corner of the wrong sign (written as tets)
   long split_columns = -1;
 };
 
@@ -402,6 +402,7 @@ Counts count_elements(const Mesh& m, const LayerBuilder& b) {
   for (const LayerElement& e : b.elements()) {
     if (e.is_tet) ++c.tets;
     else if (e.type == HybridType::Prism) ++c.prisms;
+    else if (e.type == HybridType::Hex) ++c.hexes;
     else ++c.pyramids;
     if (e.merged) ++c.merged;
     if (!e.is_tet && e.complete && !hybrid_corners_consistent(m, e.type, e.verts.data())) ++c.inverted_corners;
@@ -430,6 +431,7 @@ void write_summary(const Args& a, Index wall_faces, const LayerReport& r, const 
   j.end_object();
   j.key("valid").value(r.valid).key("problems").value(static_cast<long>(r.problems));
   j.key("prisms").value(static_cast<long>(n.prisms)).key("pyramids").value(static_cast<long>(n.pyramids));
+  j.key("hexahedra").value(static_cast<long>(n.hexes));
   j.key("tets").value(static_cast<long>(n.tets)).key("merged_elements").value(static_cast<long>(n.merged));
   j.key("split_columns").value(n.split_columns);
   j.key("inverted_corner_elements").value(static_cast<long>(n.inverted_corners));

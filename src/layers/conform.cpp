@@ -1,13 +1,16 @@
 // Hybrid output: bring layer elements to the cut every reader makes.
 //
-// A prism or pyramid written as one element is cut again on reading, each
-// quad face from its smallest vertex (Dompierre's rule). The layer's own
+// A prism, pyramid or hex (a multi-normal gap cell) written as one element
+// is cut again on reading, each quad face from its smallest vertex
+// (Dompierre's rule). The layer's own
 // cuts follow the insertion order and the swaps, so before writing, every
 // element that can be is re-cut to that rule: all its new tets must be
 // positive, and each quad face it shares with something that keeps its cut
 // (plain tets, boundary triangles on a sliding plane) must already follow
-// the rule. Elements that cannot stay tets in the output. The mesh the
-// reader rebuilds is then exactly this one.
+// the rule. Elements that cannot stay tets in the output; a prism or hex
+// among them is re-cut as tets to the rule where it meets written elements,
+// so the fallback does not spread. The mesh the reader rebuilds is then
+// exactly this one.
 #include <algorithm>
 #include <array>
 
@@ -20,8 +23,15 @@ namespace {
 
 using Quad = std::array<Index, 4>;
 
-int quads_of(const LayerElement& e, Quad out[3]) {
+constexpr int kMaxQuads = 6;
+
+int quads_of(const LayerElement& e, Quad out[kMaxQuads]) {
   const auto& v = e.verts;
+  if (e.type == HybridType::Hex) {
+    static const int f[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
+    for (int k = 0; k < 6; ++k) out[k] = {v[f[k][0]], v[f[k][1]], v[f[k][2]], v[f[k][3]]};
+    return 6;
+  }
   if (e.type == HybridType::Prism) {
     out[0] = {v[0], v[1], v[4], v[3]};
     out[1] = {v[1], v[2], v[5], v[4]};
@@ -30,6 +40,10 @@ int quads_of(const LayerElement& e, Quad out[3]) {
   }
   out[0] = {v[0], v[1], v[2], v[3]};
   return 1;
+}
+
+int num_quads(const LayerElement& e) {
+  return e.type == HybridType::Hex ? 6 : e.type == HybridType::Prism ? 3 : 1;
 }
 
 Quad key(const Quad& q) {
@@ -83,11 +97,11 @@ Index LayerBuilder::conform_hybrids() {
     bool alive = true;
     for (int p = 0; p < hybrid_num_parts(e.type); ++p) alive = alive && m_.tet_alive(e.tets[p]);
     if (!alive) continue;
-    Index t[3][4];
+    Index t[kMaxHybridParts][4];
     const bool positive = all_positive(m_, t, canonical_split(e.type, e.verts.data(), t));
-    state[i] = positive ? kHybrid : e.type == HybridType::Prism ? kFlexible : kFixed;
+    state[i] = positive ? kHybrid : e.type != HybridType::Pyramid ? kFlexible : kFixed;
     if (state[i] == kFixed) continue;
-    Quad q[3];
+    Quad q[kMaxQuads];
     for (int k = 0, nq = quads_of(e, q); k < nq; ++k) quad_entries.push_back({key(q[k]), i, k});
   }
   std::sort(quad_entries.begin(), quad_entries.end());
@@ -113,7 +127,7 @@ Index LayerBuilder::conform_hybrids() {
     Index partner = kInvalid, quad = kInvalid;
     bool boundary = false, cut02 = false;
   };
-  std::vector<std::array<Side, 3>> sides(ne);
+  std::vector<std::array<Side, kMaxQuads>> sides(ne);
   Index nquads = 0;
   for (std::size_t a = 0; a < quad_entries.size(); ++nquads) {
     std::size_t b = a + 1;
@@ -121,7 +135,7 @@ Index LayerBuilder::conform_hybrids() {
     for (std::size_t x = a; x < b; ++x) {
       const Index i = quad_entries[x].element;
       const int c = quad_entries[x].side;
-      Quad q[3];
+      Quad q[kMaxQuads];
       quads_of(elements_[i], q);
       Side& sd = sides[i][c];
       sd.quad = nquads;
@@ -153,30 +167,41 @@ Index LayerBuilder::conform_hybrids() {
     if (state[i] == kHybrid && sd.boundary) return rule_02(q);
     return sd.cut02;
   };
-  auto positive_split = [&](Index i, const std::array<bool, 3>& diag, Index t[3][4]) {
-    return prism_split_with(elements_[i].verts.data(), diag, t) && all_positive(m_, t, 3);
+  using Cuts = std::array<bool, kMaxQuads>;
+  // A positive split of prism or hex i with these cuts (quads_of order).
+  auto positive_split = [&](Index i, const Cuts& d, Index t[kMaxHybridParts][4]) {
+    const Index* v = elements_[i].verts.data();
+    if (elements_[i].type == HybridType::Prism)
+      return prism_split_with(v, {d[0], d[1], d[2]}, t) && all_positive(m_, t, 3);
+    for (const HexSplit& s : hex_splits_with(v, {d[0], d[1], d[2], d[3], d[4], d[5]})) {
+      for (int k = 0; k < 6; ++k) std::copy(s[k].begin(), s[k].end(), t[k]);
+      if (all_positive(m_, t, 6)) return true;
+    }
+    return false;
   };
-  auto wanted = [&](Index i, const Quad q[3]) {
-    return std::array<bool, 3>{wanted_02(i, 0, q[0]), wanted_02(i, 1, q[1]), wanted_02(i, 2, q[2])};
+  auto wanted = [&](Index i, const Quad q[kMaxQuads]) {
+    Cuts d{};
+    for (int k = 0, nq = num_quads(elements_[i]); k < nq; ++k) d[k] = wanted_02(i, k, q[k]);
+    return d;
   };
-  // The flexible split of prism i, if its wanted cuts allow a positive one.
-  auto flexible_split = [&](Index i, Index t[3][4]) {
-    Quad q[3];
+  // The flexible split of element i, if its wanted cuts allow a positive one.
+  auto flexible_split = [&](Index i, Index t[kMaxHybridParts][4]) {
+    Quad q[kMaxQuads];
     quads_of(elements_[i], q);
     return positive_split(i, wanted(i, q), t);
   };
   // Where the wanted cuts give no split, the other cut of one quad shared
   // with a hybrid or flexible element may: pin it there.
   auto settle = [&](Index i) {
-    Quad q[3];
-    quads_of(elements_[i], q);
-    const std::array<bool, 3> want = wanted(i, q);
-    for (int k = 0; k < 3; ++k) {
+    Quad q[kMaxQuads];
+    const int nq = quads_of(elements_[i], q);
+    const Cuts want = wanted(i, q);
+    for (int k = 0; k < nq; ++k) {
       const Side& sd = sides[i][k];
       if (is_pinned(sd) || !shared_open(sd)) continue;
-      std::array<bool, 3> d = want;
+      Cuts d = want;
       d[k] = !d[k];
-      Index t[3][4];
+      Index t[kMaxHybridParts][4];
       if (!positive_split(i, d, t)) continue;
       pinned[sd.quad] = diagonal_02(q[k], d[k]);
       return true;
@@ -186,7 +211,7 @@ Index LayerBuilder::conform_hybrids() {
   // Fixed: it keeps its cuts, and pins on its quads follow them.
   auto make_fixed = [&](Index i) {
     state[i] = kFixed;
-    Quad q[3];
+    Quad q[kMaxQuads];
     for (int k = 0, nq = quads_of(elements_[i], q); k < nq; ++k) {
       const Side& sd = sides[i][k];
       if (is_pinned(sd)) pinned[sd.quad] = diagonal_02(q[k], sd.cut02);
@@ -197,16 +222,16 @@ Index LayerBuilder::conform_hybrids() {
     changed = false;
     for (Index i = 0; i < ne; ++i) {
       if (state[i] == kHybrid) {
-        Quad q[3];
+        Quad q[kMaxQuads];
         for (int k = 0, nq = quads_of(elements_[i], q); k < nq; ++k)
           if (wanted_02(i, k, q[k]) != rule_02(q[k])) {
-            if (elements_[i].type == HybridType::Prism) state[i] = kFlexible;
+            if (elements_[i].type != HybridType::Pyramid) state[i] = kFlexible;
             else make_fixed(i);
             changed = true;
             break;
           }
       }
-      Index t[3][4];
+      Index t[kMaxHybridParts][4];
       if (state[i] != kFlexible || flexible_split(i, t)) continue;
       changed = true;
       if (!settle(i)) make_fixed(i);
@@ -216,13 +241,14 @@ Index LayerBuilder::conform_hybrids() {
   for (Index i = 0; i < ne; ++i) {
     LayerElement& e = elements_[i];
     if (state[i] == kFixed) continue;
-    Index t[3][4];
-    const int n = state[i] == kHybrid ? canonical_split(e.type, e.verts.data(), t) : (flexible_split(i, t), 3);
+    Index t[kMaxHybridParts][4];
+    const int n = state[i] == kHybrid ? canonical_split(e.type, e.verts.data(), t)
+                                      : (flexible_split(i, t), hybrid_num_parts(e.type));
     if (parts_are(m_, e.tets.data(), t, n)) continue;
     const Index tag = m_.tet2tag[e.tets[0]];
     // Boundary quads of a hybrid: their triangles follow the new cut (a
     // flexible element keeps the cut it has there).
-    Quad q[3];
+    Quad q[kMaxQuads];
     for (int k = 0, nq = state[i] == kHybrid ? quads_of(e, q) : 0; k < nq; ++k) {
       Index tris[2];
       if (boundary_tris(e, q[k], tris) != 2 || cut_02(m_, e, q[k]) == rule_02(q[k])) continue;

@@ -34,7 +34,7 @@ void LayerBuilder::collect_elements(LayerStats& st) {
     e.wall_tri = wall_tris_[f];
     e.face = f;
     e.layer = layer_;
-    std::copy_n(tets.begin(), std::min<std::size_t>(3, tets.size()), e.tets.begin());
+    std::copy_n(tets.begin(), std::min<std::size_t>(kMaxHybridParts, tets.size()), e.tets.begin());
     if (ne == 3 && nd == 3) {
       // Wall triangles point out of the domain: reverse them for the prism base.
       e.type = HybridType::Prism;

@@ -120,11 +120,12 @@ struct LayerElement {
   Index gap = kInvalid;            // gap cell index (base != Face)
   std::vector<Index> gap_tets;     // all tets of a gap element
   int layer = 0;
-  HybridType type = HybridType::Prism;  // Prism, Pyramid; `is_tet` for a single tet
+  HybridType type = HybridType::Prism;  // Prism, Pyramid, Hex (gap cells); `is_tet` for a single tet
   bool is_tet = false;
-  std::array<Index, 6> verts{};  // Gmsh order (prism: bottom 0-2, top 3-5; pyramid: base 0-3, apex 4)
-  std::array<Index, 3> tets{kInvalid, kInvalid, kInvalid};
-  bool complete = false;  // the frozen tets found are exactly the expected 3 / 2 / 1
+  // Gmsh order (prism: bottom 0-2, top 3-5; pyramid: base 0-3, apex 4; hex: bottom 0-3, top 4-7)
+  std::array<Index, kMaxHybridVerts> verts{};
+  std::array<Index, kMaxHybridParts> tets{kInvalid, kInvalid, kInvalid, kInvalid, kInvalid, kInvalid};
+  bool complete = false;  // the frozen tets found are exactly the expected 3 / 2 / 6 / 1
   bool merged = false;    // stands on merged columns (its pyramid base is bent: written as tets)
 };
 
@@ -275,6 +276,8 @@ class LayerBuilder {
   void multi_seed(Index c, bool close_gaps);
   void keep_connected_seed(Index c);
   void collect_gap_elements(LayerStats& st);
+  bool gap_element(const std::vector<Index>& bottom, const std::vector<Index>& top, ElementBase base,
+                   LayerElement& e) const;
   std::vector<Index> order_multi_first(const std::vector<Index>& order) const;
 
   Mesh& m_;

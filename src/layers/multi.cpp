@@ -13,9 +13,10 @@
 // the interface edges shared by two of its faces (the tet on its face when it
 // has a single one), minus K. Between the sub-columns lie gap cells: the
 // ridge edge A-B gives the edge-based element [A, A1, A2, B, B1, B2] in the
-// first layer (a pyramid or tets when one end is not split) and the
-// hexahedron of the quad A1-A2-B2-B1 above; a corner gives the point-based
-// tet [A, A1, A2, A3] (or a fan) and then prisms. Their tets join K and the
+// first layer (tets when one end is not split) and the hexahedron of the
+// quad A1-A2-B2-B1 above (a prism when one end is not split); a corner gives
+// the point-based tet [A, A1, A2, A3] (or a fan) and then prisms (3
+// sub-columns) or hexahedra (4). Their tets join K and the
 // layer elements.
 #include <algorithm>
 #include <cmath>
@@ -471,6 +472,72 @@ std::vector<Index> LayerBuilder::order_multi_first(const std::vector<Index>& ord
 }
 
 // Elements of the gap cells in this layer (edge- and point-based).
+namespace {
+
+// Signed volume of a prism, pyramid or hex from its canonical split: the
+// split of a consistently ordered element tiles it with one orientation.
+double split_volume(const Mesh& m, HybridType type, const Index* v) {
+  Index t[kMaxHybridParts][4];
+  double vol = 0;
+  for (int k = 0, n = canonical_split(type, v, t); k < n; ++k)
+    vol += orient3d_value(m.point(t[k][0]), m.point(t[k][1]), m.point(t[k][2]), m.point(t[k][3]));
+  return vol;
+}
+
+// True when every tet uses only the element's vertices.
+bool tets_within(const Mesh& m, const std::vector<Index>& tets, const Index* v, int nv) {
+  for (Index t : tets)
+    for (int i = 0; i < 4; ++i)
+      if (std::find(v, v + nv, m.tet(t)[i]) == v + nv) return false;
+  return true;
+}
+
+}  // namespace
+
+// The element a gap cell forms in this layer, from its columns' bottoms and
+// tops in cyclic order. Above the first layer the columns (merged ones
+// counted once) give the bottom and top polygons: a prism (3) or a hex (4).
+// In the first layer a ridge split at both ends gives the prism
+// [A, A1, A2 / B, B1, B2]. Anything else stays tets. False when no element.
+bool LayerBuilder::gap_element(const std::vector<Index>& bottom, const std::vector<Index>& top, ElementBase base,
+                               LayerElement& e) const {
+  const std::size_t n = bottom.size();
+  if (std::find(top.begin(), top.end(), kInvalid) != top.end()) return false;
+  std::vector<Index> b, t;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t j = (i + 1) % n;
+    if (bottom[i] != bottom[j] || top[i] != top[j]) b.push_back(bottom[i]), t.push_back(top[i]);
+  }
+  std::vector<Index> all(b);
+  all.insert(all.end(), t.begin(), t.end());
+  std::sort(all.begin(), all.end());
+  const bool distinct = std::adjacent_find(all.begin(), all.end()) == all.end();
+  Index v[kMaxHybridVerts];
+  int nv = 0;
+  if (distinct && (b.size() == 3 || b.size() == 4)) {
+    e.type = b.size() == 3 ? HybridType::Prism : HybridType::Hex;
+    std::copy(b.begin(), b.end(), v);
+    std::copy(t.begin(), t.end(), v + b.size());
+    nv = static_cast<int>(2 * b.size());
+  } else if (base == ElementBase::Edge && n == 4 && bottom[0] == bottom[1] && bottom[2] == bottom[3] &&
+             bottom[0] != bottom[2] && top[0] != top[1] && top[2] != top[3]) {
+    e.type = HybridType::Prism;
+    const Index p[6] = {bottom[0], top[0], top[1], bottom[3], top[3], top[2]};
+    std::copy(p, p + 6, v);
+    nv = 6;
+  } else {
+    return false;
+  }
+  if (split_volume(m_, e.type, v) < 0) {
+    // The other orientation: reverse the bottom and top cycles.
+    const int half = nv / 2;
+    std::reverse(v + 1, v + half);
+    std::reverse(v + half + 1, v + nv);
+  }
+  std::copy(v, v + nv, e.verts.begin());
+  return true;
+}
+
 void LayerBuilder::collect_gap_elements(LayerStats& st) {
   for (Index g = 0; g < static_cast<Index>(gaps_.size()); ++g) {
     const auto& tets = gap_tets_[g];
@@ -487,28 +554,10 @@ void LayerBuilder::collect_gap_elements(LayerStats& st) {
     e.gap = g;
     e.layer = layer_;
     e.gap_tets = tets;
-    std::copy_n(tets.begin(), std::min<std::size_t>(3, tets.size()), e.tets.begin());
-    // A prism: ridge gap split at both ends in its first layer
-    // [A, A1, A2 / B, B1, B2], or a 3-column corner above its first layer.
-    std::array<Index, 6> p{};
-    bool prism = false;
-    const bool all_up = std::find(top.begin(), top.end(), kInvalid) == top.end();
-    if (all_up && e.base == ElementBase::Edge && bottom[0] == bottom[1] && bottom[2] == bottom[3] &&
-        top[0] != top[1] && top[2] != top[3]) {
-      p = {bottom[0], top[0], top[1], bottom[3], top[3], top[2]};
-      prism = true;
-    } else if (all_up && e.base == ElementBase::Point && cols.size() == 3 && bottom[0] != bottom[1] &&
-               bottom[1] != bottom[2] && bottom[0] != bottom[2]) {
-      p = {bottom[0], bottom[1], bottom[2], top[0], top[1], top[2]};
-      prism = true;
-    }
-    if (prism) {
-      // Positive prism: the bottom triangle's normal points to the top.
-      const Vec3 n = cross(sub(m_.point(p[1]), m_.point(p[0])), sub(m_.point(p[2]), m_.point(p[0])));
-      if (dot(n, sub(m_.point(p[3]), m_.point(p[0]))) < 0) std::swap(p[1], p[2]), std::swap(p[4], p[5]);
-      e.type = HybridType::Prism;
-      std::copy(p.begin(), p.end(), e.verts.begin());
-      e.complete = tets.size() == 3;
+    std::copy_n(tets.begin(), std::min<std::size_t>(kMaxHybridParts, tets.size()), e.tets.begin());
+    if (gap_element(bottom, top, e.base, e)) {
+      e.complete = static_cast<int>(tets.size()) == hybrid_num_parts(e.type) &&
+                   tets_within(m_, tets, e.verts.data(), hybrid_num_verts(e.type));
     } else {
       e.is_tet = true;
       std::copy_n(m_.tet(tets[0]), 4, e.verts.begin());

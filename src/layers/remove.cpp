@@ -163,7 +163,7 @@ LayerRemoval remove_layers(Mesh& m, const std::vector<Index>& wall_tags, const s
       others.push_back(h);
       continue;
     }
-    ++(h.type == HybridType::Prism ? r.prisms : r.pyramids);
+    ++(h.type == HybridType::Prism ? r.prisms : h.type == HybridType::Hex ? r.hexes : r.pyramids);
   }
   m.hybrids.swap(others);
   for (Index v : points) r.depth = std::max(r.depth, depth[v]);

@@ -24,8 +24,9 @@
 namespace lamina {
 
 struct LayerRemoval {
-  Index prisms = 0;    // prism and pyramid records standing on the wall
+  Index prisms = 0;    // prism, pyramid and hex records in the layers (dropped)
   Index pyramids = 0;
+  Index hexes = 0;
   Index points = 0;    // their vertices off the wall
   Index removed = 0;   // collapsed away
   int depth = 0;       // the deepest layer found

@@ -35,14 +35,14 @@ bool has_edge(const Split& s, Index a, Index b) {
 
 // The diagonal of each lateral quad (i, i+1, i+4, i+3) of prism v: true when
 // it joins bottom i to top i+1.
-std::array<bool, 3> diagonals(const std::array<Index, 6>& v, const Split& s) {
+std::array<bool, 3> diagonals(const std::array<Index, kMaxHybridVerts>& v, const Split& s) {
   std::array<bool, 3> d{};
   for (int i = 0; i < 3; ++i) d[i] = has_edge(s, v[i], v[(i + 1) % 3 + 3]);
   return d;
 }
 
 // The split of prism v with the given diagonals, if one exists.
-bool split_with(const std::array<Index, 6>& v, const std::array<bool, 3>& want, Split* out) {
+bool split_with(const std::array<Index, kMaxHybridVerts>& v, const std::array<bool, 3>& want, Split* out) {
   Index t[3][4];
   if (!prism_split_with(v.data(), want, t)) return false;
   for (int k = 0; k < 3; ++k) std::copy_n(t[k], 4, (*out)[k].begin());
@@ -95,8 +95,7 @@ static void replace_pair(Mesh& m, FrozenSet& frozen, LayerElement& e1, LayerElem
   thread_local std::vector<std::array<Index, 4>> fresh;
   old.clear();
   fresh.clear();
-  for (LayerElement* e : {&e1, &e2})
-    for (Index t : e->tets) old.push_back(t);
+  for (LayerElement* e : {&e1, &e2}) old.insert(old.end(), e->tets.begin(), e->tets.begin() + 3);
   for (const Split* s : {&s1, &s2})
     for (const Tet& t : *s) fresh.push_back(t);
   for (Index t : old) frozen.erase(t);

@@ -311,7 +311,7 @@ layers)
   test -e again.msh && fail "again.msh written by a refused run"
   expect_exit 0 again.out "$lamina" layers l.msh --wall sphere --layers 3 --first-height 2e-3 --growth 1.3 \
     --replace-layers --hybrid -o again.msh
-  expect_grep '^old layers: ([0-9]+) of \1 points removed \(3 layers, [0-9]+ prisms, 0 pyramids\)$' again.out
+  expect_grep '^old layers: ([0-9]+) of \1 points removed \(3 layers, [0-9]+ prisms, 0 pyramids, 0 hexahedra\)$' again.out
   # The default (tets only) output carries the layer index ($ElementData
   # "lamina_layer"), so its layers are found without prisms, also in binary.
   expect_exit 0 tets.out "$lamina" layers s.msh --wall sphere --layers 3 --first-height 1e-3 -o t.msh

@@ -7,30 +7,52 @@
 
 #include "io/msh.hpp"
 #include "layer_test_util.hpp"
+#include "layers/layers.hpp"
 #include "layers/run.hpp"
+#include "mesh/hybrid.hpp"
 #include "mesh/generate.hpp"
 
 namespace lamina {
 namespace {
 
-// Hybrid output on sharp geometry: prisms next to the multi-normal gap cells
-// (written as tets) are cut to what those tets need, so the rest of the wall
-// is still written as prisms; before, one such cell cascaded to its whole
-// layer (the cube: 114 of 5160 prisms). Reading the file back gives the
-// same tets.
-TEST(HybridOutput, MostCubePrismsAreWrittenWhole) {
+// Hybrid output on sharp geometry. The multi-normal gap cells are written
+// whole too: prisms in the first layer and at 3-column corners, hexahedra
+// along the ridges above (the paper's Fig. 11). Where one cannot be (its top
+// quad meets the volume's tets, cut their own way), it is re-cut as tets to
+// what its neighbours need, so the prisms beside it are still written whole.
+// Before hexahedra, a gap cell written as tets forced its cuts on the prisms
+// around it: 3,164 of the cube's 5,160 prisms were written whole (and 114
+// before prisms were re-cut as tets). Reading the file back gives the same
+// tets.
+TEST(HybridOutput, CubeLayersAreWrittenAsPrismsAndHexahedra) {
   Mesh m = test::gmsh_case("bl_cube");
   LayerOptions o;
   o.wall_tags = {1};
   o.layers = 6;
   o.first_height = 5e-4;
-  const LayerRun run = build_layers(m, o, true);
-  ASSERT_TRUE(run.report.valid);
-  Index prisms = 0;
-  for (const HybridElement& h : m.hybrids) prisms += h.type == HybridType::Prism;
+  LayerBuilder b(m, o);
+  b.run();
+  b.record_hybrids();
+  m.build_adjacency();
+  test::expect_valid(m);
+  const std::vector<Index> covered = tet2hybrid(m);
+  Index face_prisms = 0, face_whole = 0, gap_hexes = 0, hexes_whole = 0;
+  for (const LayerElement& e : b.elements()) {
+    if (e.is_tet || !e.complete) continue;
+    const bool whole = covered[e.tets[0]] != kInvalid && m.hybrids[covered[e.tets[0]]].type == e.type;
+    if (e.base == ElementBase::Face && e.type == HybridType::Prism) face_prisms += 1, face_whole += whole;
+    if (e.base == ElementBase::Edge && e.type == HybridType::Hex) gap_hexes += 1, hexes_whole += whole;
+  }
   Index wall = 0;
   for (Index k = 0; k < m.num_tris(); ++k) wall += m.tri2tag[k] == 1;
-  EXPECT_GT(prisms, wall * 6 / 2);
+  EXPECT_EQ(face_prisms, 6 * wall);
+  EXPECT_EQ(face_whole, face_prisms);
+  EXPECT_GT(gap_hexes, 0);
+  EXPECT_GE(10 * hexes_whole, 9 * gap_hexes) << hexes_whole << " of " << gap_hexes;
+  for (const HybridElement& h : m.hybrids) {
+    if (h.type != HybridType::Hex) continue;
+    EXPECT_TRUE(hybrid_corners_consistent(m, h.type, h.verts.data()));
+  }
   test::expect_hybrid_roundtrip(m, "conform_cube_hybrid");
 }
 

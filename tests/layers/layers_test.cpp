@@ -106,7 +106,8 @@ TEST(Layers, OneWallFaceGivesK1K2K3) {
   // The three tets are K1 = [A,B,C,A'], K2 = [A',B',B,C], K3 = [C',A',B',C]
   // for the insertion order used: each holds the previous one's new vertex.
   std::set<std::set<Index>> tets;
-  for (Index t : e.tets) tets.insert(std::set<Index>(m.tet(t), m.tet(t) + 4));
+  for (int k = 0; k < 3; ++k) tets.insert(std::set<Index>(m.tet(e.tets[k]), m.tet(e.tets[k]) + 4));
+  EXPECT_EQ(e.tets[3], kInvalid);  // a prism has 3 parts
   const Index A = 0, B = 1, C = 2;
   std::vector<Index> order;  // columns in insertion order = new vertices by id
   for (Index c = 0; c < 3; ++c) order.push_back(b.column_vertex(c, 1));
