@@ -74,6 +74,12 @@ void write_any(const Mesh& m, const std::string& path, bool msh_binary,
   log::debug("writing ", path);
   const std::string ext = io::extension(path);
   if (ext == ".h5") {
+    // DMPlex cells are tets here: say so rather than drop hybrids silently.
+    Index volume_hybrids = 0;
+    for (const HybridElement& h : m.hybrids) volume_hybrids += h.type != HybridType::Quad;
+    if (volume_hybrids > 0)
+      log::warning(path, ": DMPlex cells are tets: its ", volume_hybrids,
+                   " prisms, pyramids and hexahedra are written as their tets (the layer index is kept)");
     plex::write_mesh_h5(m, path, tet2layer);
   } else if (ext == ".vtu") {
     std::vector<io::CellArray> arrays = quality_arrays(m);

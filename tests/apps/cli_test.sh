@@ -194,6 +194,12 @@ convert_h5)
   json_body ic.out | grep -E '"(vertices|tets|triangles|tag|count)"' > c.body
   test -s a.body || fail "info --json printed no counts"
   cmp -s a.body c.body || { fail "counts differ after msh->h5->msh"; diff a.body c.body | head; }
+  expect_no_grep 'DMPlex cells are tets' c1.out
+  # Hybrid layers into the DMPlex: written as their tets, and said so.
+  expect_exit 0 gs.out "$lamina" generate sphere --n 6 -o s.msh
+  expect_exit 0 ls.out "$lamina" layers s.msh --wall sphere --layers 2 --first-height 1e-3 --hybrid -o l.msh
+  expect_exit 0 c3.out "$lamina" convert l.msh l.h5
+  expect_grep 'l.h5: DMPlex cells are tets: its [1-9][0-9]* prisms, pyramids and hexahedra are written as their tets' c3.out
   ;;
 gmsh)
   gmsh=${GMSH:-gmsh}
