@@ -276,7 +276,7 @@ class LayerBuilder {
   void multi_seed(Index c, bool close_gaps);
   void keep_connected_seed(Index c);
   void collect_gap_elements(LayerStats& st);
-  bool gap_element(const std::vector<Index>& bottom, const std::vector<Index>& top, ElementBase base,
+  bool gap_element(const std::vector<Index>& bottom, const std::vector<Index>& top, const std::vector<Index>& tets,
                    LayerElement& e) const;
   std::vector<Index> order_multi_first(const std::vector<Index>& order) const;
 

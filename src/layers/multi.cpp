@@ -484,23 +484,73 @@ double split_volume(const Mesh& m, HybridType type, const Index* v) {
   return vol;
 }
 
-// True when every tet uses only the element's vertices.
-bool tets_within(const Mesh& m, const std::vector<Index>& tets, const Index* v, int nv) {
+// The faces of a prism or hex (Gmsh order): quads of 4, triangles with -1.
+int element_faces(HybridType type, std::array<int, 4> out[6]) {
+  if (type == HybridType::Hex) {
+    for (int k = 0; k < 6; ++k) std::copy_n(hex_faces()[k], 4, out[k].begin());
+    return 6;
+  }
+  const std::array<int, 4> prism[5] = {{0, 1, 2, -1}, {3, 4, 5, -1}, {0, 1, 4, 3}, {1, 2, 5, 4}, {2, 0, 3, 5}};
+  std::copy(prism, prism + 5, out);
+  return 5;
+}
+
+// True when the tets fill exactly the element: the faces only one of them
+// has are the element's faces, a triangle each, two splitting each quad
+// along one of its diagonals.
+bool tets_fill(const Mesh& m, const std::vector<Index>& tets, HybridType type, const Index* v) {
+  std::vector<std::array<Index, 3>> faces;
   for (Index t : tets)
-    for (int i = 0; i < 4; ++i)
-      if (std::find(v, v + nv, m.tet(t)[i]) == v + nv) return false;
-  return true;
+    for (int i = 0; i < 4; ++i) {
+      std::array<Index, 3> f{};
+      for (int k = 0, n = 0; k < 4; ++k)
+        if (k != i) f[n++] = m.tet(t)[k];
+      std::sort(f.begin(), f.end());
+      faces.push_back(f);
+    }
+  std::sort(faces.begin(), faces.end());
+  std::vector<std::array<Index, 3>> once;
+  for (std::size_t a = 0; a < faces.size();) {
+    std::size_t b = a;
+    while (b < faces.size() && faces[b] == faces[a]) ++b;
+    if (b - a == 1) once.push_back(faces[a]);
+    a = b;
+  }
+  std::array<int, 4> ef[6];
+  const int nf = element_faces(type, ef);
+  std::size_t want = 0;
+  for (int k = 0; k < nf; ++k) {
+    const int corners = ef[k][3] < 0 ? 3 : 4;
+    want += corners == 3 ? 1 : 2;
+    // Which corners the face's boundary triangles leave out: none for a
+    // triangle, two opposite ones for a quad.
+    int missing = 0, covering = 0;
+    for (const auto& f : once) {
+      int in = 0, out_corner = -1;
+      for (int c = 0; c < corners; ++c) {
+        const bool has = std::binary_search(f.begin(), f.end(), v[ef[k][c]]);
+        in += has;
+        if (!has) out_corner = c;
+      }
+      if (in != 3) continue;
+      ++covering;
+      if (out_corner >= 0) missing |= 1 << out_corner;
+    }
+    if (corners == 3 ? covering != 1 : covering != 2 || (missing != 5 && missing != 10)) return false;
+  }
+  return once.size() == want;
 }
 
 }  // namespace
 
 // The element a gap cell forms in this layer, from its columns' bottoms and
-// tops in cyclic order. Above the first layer the columns (merged ones
-// counted once) give the bottom and top polygons: a prism (3) or a hex (4).
-// In the first layer a ridge split at both ends gives the prism
+// tops in cyclic order, if its tets fill it. Above the first layer the
+// columns (merged ones counted once) give the bottom and top polygons: a
+// prism (3) or a hex (4; a corner's sub-columns are tried in each cyclic
+// order). In the first layer a ridge split at both ends gives the prism
 // [A, A1, A2 / B, B1, B2]. Anything else stays tets. False when no element.
-bool LayerBuilder::gap_element(const std::vector<Index>& bottom, const std::vector<Index>& top, ElementBase base,
-                               LayerElement& e) const {
+bool LayerBuilder::gap_element(const std::vector<Index>& bottom, const std::vector<Index>& top,
+                               const std::vector<Index>& tets, LayerElement& e) const {
   const std::size_t n = bottom.size();
   if (std::find(top.begin(), top.end(), kInvalid) != top.end()) return false;
   std::vector<Index> b, t;
@@ -512,30 +562,33 @@ bool LayerBuilder::gap_element(const std::vector<Index>& bottom, const std::vect
   all.insert(all.end(), t.begin(), t.end());
   std::sort(all.begin(), all.end());
   const bool distinct = std::adjacent_find(all.begin(), all.end()) == all.end();
-  Index v[kMaxHybridVerts];
-  int nv = 0;
+  std::vector<std::array<Index, kMaxHybridVerts>> candidates;
   if (distinct && (b.size() == 3 || b.size() == 4)) {
     e.type = b.size() == 3 ? HybridType::Prism : HybridType::Hex;
-    std::copy(b.begin(), b.end(), v);
-    std::copy(t.begin(), t.end(), v + b.size());
-    nv = static_cast<int>(2 * b.size());
-  } else if (base == ElementBase::Edge && n == 4 && bottom[0] == bottom[1] && bottom[2] == bottom[3] &&
-             bottom[0] != bottom[2] && top[0] != top[1] && top[2] != top[3]) {
+    static const int orders[3][4] = {{0, 1, 2, 3}, {0, 1, 3, 2}, {0, 2, 1, 3}};
+    for (const auto& o : orders) {
+      std::array<Index, kMaxHybridVerts> v{};
+      for (std::size_t i = 0; i < b.size(); ++i) v[i] = b[o[i]], v[i + b.size()] = t[o[i]];
+      candidates.push_back(v);
+      if (b.size() == 3) break;
+    }
+  } else if (n == 4 && bottom[0] == bottom[1] && bottom[2] == bottom[3] && bottom[0] != bottom[2] &&
+             top[0] != top[1] && top[2] != top[3]) {
     e.type = HybridType::Prism;
-    const Index p[6] = {bottom[0], top[0], top[1], bottom[3], top[3], top[2]};
-    std::copy(p, p + 6, v);
-    nv = 6;
-  } else {
-    return false;
+    candidates.push_back({bottom[0], top[0], top[1], bottom[3], top[3], top[2]});
   }
-  if (split_volume(m_, e.type, v) < 0) {
-    // The other orientation: reverse the bottom and top cycles.
-    const int half = nv / 2;
-    std::reverse(v + 1, v + half);
-    std::reverse(v + half + 1, v + nv);
+  const int nv = hybrid_num_verts(e.type);
+  for (auto& v : candidates) {
+    if (split_volume(m_, e.type, v.data()) < 0) {
+      // The other orientation: reverse the bottom and top cycles.
+      std::reverse(v.begin() + 1, v.begin() + nv / 2);
+      std::reverse(v.begin() + nv / 2 + 1, v.begin() + nv);
+    }
+    if (static_cast<int>(tets.size()) != hybrid_num_parts(e.type) || !tets_fill(m_, tets, e.type, v.data())) continue;
+    e.verts = v;
+    return true;
   }
-  std::copy(v, v + nv, e.verts.begin());
-  return true;
+  return false;
 }
 
 void LayerBuilder::collect_gap_elements(LayerStats& st) {
@@ -555,9 +608,8 @@ void LayerBuilder::collect_gap_elements(LayerStats& st) {
     e.layer = layer_;
     e.gap_tets = tets;
     std::copy_n(tets.begin(), std::min<std::size_t>(kMaxHybridParts, tets.size()), e.tets.begin());
-    if (gap_element(bottom, top, e.base, e)) {
-      e.complete = static_cast<int>(tets.size()) == hybrid_num_parts(e.type) &&
-                   tets_within(m_, tets, e.verts.data(), hybrid_num_verts(e.type));
+    if (gap_element(bottom, top, tets, e)) {
+      e.complete = true;
     } else {
       e.is_tet = true;
       std::copy_n(m_.tet(tets[0]), 4, e.verts.begin());
