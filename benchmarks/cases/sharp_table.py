@@ -204,7 +204,7 @@ def main():
     optional_table(rows, volume_row,
                    "The volume outside the layers (tets outside K, before / after the improvement that follows the"
                    " last layer, below mean ratio 0.2) and layer elements with an inverted corner (written as tets):",
-                   "| case | mode | tets outside K | worst mean ratio before / after | min dihedral after (deg) | below 0.2 before / after | prisms, pyramids with an inverted corner |",
+                   "| case | mode | tets outside K | worst mean ratio before / after | min dihedral after (deg) | below 0.2 before / after | prisms, pyramids, hexahedra with an inverted corner |",
                    "| --- | --- | ---: | --- | ---: | --- | ---: |")
 
     print("\nTargets of issue 5:\n")

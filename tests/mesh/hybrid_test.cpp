@@ -38,6 +38,37 @@ int quad_diagonal(const Mesh& m, Index a, Index b, Index c, Index d) {
   return ac && !bd ? 0 : (bd && !ac ? 1 : -1);
 }
 
+// The points of base placed at vertex ids `order` (verts[i] = order[i]).
+Mesh relabelled(const Mesh& base, const std::vector<Index>& order, Index* verts) {
+  Mesh m;
+  for (std::size_t i = 0; i < order.size(); ++i) m.add_vertex({0, 0, 0});
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    verts[i] = order[i];
+    m.set_point(order[i], base.point(static_cast<Index>(i)));
+  }
+  return m;
+}
+
+// Sum of the first n tet volumes, each positive.
+double positive_volume(const Mesh& m, Index n) {
+  double vol = 0;
+  for (Index t = 0; t < n; ++t) {
+    EXPECT_GT(tet_volume(m, t), 0);
+    vol += tet_volume(m, t);
+  }
+  return vol;
+}
+
+// Each listed quad (local corners) is cut from its smallest vertex.
+template <int N>
+void expect_rule_cuts(const Mesh& m, const Index* verts, const int (&quads)[N][4]) {
+  for (auto& q : quads) {
+    Index v[4] = {verts[q[0]], verts[q[1]], verts[q[2]], verts[q[3]]};
+    const int k = static_cast<int>(std::min_element(v, v + 4) - v);
+    EXPECT_EQ(quad_diagonal(m, v[0], v[1], v[2], v[3]), k % 2);
+  }
+}
+
 }  // namespace
 
 TEST(Hybrid, PrismSplitIsPositiveForEveryRotation) {
@@ -46,30 +77,14 @@ TEST(Hybrid, PrismSplitIsPositiveForEveryRotation) {
   // All vertex numberings: relabel the same geometric prism.
   int cases = 0;
   do {
-    Mesh base = prism_vertices();
-    Mesh m;
-    for (int i = 0; i < 6; ++i) m.add_vertex({0, 0, 0});
     Index verts[6];
-    for (int i = 0; i < 6; ++i) {
-      verts[i] = order[i];
-      m.set_point(order[i], base.point(i));
-    }
+    Mesh m = relabelled(prism_vertices(), order, verts);
     Index h = add_hybrid(m, HybridType::Prism, verts, 3);
     ASSERT_EQ(m.num_live_tets(), 3);
-    double vol = 0;
-    for (Index t = 0; t < 3; ++t) {
-      EXPECT_GT(tet_volume(m, t), 0);
-      vol += tet_volume(m, t);
-    }
-    EXPECT_NEAR(vol, 0.5, 1e-15);
+    EXPECT_NEAR(positive_volume(m, 3), 0.5, 1e-15);
     EXPECT_TRUE(hybrid_intact(m, h));
-    // Each quad is cut from its smallest vertex.
     const int quads[3][4] = {{0, 1, 4, 3}, {1, 2, 5, 4}, {2, 0, 3, 5}};
-    for (auto& q : quads) {
-      Index v[4] = {verts[q[0]], verts[q[1]], verts[q[2]], verts[q[3]]};
-      int k = static_cast<int>(std::min_element(v, v + 4) - v);
-      EXPECT_EQ(quad_diagonal(m, v[0], v[1], v[2], v[3]), k % 2);
-    }
+    expect_rule_cuts(m, verts, quads);
     ++cases;
   } while (std::next_permutation(order.begin(), order.end()));
   EXPECT_EQ(cases, 720);
@@ -205,29 +220,15 @@ TEST(Hybrid, HexSplitIsPositiveForEveryNumbering) {
   const int faces[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
   int cases = 0;
   do {
-    Mesh m;
-    for (int i = 0; i < 8; ++i) m.add_vertex({0, 0, 0});
     Index verts[8];
-    for (int i = 0; i < 8; ++i) {
-      verts[i] = order[i];
-      m.set_point(order[i], base.point(i));
-    }
+    Mesh m = relabelled(base, order, verts);
     const Index h = add_hybrid(m, HybridType::Hex, verts, 2);
     ASSERT_EQ(m.num_live_tets(), 6);
-    double vol = 0;
-    for (Index t = 0; t < 6; ++t) {
-      ASSERT_GT(tet_volume(m, t), 0);
-      vol += tet_volume(m, t);
-    }
-    ASSERT_NEAR(vol, 1.0, 1e-14);
+    ASSERT_NEAR(positive_volume(m, 6), 1.0, 1e-14);
     ASSERT_TRUE(hybrid_intact(m, h));
     ASSERT_TRUE(split_matches(m, HybridType::Hex, verts, m.hybrids[h].parts.data()));
     ASSERT_TRUE(hybrid_corners_consistent(m, HybridType::Hex, verts));
-    for (auto& f : faces) {
-      Index v[4] = {verts[f[0]], verts[f[1]], verts[f[2]], verts[f[3]]};
-      const int k = static_cast<int>(std::min_element(v, v + 4) - v);
-      ASSERT_EQ(quad_diagonal(m, v[0], v[1], v[2], v[3]), k % 2);
-    }
+    expect_rule_cuts(m, verts, faces);
     ++cases;
   } while (std::next_permutation(order.begin(), order.end()));
   EXPECT_EQ(cases, 40320);
