@@ -2,9 +2,9 @@
 //
 // A prism, pyramid or hex (a multi-normal gap cell) written as one element
 // is cut again on reading, each quad face from its smallest vertex
-// (Dompierre's rule). The layer's own
-// cuts follow the insertion order and the swaps, so before writing, every
-// element that can be is re-cut to that rule: all its new tets must be
+// (Dompierre's rule). The layer's own cuts follow the insertion order and
+// the swaps, so before writing, every element that can be is re-cut to that
+// rule: all its new tets must be
 // positive, and each quad face it shares with something that keeps its cut
 // (plain tets, boundary triangles on a sliding plane) must already follow
 // the rule. Elements that cannot stay tets in the output; a prism or hex
@@ -28,7 +28,7 @@ constexpr int kMaxQuads = 6;
 int quads_of(const LayerElement& e, Quad out[kMaxQuads]) {
   const auto& v = e.verts;
   if (e.type == HybridType::Hex) {
-    static const int f[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
+    const auto& f = hex_faces();
     for (int k = 0; k < 6; ++k) out[k] = {v[f[k][0]], v[f[k][1]], v[f[k][2]], v[f[k][3]]};
     return 6;
   }
