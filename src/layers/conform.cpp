@@ -17,6 +17,7 @@
 #include "layers/layers.hpp"
 #include "mesh/hybrid.hpp"
 #include "mesh/predicates.hpp"
+#include "mesh/quality.hpp"
 
 namespace lamina {
 namespace {
@@ -72,6 +73,62 @@ bool all_positive(const Mesh& m, const Index t[][4], int n) {
 bool rule_02(const Quad& q) {
   const int k = static_cast<int>(std::min_element(q.begin(), q.end()) - q.begin());
   return k % 2 == 0;
+}
+
+// The two tets outside K across the quad's triangles, when they stand on
+// it with one apex (a pyramid the quad's cut splits): they can take either
+// cut by a 2-2 flip. tets[0] == kInvalid when not.
+struct VolumeFlip {
+  Index tets[2] = {kInvalid, kInvalid};
+  Index apex = kInvalid;
+};
+
+VolumeFlip volume_flip(const Mesh& m, const FrozenSet& frozen, const LayerElement& e, const Quad& q) {
+  VolumeFlip f;
+  int n = 0;
+  auto in_quad = [&](Index v) { return std::find(q.begin(), q.end(), v) != q.end(); };
+  for (Index t : e.tets) {
+    if (t == kInvalid) continue;
+    for (int i = 0; i < 4; ++i) {
+      const Index* tv = m.tet(t);
+      bool on = true;
+      for (int k = 0; k < 4; ++k) on = on && (k == i || in_quad(tv[k]));
+      const FaceLink l = m.mirror(t, i);
+      if (!on || !link_is_tet(l)) continue;
+      const Index across = link_tet(l);
+      if (n == 2 || frozen.contains(across)) return {};
+      const Index* av = m.tet(across);
+      const Index apex = *std::find_if(av, av + 4, [&](Index v) { return !in_quad(v); });
+      if (n == 1 && (apex != f.apex || across == f.tets[0])) return {};
+      f.tets[n++] = across;
+      f.apex = apex;
+    }
+  }
+  return n == 2 ? f : VolumeFlip{};
+}
+
+// The flip's tets for the cut q0-q2 (cut02) or q1-q3, oriented as the tets
+// it has for the other cut; false unless all four are strictly of one sign.
+bool flip_tets(const Mesh& m, const VolumeFlip& f, const Quad& q, bool cut02, Index out[2][4]) {
+  auto tris = [&](bool c02, Index t[2][3]) {
+    const int a = c02 ? 0 : 1;
+    const Index x[2][3] = {{q[a], q[a + 1], q[a + 2]}, {q[a + 2], q[(a + 3) % 4], q[a]}};
+    std::copy_n(&x[0][0], 6, &t[0][0]);
+  };
+  auto sign = [&](const Index* t) {
+    return orient3d_sign(m.point(t[0]), m.point(t[1]), m.point(t[2]), m.point(f.apex));
+  };
+  Index now[2][3], next[2][3];
+  tris(!cut02, now);
+  tris(cut02, next);
+  const int s = sign(now[0]);
+  if (s == 0 || sign(now[1]) != s || sign(next[0]) != s || sign(next[1]) != s) return false;
+  for (int k = 0; k < 2; ++k) {
+    const Index* t = next[k];
+    const Index o[4] = {s > 0 ? t[0] : t[1], s > 0 ? t[1] : t[0], t[2], f.apex};
+    std::copy_n(o, 4, out[k]);
+  }
+  return true;
 }
 
 }  // namespace
@@ -154,6 +211,41 @@ Index LayerBuilder::conform_hybrids() {
     return c02 ? std::array<Index, 2>{std::min(q[0], q[2]), std::max(q[0], q[2])}
                : std::array<Index, 2>{std::min(q[1], q[3]), std::max(q[1], q[3])};
   };
+  // Quads only the volume's tets share (a ridge's top hex): where those can
+  // take the rule's cut (volume_flip, flip_tets), the quad follows the rule
+  // as if another hybrid shared it. A tet across two such quads flips
+  // neither.
+  std::vector<VolumeFlip> flips(nquads);
+  {
+    std::vector<Index> across;
+    for (Index i = 0; i < ne; ++i) {
+      if (state[i] == kFixed) continue;
+      Quad q[kMaxQuads];
+      for (int k = 0, nq = quads_of(elements_[i], q); k < nq; ++k) {
+        const Side& sd = sides[i][k];
+        Index t[2][4];
+        if (sd.partner != kInvalid || sd.boundary || sd.cut02 == rule_02(q[k])) continue;
+        const VolumeFlip f = volume_flip(m_, frozen_, elements_[i], q[k]);
+        if (f.tets[0] == kInvalid || !flip_tets(m_, f, q[k], rule_02(q[k]), t)) continue;
+        // No worse a pair than before (mean ratio): the volume's quality the
+        // layer report gave stands for the hybrid output too.
+        auto ratio = [&](const Index* x) {
+          return tet_mean_ratio(m_.point(x[0]), m_.point(x[1]), m_.point(x[2]), m_.point(x[3]));
+        };
+        const double before = std::min(tet_mean_ratio(m_, f.tets[0]), tet_mean_ratio(m_, f.tets[1]));
+        if (std::min(ratio(t[0]), ratio(t[1])) < before) continue;
+        flips[sd.quad] = f;
+        across.insert(across.end(), f.tets, f.tets + 2);
+      }
+    }
+    std::sort(across.begin(), across.end());
+    for (VolumeFlip& f : flips)
+      for (Index t : {f.tets[0], f.tets[1]})
+        if (t != kInvalid && std::upper_bound(across.begin(), across.end(), t) -
+                                     std::lower_bound(across.begin(), across.end(), t) > 1)
+          f = VolumeFlip{};
+  }
+  auto flippable = [&](const Side& sd) { return sd.quad != kInvalid && flips[sd.quad].tets[0] != kInvalid; };
   auto is_pinned = [&](const Side& sd) { return pinned[sd.quad][0] != kInvalid; };
   auto shared_open = [&](const Side& sd) { return sd.partner != kInvalid && state[sd.partner] != kFixed; };
   // The cut element i needs on its quad c (q): a pinned one; the rule where
@@ -165,6 +257,7 @@ Index LayerBuilder::conform_hybrids() {
     if (is_pinned(sd)) return diagonal_02(q, true) == pinned[sd.quad];
     if (shared_open(sd)) return rule_02(q);
     if (state[i] == kHybrid && sd.boundary) return rule_02(q);
+    if (flippable(sd)) return rule_02(q);
     return sd.cut02;
   };
   using Cuts = std::array<bool, kMaxQuads>;
@@ -246,6 +339,19 @@ Index LayerBuilder::conform_hybrids() {
                                       : (flexible_split(i, t), hybrid_num_parts(e.type));
     if (parts_are(m_, e.tets.data(), t, n)) continue;
     const Index tag = m_.tet2tag[e.tets[0]];
+    // The volume's tets across a flippable quad take the rule's cut with it.
+    Quad fq[kMaxQuads];
+    for (int k = 0, nq = quads_of(e, fq); k < nq; ++k) {
+      const Side& sd = sides[i][k];
+      if (!flippable(sd)) continue;
+      const VolumeFlip& f = flips[sd.quad];
+      Index ft[2][4];
+      flip_tets(m_, f, fq[k], rule_02(fq[k]), ft);
+      const Index vtag = m_.tet2tag[f.tets[0]];
+      m_.remove_tet(f.tets[0]);
+      m_.remove_tet(f.tets[1]);
+      for (const auto& x : ft) m_.add_tet(x[0], x[1], x[2], x[3], vtag);
+    }
     // Boundary quads of a hybrid: their triangles follow the new cut (a
     // flexible element keeps the cut it has there).
     Quad q[kMaxQuads];
