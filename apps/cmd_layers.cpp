@@ -295,6 +295,14 @@ int cmd_layers(const Context& ctx, const std::vector<std::string>& argv) {
             o.first_height, ", growth ", o.growth);
   const LayerRun run = build_layers(m, o, args.has("--hybrid"));
   print_summary(run.report, m.surface_names, o.multi_normals);
+  if (args.has("--hybrid")) {
+    Index count[4] = {0, 0, 0, 0};  // by HybridType
+    for (const HybridElement& h : m.hybrids) ++count[static_cast<int>(h.type)];
+    std::cout << "  hybrid output: " << count[static_cast<int>(HybridType::Prism)] << " prisms, "
+              << count[static_cast<int>(HybridType::Pyramid)] << " pyramids, "
+              << count[static_cast<int>(HybridType::Hex)] << " hexahedra written whole; " << run.elements_as_tets
+              << " complete layer elements written as their tets (a neighbour's cut or an inverted corner)\n";
+  }
   write_any(m, out, false, {{"layer", layer_cell_data(m, run.tet2layer)}}, &run.tet2layer);
   if (args.has("--report")) {
     const std::string path = args.get("--report");

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "io/vtu.hpp"
+#include "mesh/hybrid.hpp"
 
 namespace lamina {
 
@@ -11,7 +12,13 @@ LayerRun build_layers(Mesh& m, const LayerOptions& options, bool hybrid) {
   b.run();
   LayerRun run;
   run.report = make_layer_report(m, b, options);
-  if (hybrid) b.record_hybrids();
+  if (hybrid) {
+    b.record_hybrids();
+    const std::vector<Index> covered = tet2hybrid(m);
+    for (const LayerElement& e : b.elements())
+      if (!e.is_tet && e.complete && !e.merged && (e.tets[0] == kInvalid || covered[e.tets[0]] == kInvalid))
+        ++run.elements_as_tets;
+  }
   std::vector<int> slot2layer(m.num_tet_slots(), -1);
   for (const LayerElement& e : b.elements()) {
     for (Index t : e.tets)

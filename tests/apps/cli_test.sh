@@ -310,6 +310,8 @@ layers)
   expect_exit 0 layers.out "$lamina" layers s.msh --wall sphere --layers 3 --first-height 1e-3 --growth 1.3 \
     --hybrid -o l.msh --report r.json
   expect_grep '^layer 1/3: inserted ([0-9]+) of \1 points' layers.out
+  # A smooth wall: every layer prism is written whole.
+  expect_grep '^  hybrid output: [1-9][0-9]* prisms, 0 pyramids, 0 hexahedra written whole; 0 complete layer elements written as their tets' layers.out
   # Layers on a mesh that has them: refused, or replaced with --replace-layers
   # (every old point goes: the result has as many vertices as a fresh run).
   expect_exit 2 again.out "$lamina" layers l.msh --wall sphere --layers 3 --first-height 1e-3 -o again.msh
