@@ -10,6 +10,7 @@
 #include "base/error.hpp"
 #include "base/log.hpp"
 #include "cli.hpp"
+#include "report.hpp"
 #include "io/file.hpp"
 #include "layers/remove.hpp"
 #include "layers/run.hpp"
@@ -302,6 +303,8 @@ int cmd_layers(const Context& ctx, const std::vector<std::string>& argv) {
               << count[static_cast<int>(HybridType::Pyramid)] << " pyramids, "
               << count[static_cast<int>(HybridType::Hex)] << " hexahedra written whole; " << run.elements_as_tets
               << " complete layer elements written as their tets (a neighbour's cut or an inverted corner)\n";
+    const std::vector<HybridJacobian> jac = hybrid_jacobians(m);
+    if (!jac.empty()) std::cout << "    scaled Jacobian (min / 5% / median): " << hybrid_jacobian_text(jac) << "\n";
   }
   write_any(m, out, false, {{"layer", layer_cell_data(m, run.tet2layer)}}, &run.tet2layer);
   if (args.has("--report")) {

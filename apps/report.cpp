@@ -3,8 +3,10 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <iomanip>
 #include <limits>
 #include <map>
+#include <sstream>
 #include <unordered_map>
 
 #include "base/json.hpp"
@@ -112,6 +114,30 @@ MeshInfo count_mesh(const Mesh& m) {
   return info;
 }
 
+std::vector<HybridJacobian> hybrid_jacobians(const Mesh& m) {
+  const std::pair<HybridType, const char*> kinds[] = {
+      {HybridType::Prism, "prisms"}, {HybridType::Pyramid, "pyramids"}, {HybridType::Hex, "hexahedra"}};
+  std::vector<HybridJacobian> out;
+  for (const auto& [type, name] : kinds) {
+    std::vector<double> j;
+    for (const HybridElement& h : m.hybrids)
+      if (h.type == type) j.push_back(hybrid_scaled_jacobian(m, h.type, h.verts.data()));
+    if (j.empty()) continue;
+    std::sort(j.begin(), j.end());
+    out.push_back({name, static_cast<std::int64_t>(j.size()), j.front(), j[j.size() / 20], j[j.size() / 2]});
+  }
+  return out;
+}
+
+std::string hybrid_jacobian_text(const std::vector<HybridJacobian>& h) {
+  std::ostringstream os;
+  os << std::setprecision(3);
+  for (std::size_t k = 0; k < h.size(); ++k)
+    os << (k ? ", " : "") << h[k].type << ' ' << h[k].min << " / " << h[k].p5 << " / " << h[k].median << " ("
+       << h[k].count << ")";
+  return os.str();
+}
+
 MeshInfo mesh_info(const Mesh& m, const std::string& path) {
   MeshInfo info = count_mesh(m);
   info.path = path;
@@ -120,6 +146,7 @@ MeshInfo mesh_info(const Mesh& m, const std::string& path) {
   info.problems = static_cast<std::int64_t>(report.num_problems());
   info.validity_summary = report.summary();
   info.quality = quality_report(m);
+  info.hybrid_jacobian = hybrid_jacobians(m);
   return info;
 }
 
@@ -190,6 +217,9 @@ void print_info_text(const MeshInfo& info, std::ostream& os) {
     const std::string title = "region " + std::to_string(tag);
     print_quality_text(os, title.c_str(), q);
   }
+  if (!info.hybrid_jacobian.empty())
+    os << "  hybrid elements, scaled Jacobian (min / 5% / median): " << hybrid_jacobian_text(info.hybrid_jacobian)
+       << "\n";
 }
 
 void print_info_json(const MeshInfo& info, std::ostream& os) {
@@ -221,6 +251,12 @@ void print_info_json(const MeshInfo& info, std::ostream& os) {
     j.begin_object().key("tag").value(tag).key("summary");
     json_quality(j, q);
     j.end_object();
+  }
+  j.end_array();
+  j.key("hybrid_scaled_jacobian").begin_array();
+  for (const HybridJacobian& h : info.hybrid_jacobian) {
+    j.begin_object().key("type").value(h.type).key("count").value(static_cast<long long>(h.count));
+    j.key("min").value(h.min).key("p5").value(h.p5).key("median").value(h.median).end_object();
   }
   j.end_array().end_object();
   if (info.ranks > 1) {

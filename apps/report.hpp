@@ -19,6 +19,17 @@ struct TagCount {
   std::int64_t count = 0;
 };
 
+// The scaled Jacobian (hybrid_scaled_jacobian) of the hybrid elements of one type.
+struct HybridJacobian {
+  std::string type;  // "prisms", "pyramids", "hexahedra"
+  std::int64_t count = 0;
+  double min = 0, p5 = 0, median = 0;
+};
+// Per volume hybrid type present in m.
+std::vector<HybridJacobian> hybrid_jacobians(const Mesh& m);
+// "prisms 0.707 / 0.707 / 0.707 (5360), hexahedra ..." (min / 5 % / median).
+std::string hybrid_jacobian_text(const std::vector<HybridJacobian>& h);
+
 struct MeshInfo {
   std::string path;
   int ranks = 1;
@@ -33,6 +44,7 @@ struct MeshInfo {
   std::int64_t problems = 0;
   std::string validity_summary;
   QualityReport quality;
+  std::vector<HybridJacobian> hybrid_jacobian;  // serial runs only
   std::vector<std::int64_t> tets_per_rank;  // distributed runs only
 };
 

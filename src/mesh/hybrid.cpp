@@ -5,6 +5,7 @@
 
 #include "base/error.hpp"
 #include "mesh/predicates.hpp"
+#include "mesh/vec3.hpp"
 
 namespace lamina {
 namespace {
@@ -235,13 +236,24 @@ int canonical_split(HybridType type, const Index* verts, Index out[kMaxHybridPar
   return 0;
 }
 
-bool hybrid_corners_consistent(const Mesh& m, HybridType type, const Index* verts) {
+namespace {
+
+// The corners of a prism, pyramid (its base corners, with the apex) or hex:
+// a vertex and three neighbours, positive for the element as written.
+int corners_of(HybridType type, const int (**out)[4]) {
   static const int prism[6][4] = {{0, 1, 2, 3}, {1, 2, 0, 4}, {2, 0, 1, 5}, {3, 5, 4, 0}, {4, 3, 5, 1}, {5, 4, 3, 2}};
   static const int pyramid[4][4] = {{0, 1, 3, 4}, {1, 2, 0, 4}, {2, 3, 1, 4}, {3, 0, 2, 4}};
   static const int hex[8][4] = {{0, 1, 3, 4}, {1, 2, 0, 5}, {2, 3, 1, 6}, {3, 0, 2, 7},
                                 {4, 7, 5, 0}, {5, 4, 6, 1}, {6, 5, 7, 2}, {7, 6, 4, 3}};
-  const int(*corners)[4] = type == HybridType::Prism ? prism : type == HybridType::Hex ? hex : pyramid;
-  const int n = type == HybridType::Prism ? 6 : type == HybridType::Pyramid ? 4 : type == HybridType::Hex ? 8 : 0;
+  *out = type == HybridType::Prism ? prism : type == HybridType::Hex ? hex : pyramid;
+  return type == HybridType::Prism ? 6 : type == HybridType::Pyramid ? 4 : type == HybridType::Hex ? 8 : 0;
+}
+
+}  // namespace
+
+bool hybrid_corners_consistent(const Mesh& m, HybridType type, const Index* verts) {
+  const int(*corners)[4];
+  const int n = corners_of(type, &corners);
   if (n == 0) return false;
   int first = 0;
   for (int k = 0; k < n; ++k) {
@@ -251,6 +263,25 @@ bool hybrid_corners_consistent(const Mesh& m, HybridType type, const Index* vert
     first = s;
   }
   return true;
+}
+
+double hybrid_scaled_jacobian(const Mesh& m, HybridType type, const Index* verts) {
+  const int(*corners)[4];
+  const int n = corners_of(type, &corners);
+  double worst = n == 0 ? 0.0 : 1.0;
+  for (int k = 0; k < n; ++k) {
+    const int* c = corners[k];
+    const Vec3 o = m.point(verts[c[0]]);
+    Vec3 e[3];
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 d = sub(m.point(verts[c[i + 1]]), o);
+      const double len = norm(d);
+      if (!(len > 0)) return 0.0;
+      e[i] = {d[0] / len, d[1] / len, d[2] / len};
+    }
+    worst = std::min(worst, dot(cross(e[0], e[1]), e[2]));
+  }
+  return worst;
 }
 
 bool parts_are(const Mesh& m, const Index* parts, const Index t[][4], int n) {

@@ -64,6 +64,11 @@ bool parts_are(const Mesh& m, const Index* parts, const Index t[][4], int n);
 // split alone does not promise for a sheared element. False for a quad.
 bool hybrid_corners_consistent(const Mesh& m, HybridType type, const Index* verts);
 
+// The least scaled Jacobian over the corners hybrid_corners_consistent
+// checks: the determinant of the corner's three unit edges, 1 for right
+// angles, <= 0 at an inverted or flat corner (0 for a quad).
+double hybrid_scaled_jacobian(const Mesh& m, HybridType type, const Index* verts);
+
 // True when record h still matches live parts with the recorded vertices.
 bool hybrid_intact(const Mesh& m, Index h);
 // Drops records whose parts changed; returns how many were dropped.

@@ -312,6 +312,10 @@ layers)
   expect_grep '^layer 1/3: inserted ([0-9]+) of \1 points' layers.out
   # A smooth wall: every layer prism is written whole.
   expect_grep '^  hybrid output: [1-9][0-9]* prisms, 0 pyramids, 0 hexahedra written whole; 0 complete layer elements written as their tets' layers.out
+  # Their corners: positive scaled Jacobians, in the summary and in info.
+  expect_grep '^    scaled Jacobian \(min / 5% / median\): prisms 0\.[0-9]+ / 0\.[0-9]+ / 0\.[0-9]+ \([1-9][0-9]*\)$' layers.out
+  expect_exit 0 linfo.out "$lamina" info l.msh
+  expect_grep '^  hybrid elements, scaled Jacobian \(min / 5% / median\): prisms 0\.[0-9]+ / ' linfo.out
   # Layers on a mesh that has them: refused, or replaced with --replace-layers
   # (every old point goes: the result has as many vertices as a fresh run).
   expect_exit 2 again.out "$lamina" layers l.msh --wall sphere --layers 3 --first-height 1e-3 -o again.msh

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 #include <set>
 #include <vector>
@@ -308,4 +309,22 @@ TEST(Hybrid, HexSplitsWithPrescribedCuts) {
   for (int k = 0; k < 6; ++k) rule[k] = std::min({faces[k][0], faces[k][1], faces[k][2], faces[k][3]}) == faces[k][0] ||
                                         std::min({faces[k][0], faces[k][1], faces[k][2], faces[k][3]}) == faces[k][2];
   EXPECT_FALSE(hex_splits_with(v, rule).empty());
+}
+
+TEST(Hybrid, ScaledJacobianOfCorners) {
+  Mesh c = cube_vertices();
+  const Index h[8] = {0, 1, 2, 3, 4, 5, 6, 7};
+  EXPECT_NEAR(hybrid_scaled_jacobian(c, HybridType::Hex, h), 1.0, 1e-15);
+  // Corner 6 raised to (1, 1, 2): its edges to 5 and 7 tilt 45 deg, det 1/2.
+  c.set_point(6, {1, 1, 2});
+  EXPECT_NEAR(hybrid_scaled_jacobian(c, HybridType::Hex, h), 0.5, 1e-12);
+  c.set_point(6, {1, 1, -0.5});  // pushed below the bottom: inverted
+  EXPECT_LT(hybrid_scaled_jacobian(c, HybridType::Hex, h), 0.0);
+  // A right prism on a right triangle: 1 at the right angle, sin 45 deg at the others.
+  Mesh p = prism_vertices();
+  const Index v[6] = {0, 1, 2, 3, 4, 5};
+  EXPECT_NEAR(hybrid_scaled_jacobian(p, HybridType::Prism, v), std::sqrt(0.5), 1e-15);
+  p.set_point(3, {0, 0.9, 0.5});  // the sheared prism of CornerCheckFinds...: an inverted corner
+  EXPECT_LT(hybrid_scaled_jacobian(p, HybridType::Prism, v), 0.0);
+  EXPECT_EQ(hybrid_scaled_jacobian(p, HybridType::Quad, v), 0.0);
 }
