@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -10,7 +11,6 @@
 #include "base/error.hpp"
 #include "base/log.hpp"
 #include "cli.hpp"
-#include "report.hpp"
 #include "io/file.hpp"
 #include "layers/remove.hpp"
 #include "layers/run.hpp"
@@ -133,6 +133,24 @@ void print_skew(const LayerReport& r, bool multi) {
               << ", max " << centi(g.max) << " (that least: max " << centi(r.column_skew_wall_bound_deg.max) << ")\n";
   if (!multi && g.max > 1.0)
     std::cout << "    (--normals multi gives the vertices of open ridges and corners one column per sector)\n";
+}
+
+// What --hybrid wrote: elements whole, complete ones as tets, and the
+// scaled Jacobian (min / 5 % / median) per element type.
+void print_hybrid_output(const HybridOutput& h) {
+  std::cout << "  hybrid output: " << h.prisms << " prisms, " << h.pyramids << " pyramids, " << h.hexes
+            << " hexahedra written whole; " << h.elements_as_tets
+            << " complete layer elements written as their tets (a neighbour's cut or an inverted corner)\n";
+  const std::pair<const char*, const Distribution*> kinds[] = {
+      {"prisms", &h.prism_jacobian}, {"pyramids", &h.pyramid_jacobian}, {"hexahedra", &h.hex_jacobian}};
+  std::ostringstream os;
+  os << std::setprecision(3);
+  for (const auto& [name, d] : kinds) {
+    if (d->count == 0) continue;
+    os << (os.tellp() > 0 ? ", " : "") << name << ' ' << d->min << " / " << d->quantiles[1] << " / "
+       << d->quantiles[3] << " (" << d->count << ")";
+  }
+  if (os.tellp() > 0) std::cout << "    scaled Jacobian (min / 5% / median): " << os.str() << "\n";
 }
 
 void print_summary(const LayerReport& r, const std::map<Index, std::string>& names, bool multi) {
@@ -296,16 +314,7 @@ int cmd_layers(const Context& ctx, const std::vector<std::string>& argv) {
             o.first_height, ", growth ", o.growth);
   const LayerRun run = build_layers(m, o, args.has("--hybrid"));
   print_summary(run.report, m.surface_names, o.multi_normals);
-  if (args.has("--hybrid")) {
-    Index count[4] = {0, 0, 0, 0};  // by HybridType
-    for (const HybridElement& h : m.hybrids) ++count[static_cast<int>(h.type)];
-    std::cout << "  hybrid output: " << count[static_cast<int>(HybridType::Prism)] << " prisms, "
-              << count[static_cast<int>(HybridType::Pyramid)] << " pyramids, "
-              << count[static_cast<int>(HybridType::Hex)] << " hexahedra written whole; " << run.elements_as_tets
-              << " complete layer elements written as their tets (a neighbour's cut or an inverted corner)\n";
-    const std::vector<HybridJacobian> jac = hybrid_jacobians(m);
-    if (!jac.empty()) std::cout << "    scaled Jacobian (min / 5% / median): " << hybrid_jacobian_text(jac) << "\n";
-  }
+  if (run.report.hybrid.written) print_hybrid_output(run.report.hybrid);
   write_any(m, out, false, {{"layer", layer_cell_data(m, run.tet2layer)}}, &run.tet2layer);
   if (args.has("--report")) {
     const std::string path = args.get("--report");

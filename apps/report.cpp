@@ -119,9 +119,7 @@ std::vector<HybridJacobian> hybrid_jacobians(const Mesh& m) {
       {HybridType::Prism, "prisms"}, {HybridType::Pyramid, "pyramids"}, {HybridType::Hex, "hexahedra"}};
   std::vector<HybridJacobian> out;
   for (const auto& [type, name] : kinds) {
-    std::vector<double> j;
-    for (const HybridElement& h : m.hybrids)
-      if (h.type == type) j.push_back(hybrid_scaled_jacobian(m, h.type, h.verts.data()));
+    std::vector<double> j = hybrid_scaled_jacobians(m, type);
     if (j.empty()) continue;
     std::sort(j.begin(), j.end());
     out.push_back({name, static_cast<std::int64_t>(j.size()), j.front(), j[j.size() / 20], j[j.size() / 2]});

@@ -242,6 +242,16 @@ void write_layer_report_json(const LayerReport& r, std::ostream& os) {
   j.key("columns").value(r.gap_columns).key("min_growth").value(r.gap_min_growth);
   j.key("min_thickness_over_requested").value(r.gap_min_thickness_ratio);
   j.end_object();
+  if (r.hybrid.written) {
+    const HybridOutput& h = r.hybrid;
+    j.key("hybrid_output").begin_object();
+    j.key("prisms").value(h.prisms).key("pyramids").value(h.pyramids).key("hexahedra").value(h.hexes);
+    j.key("complete_elements_as_tets").value(h.elements_as_tets);
+    write_distribution(j, "prism_scaled_jacobian", h.prism_jacobian);
+    write_distribution(j, "pyramid_scaled_jacobian", h.pyramid_jacobian);
+    write_distribution(j, "hexahedron_scaled_jacobian", h.hex_jacobian);
+    j.end_object();
+  }
   j.end_object();
   os << "\n";
 }

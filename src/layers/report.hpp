@@ -22,6 +22,16 @@ struct TagCoverage {
   double mean_layers = 0;     // mean number of prism layers per face
 };
 
+// What the hybrid output holds (build_layers with hybrid output only).
+struct HybridOutput {
+  bool written = false;
+  Index prisms = 0, pyramids = 0, hexes = 0;  // records, the input's included
+  // Complete layer elements (not on merged columns) written as their tets:
+  // a neighbour's cut or an inverted corner does not let them be whole.
+  Index elements_as_tets = 0;
+  Distribution prism_jacobian, pyramid_jacobian, hex_jacobian;  // hybrid_scaled_jacobian
+};
+
 struct LayerReport {
   int layers_requested = 0;
   double first_height = 0;
@@ -56,6 +66,7 @@ struct LayerReport {
   bool valid = false;
   std::size_t problems = 0;
   double seconds = 0;
+  HybridOutput hybrid;
 };
 
 LayerReport make_layer_report(const Mesh& m, const LayerBuilder& b, const LayerOptions& o);

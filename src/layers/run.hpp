@@ -12,14 +12,11 @@ namespace lamina {
 struct LayerRun {
   LayerReport report;
   std::vector<int> tet2layer;  // per tet of the compacted mesh: layer index (0-based) or -1
-  // With hybrid output: complete layer elements (prisms, pyramids, hexahedra,
-  // not merged) written as their tets, because a neighbour's cut or an
-  // inverted corner does not let them be written whole.
-  Index elements_as_tets = 0;
 };
 
 // Runs all layers on m (progress through lamina::log at Info), records
-// prisms, pyramids and hexahedra as hybrid elements when `hybrid`, and compacts m
+// prisms, pyramids and hexahedra as hybrid elements when `hybrid` (what
+// they are in report.hybrid), and compacts m
 // (removed vertices and tet slots go).
 LayerRun build_layers(Mesh& m, const LayerOptions& options, bool hybrid);
 

@@ -284,6 +284,13 @@ double hybrid_scaled_jacobian(const Mesh& m, HybridType type, const Index* verts
   return worst;
 }
 
+std::vector<double> hybrid_scaled_jacobians(const Mesh& m, HybridType type) {
+  std::vector<double> out;
+  for (const HybridElement& h : m.hybrids)
+    if (h.type == type) out.push_back(hybrid_scaled_jacobian(m, h.type, h.verts.data()));
+  return out;
+}
+
 bool parts_are(const Mesh& m, const Index* parts, const Index t[][4], int n) {
   if (n == 0) return false;
   std::vector<std::array<Index, 4>> want, have;

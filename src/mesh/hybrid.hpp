@@ -68,6 +68,8 @@ bool hybrid_corners_consistent(const Mesh& m, HybridType type, const Index* vert
 // checks: the determinant of the corner's three unit edges, 1 for right
 // angles, <= 0 at an inverted or flat corner (0 for a quad).
 double hybrid_scaled_jacobian(const Mesh& m, HybridType type, const Index* verts);
+// hybrid_scaled_jacobian of every record of this type, in record order.
+std::vector<double> hybrid_scaled_jacobians(const Mesh& m, HybridType type);
 
 // True when record h still matches live parts with the recorded vertices.
 bool hybrid_intact(const Mesh& m, Index h);

@@ -385,6 +385,9 @@ v, d, i = r["volume_tet_mean_ratio"], r["volume_tet_min_dihedral_deg"], r["volum
 assert v["count"] > 0 and v["count"] == d["count"], (v, d)
 assert abs(i["worst_mean_ratio_after"] - v["min"]) < 1e-12, (i, v)
 assert i["worst_mean_ratio_after"] >= i["worst_mean_ratio_before"], i
+h = r["hybrid_output"]  # --hybrid: a smooth wall, every prism whole and none inverted
+assert h["prisms"] > 0 and h["hexahedra"] == 0 and h["complete_elements_as_tets"] == 0, h
+assert h["prism_scaled_jacobian"]["count"] == h["prisms"] and h["prism_scaled_jacobian"]["min"] > 0, h
 PY
   expect_grep 'volume outside the layers: [0-9]+ tets, min dihedral' layers.out
   # --volume-quality: a high bound (0.9) finds tets to work on, 0 turns the
