@@ -78,6 +78,7 @@ void LayerBuilder::collect_elements(LayerStats& st) {
 }
 
 Index LayerBuilder::record_hybrids() {
+  settle_gap_elements();
   conform_hybrids();
   Index sheared = 0;
   for (const LayerElement& e : elements_) {

@@ -276,8 +276,9 @@ class LayerBuilder {
   void multi_seed(Index c, bool close_gaps);
   void keep_connected_seed(Index c);
   void collect_gap_elements(LayerStats& st);
-  bool gap_element(const std::vector<Index>& bottom, const std::vector<Index>& top, const std::vector<Index>& tets,
-                   LayerElement& e) const;
+  static constexpr int kMaxGapColumns = 8;  // a corner gap holds at most 8 columns
+  bool gap_element(const Index* bottom, const Index* top, int n, LayerElement& e) const;
+  void settle_gap_elements();
   std::vector<Index> order_multi_first(const std::vector<Index>& order) const;
 
   Mesh& m_;

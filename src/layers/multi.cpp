@@ -484,6 +484,14 @@ double split_volume(const Mesh& m, HybridType type, const Index* v) {
   return vol;
 }
 
+// The element's bottom and top cycles reversed when its split is negative.
+void orient_positive(const Mesh& m, HybridType type, std::array<Index, kMaxHybridVerts>& v) {
+  if (split_volume(m, type, v.data()) >= 0) return;
+  const int nv = hybrid_num_verts(type);
+  std::reverse(v.begin() + 1, v.begin() + nv / 2);
+  std::reverse(v.begin() + nv / 2 + 1, v.begin() + nv);
+}
+
 // The faces of a prism or hex (Gmsh order): quads of 4, triangles with -1.
 int element_faces(HybridType type, std::array<int, 4> out[6]) {
   if (type == HybridType::Hex) {
@@ -495,37 +503,40 @@ int element_faces(HybridType type, std::array<int, 4> out[6]) {
   return 5;
 }
 
-// True when the tets fill exactly the element: the faces only one of them
-// has are the element's faces, a triangle each, two splitting each quad
-// along one of its diagonals.
+// True when the tets (as many as the element has parts) fill exactly the
+// element: the faces only one of them has are the element's faces, a
+// triangle each, two splitting each quad along one of its diagonals.
 bool tets_fill(const Mesh& m, const std::vector<Index>& tets, HybridType type, const Index* v) {
-  std::vector<std::array<Index, 3>> faces;
+  using Face = std::array<Index, 3>;
+  std::array<Face, 4 * kMaxHybridParts> faces;
+  int nfaces = 0;
   for (Index t : tets)
     for (int i = 0; i < 4; ++i) {
-      std::array<Index, 3> f{};
+      Face& f = faces[nfaces++];
       for (int k = 0, n = 0; k < 4; ++k)
         if (k != i) f[n++] = m.tet(t)[k];
       std::sort(f.begin(), f.end());
-      faces.push_back(f);
     }
-  std::sort(faces.begin(), faces.end());
-  std::vector<std::array<Index, 3>> once;
-  for (std::size_t a = 0; a < faces.size();) {
-    std::size_t b = a;
-    while (b < faces.size() && faces[b] == faces[a]) ++b;
-    if (b - a == 1) once.push_back(faces[a]);
+  std::sort(faces.begin(), faces.begin() + nfaces);
+  std::array<Face, 4 * kMaxHybridParts> once;
+  int nonce = 0;
+  for (int a = 0; a < nfaces;) {
+    int b = a;
+    while (b < nfaces && faces[b] == faces[a]) ++b;
+    if (b - a == 1) once[nonce++] = faces[a];
     a = b;
   }
   std::array<int, 4> ef[6];
   const int nf = element_faces(type, ef);
-  std::size_t want = 0;
+  int want = 0;
   for (int k = 0; k < nf; ++k) {
     const int corners = ef[k][3] < 0 ? 3 : 4;
     want += corners == 3 ? 1 : 2;
     // Which corners the face's boundary triangles leave out: none for a
     // triangle, two opposite ones for a quad.
     int missing = 0, covering = 0;
-    for (const auto& f : once) {
+    for (int x = 0; x < nonce; ++x) {
+      const Face& f = once[x];
       int in = 0, out_corner = -1;
       for (int c = 0; c < corners; ++c) {
         const bool has = std::binary_search(f.begin(), f.end(), v[ef[k][c]]);
@@ -538,57 +549,70 @@ bool tets_fill(const Mesh& m, const std::vector<Index>& tets, HybridType type, c
     }
     if (corners == 3 ? covering != 1 : covering != 2 || (missing != 5 && missing != 10)) return false;
   }
-  return once.size() == want;
+  return nonce == want;
 }
 
 }  // namespace
 
-// The element a gap cell forms in this layer, from its columns' bottoms and
-// tops in cyclic order, if its tets fill it. Above the first layer the
-// columns (merged ones counted once) give the bottom and top polygons: a
-// prism (3) or a hex (4; a corner's sub-columns are tried in each cyclic
-// order). In the first layer a ridge split at both ends gives the prism
+// The element a gap cell forms in this layer, from its n columns' bottoms
+// and tops in cyclic order. Above the first layer the columns (merged ones
+// counted once) give the bottom and top polygons: a prism (3) or a hex (4).
+// In the first layer a ridge split at both ends gives the prism
 // [A, A1, A2 / B, B1, B2]. Anything else stays tets. False when no element.
-bool LayerBuilder::gap_element(const std::vector<Index>& bottom, const std::vector<Index>& top,
-                               const std::vector<Index>& tets, LayerElement& e) const {
-  const std::size_t n = bottom.size();
-  if (std::find(top.begin(), top.end(), kInvalid) != top.end()) return false;
-  std::vector<Index> b, t;
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t j = (i + 1) % n;
-    if (bottom[i] != bottom[j] || top[i] != top[j]) b.push_back(bottom[i]), t.push_back(top[i]);
+// Oriented here (positive split); whether the tets fill the element is
+// settled before the hybrids are recorded (settle_gap_elements), not in
+// every layer.
+bool LayerBuilder::gap_element(const Index* bottom, const Index* top, int n, LayerElement& e) const {
+  if (std::find(top, top + n, kInvalid) != top + n) return false;
+  Index b[kMaxGapColumns], t[kMaxGapColumns];
+  int nb = 0;
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    if (bottom[i] != bottom[j] || top[i] != top[j]) b[nb] = bottom[i], t[nb++] = top[i];
   }
-  std::vector<Index> all(b);
-  all.insert(all.end(), t.begin(), t.end());
-  std::sort(all.begin(), all.end());
-  const bool distinct = std::adjacent_find(all.begin(), all.end()) == all.end();
-  std::vector<std::array<Index, kMaxHybridVerts>> candidates;
-  if (distinct && (b.size() == 3 || b.size() == 4)) {
-    e.type = b.size() == 3 ? HybridType::Prism : HybridType::Hex;
-    static const int orders[3][4] = {{0, 1, 2, 3}, {0, 1, 3, 2}, {0, 2, 1, 3}};
-    for (const auto& o : orders) {
-      std::array<Index, kMaxHybridVerts> v{};
-      for (std::size_t i = 0; i < b.size(); ++i) v[i] = b[o[i]], v[i + b.size()] = t[o[i]];
-      candidates.push_back(v);
-      if (b.size() == 3) break;
-    }
+  Index all[2 * kMaxGapColumns];
+  std::copy(b, b + nb, all);
+  std::copy(t, t + nb, all + nb);
+  std::sort(all, all + 2 * nb);
+  if ((nb == 3 || nb == 4) && std::adjacent_find(all, all + 2 * nb) == all + 2 * nb) {
+    e.type = nb == 3 ? HybridType::Prism : HybridType::Hex;
+    std::copy(b, b + nb, e.verts.begin());
+    std::copy(t, t + nb, e.verts.begin() + nb);
   } else if (n == 4 && bottom[0] == bottom[1] && bottom[2] == bottom[3] && bottom[0] != bottom[2] &&
              top[0] != top[1] && top[2] != top[3]) {
     e.type = HybridType::Prism;
-    candidates.push_back({bottom[0], top[0], top[1], bottom[3], top[3], top[2]});
+    e.verts = {bottom[0], top[0], top[1], bottom[3], top[3], top[2]};
+  } else {
+    return false;
   }
-  const int nv = hybrid_num_verts(e.type);
-  for (auto& v : candidates) {
-    if (split_volume(m_, e.type, v.data()) < 0) {
-      // The other orientation: reverse the bottom and top cycles.
-      std::reverse(v.begin() + 1, v.begin() + nv / 2);
-      std::reverse(v.begin() + nv / 2 + 1, v.begin() + nv);
+  orient_positive(m_, e.type, e.verts);
+  return true;
+}
+
+// Each gap element (as gap_element left it) oriented, and kept only where
+// its tets fill it exactly; a 4-column corner tries its three cyclic orders
+// (sub-columns are listed in creation order). The others become tets.
+void LayerBuilder::settle_gap_elements() {
+  static const int orders[3][4] = {{0, 1, 2, 3}, {0, 1, 3, 2}, {0, 2, 1, 3}};
+  for (LayerElement& e : elements_) {
+    if (e.base == ElementBase::Face || e.is_tet) continue;
+    const int half = hybrid_num_verts(e.type) / 2;
+    bool alive = static_cast<int>(e.gap_tets.size()) == hybrid_num_parts(e.type);
+    for (Index t : e.gap_tets) alive = alive && m_.tet_alive(t);
+    bool filled = false;
+    for (int k = 0; alive && !filled && k < (e.type == HybridType::Hex ? 3 : 1); ++k) {
+      std::array<Index, kMaxHybridVerts> v = e.verts;
+      for (int i = 0; i < half && e.type == HybridType::Hex; ++i)
+        v[i] = e.verts[orders[k][i]], v[i + half] = e.verts[orders[k][i] + half];
+      orient_positive(m_, e.type, v);
+      if (!tets_fill(m_, e.gap_tets, e.type, v.data())) continue;
+      e.verts = v;
+      filled = true;
     }
-    if (static_cast<int>(tets.size()) != hybrid_num_parts(e.type) || !tets_fill(m_, tets, e.type, v.data())) continue;
-    e.verts = v;
-    return true;
+    if (filled) continue;
+    e.is_tet = true;
+    if (!e.gap_tets.empty() && m_.tet_alive(e.gap_tets[0])) std::copy_n(m_.tet(e.gap_tets[0]), 4, e.verts.begin());
   }
-  return false;
 }
 
 void LayerBuilder::collect_gap_elements(LayerStats& st) {
@@ -596,11 +620,13 @@ void LayerBuilder::collect_gap_elements(LayerStats& st) {
     const auto& tets = gap_tets_[g];
     if (tets.empty()) continue;
     const auto& cols = gaps_[g].cols;
-    std::vector<Index> bottom, top;
-    for (Index c : cols) {
+    const int n = static_cast<int>(std::min<std::size_t>(cols.size(), kMaxGapColumns));
+    Index bottom[kMaxGapColumns], top[kMaxGapColumns];
+    for (int i = 0; i < n; ++i) {
+      const Index c = cols[i];
       const bool up = new_top_[c] != kInvalid;
-      bottom.push_back(up ? columns_[c][columns_[c].size() - 2] : columns_[c].back());
-      top.push_back(up ? new_top_[c] : kInvalid);
+      bottom[i] = up ? columns_[c][columns_[c].size() - 2] : columns_[c].back();
+      top[i] = up ? new_top_[c] : kInvalid;
     }
     LayerElement e;
     e.base = gaps_[g].base;
@@ -608,13 +634,11 @@ void LayerBuilder::collect_gap_elements(LayerStats& st) {
     e.layer = layer_;
     e.gap_tets = tets;
     std::copy_n(tets.begin(), std::min<std::size_t>(kMaxHybridParts, tets.size()), e.tets.begin());
-    if (gap_element(bottom, top, tets, e)) {
-      e.complete = true;
-    } else {
+    if (n != static_cast<int>(cols.size()) || !gap_element(bottom, top, n, e)) {
       e.is_tet = true;
       std::copy_n(m_.tet(tets[0]), 4, e.verts.begin());
-      e.complete = true;
     }
+    e.complete = true;
     ++(e.base == ElementBase::Edge ? st.edge_elements : st.point_elements);
     elements_.push_back(std::move(e));
   }
