@@ -26,25 +26,13 @@ using Quad = std::array<Index, 4>;
 
 constexpr int kMaxQuads = 6;
 
+// The element's quads (hybrid_faces order), as vertex ids.
 int quads_of(const LayerElement& e, Quad out[kMaxQuads]) {
-  const auto& v = e.verts;
-  if (e.type == HybridType::Hex) {
-    const auto& f = hex_faces();
-    for (int k = 0; k < 6; ++k) out[k] = {v[f[k][0]], v[f[k][1]], v[f[k][2]], v[f[k][3]]};
-    return 6;
-  }
-  if (e.type == HybridType::Prism) {
-    out[0] = {v[0], v[1], v[4], v[3]};
-    out[1] = {v[1], v[2], v[5], v[4]};
-    out[2] = {v[2], v[0], v[3], v[5]};
-    return 3;
-  }
-  out[0] = {v[0], v[1], v[2], v[3]};
-  return 1;
-}
-
-int num_quads(const LayerElement& e) {
-  return e.type == HybridType::Hex ? 6 : e.type == HybridType::Prism ? 3 : 1;
+  std::array<int, 4> f[6];
+  int nq = 0;
+  for (int k = 0, nf = hybrid_faces(e.type, f); k < nf; ++k)
+    if (f[k][3] >= 0) out[nq++] = {e.verts[f[k][0]], e.verts[f[k][1]], e.verts[f[k][2]], e.verts[f[k][3]]};
+  return nq;
 }
 
 Quad key(const Quad& q) {
@@ -272,23 +260,23 @@ Index LayerBuilder::conform_hybrids() {
     }
     return false;
   };
-  auto wanted = [&](Index i, const Quad q[kMaxQuads]) {
+  auto wanted = [&](Index i, const Quad q[kMaxQuads], int nq) {
     Cuts d{};
-    for (int k = 0, nq = num_quads(elements_[i]); k < nq; ++k) d[k] = wanted_02(i, k, q[k]);
+    for (int k = 0; k < nq; ++k) d[k] = wanted_02(i, k, q[k]);
     return d;
   };
   // The flexible split of element i, if its wanted cuts allow a positive one.
   auto flexible_split = [&](Index i, Index t[kMaxHybridParts][4]) {
     Quad q[kMaxQuads];
-    quads_of(elements_[i], q);
-    return positive_split(i, wanted(i, q), t);
+    const int nq = quads_of(elements_[i], q);
+    return positive_split(i, wanted(i, q, nq), t);
   };
   // Where the wanted cuts give no split, the other cut of one quad shared
   // with a hybrid or flexible element may: pin it there.
   auto settle = [&](Index i) {
     Quad q[kMaxQuads];
     const int nq = quads_of(elements_[i], q);
-    const Cuts want = wanted(i, q);
+    const Cuts want = wanted(i, q, nq);
     for (int k = 0; k < nq; ++k) {
       const Side& sd = sides[i][k];
       if (is_pinned(sd) || !shared_open(sd)) continue;

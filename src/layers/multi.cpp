@@ -492,17 +492,6 @@ void orient_positive(const Mesh& m, HybridType type, std::array<Index, kMaxHybri
   std::reverse(v.begin() + nv / 2 + 1, v.begin() + nv);
 }
 
-// The faces of a prism or hex (Gmsh order): quads of 4, triangles with -1.
-int element_faces(HybridType type, std::array<int, 4> out[6]) {
-  if (type == HybridType::Hex) {
-    for (int k = 0; k < 6; ++k) std::copy_n(hex_faces()[k], 4, out[k].begin());
-    return 6;
-  }
-  const std::array<int, 4> prism[5] = {{0, 1, 2, -1}, {3, 4, 5, -1}, {0, 1, 4, 3}, {1, 2, 5, 4}, {2, 0, 3, 5}};
-  std::copy(prism, prism + 5, out);
-  return 5;
-}
-
 // True when the tets (as many as the element has parts) fill exactly the
 // element: the faces only one of them has are the element's faces, a
 // triangle each, two splitting each quad along one of its diagonals.
@@ -527,7 +516,7 @@ bool tets_fill(const Mesh& m, const std::vector<Index>& tets, HybridType type, c
     a = b;
   }
   std::array<int, 4> ef[6];
-  const int nf = element_faces(type, ef);
+  const int nf = hybrid_faces(type, ef);
   int want = 0;
   for (int k = 0; k < nf; ++k) {
     const int corners = ef[k][3] < 0 ? 3 : 4;

@@ -164,6 +164,19 @@ bool parts_cover(const Mesh& m, const HybridElement& h) {
 
 const int (&hex_faces())[6][4] { return kHexFaces; }
 
+int hybrid_faces(HybridType type, std::array<int, 4> out[6]) {
+  static const std::array<int, 4> prism[5] = {{0, 1, 4, 3}, {1, 2, 5, 4}, {2, 0, 3, 5}, {0, 1, 2, -1}, {3, 4, 5, -1}};
+  static const std::array<int, 4> pyramid[5] = {{0, 1, 2, 3}, {0, 1, 4, -1}, {1, 2, 4, -1}, {2, 3, 4, -1}, {3, 0, 4, -1}};
+  if (type == HybridType::Hex) {
+    for (int k = 0; k < 6; ++k) std::copy_n(kHexFaces[k], 4, out[k].begin());
+    return 6;
+  }
+  if (type == HybridType::Quad) return 0;
+  const std::array<int, 4>* f = type == HybridType::Prism ? prism : pyramid;
+  std::copy(f, f + 5, out);
+  return 5;
+}
+
 std::vector<HexSplit> hex_splits_with(const Index* v, const std::array<bool, 6>& d02) {
   std::vector<HexSplit> out;
   HexSplit t;

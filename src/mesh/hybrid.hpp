@@ -36,6 +36,10 @@ bool prism_split_with(const Index* verts, const std::array<bool, 3>& diag, Index
 // The faces of a hex (Gmsh order), outward: bottom, top, then the sides
 // from edge 0-1 on.
 const int (&hex_faces())[6][4];
+// The faces of a prism, pyramid or hex as local vertex ids, a triangle's
+// fourth -1; returns their number. Quads come in the order prism_split_with
+// (quad k = k, k+1, k+4, k+3) and hex_splits_with (hex_faces) take cuts.
+int hybrid_faces(HybridType type, std::array<int, 4> out[6]);
 
 // Every split of a hex (Gmsh order) into 6 tets whose cut of face k
 // (hex_faces order) joins its corners 0 and 2 when d02[k], else 1 and 3:
