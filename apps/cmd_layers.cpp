@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <iomanip>
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -11,6 +10,7 @@
 #include "base/error.hpp"
 #include "base/log.hpp"
 #include "cli.hpp"
+#include "report.hpp"
 #include "io/file.hpp"
 #include "layers/remove.hpp"
 #include "layers/run.hpp"
@@ -141,16 +141,8 @@ void print_hybrid_output(const HybridOutput& h) {
   std::cout << "  hybrid output: " << h.prisms << " prisms, " << h.pyramids << " pyramids, " << h.hexes
             << " hexahedra written whole; " << h.elements_as_tets
             << " complete layer elements written as their tets (a neighbour's cut or an inverted corner)\n";
-  const std::pair<const char*, const Distribution*> kinds[] = {
-      {"prisms", &h.prism_jacobian}, {"pyramids", &h.pyramid_jacobian}, {"hexahedra", &h.hex_jacobian}};
-  std::ostringstream os;
-  os << std::setprecision(3);
-  for (const auto& [name, d] : kinds) {
-    if (d->count == 0) continue;
-    os << (os.tellp() > 0 ? ", " : "") << name << ' ' << d->min << " / " << d->quantiles[1] << " / "
-       << d->quantiles[3] << " (" << d->count << ")";
-  }
-  if (os.tellp() > 0) std::cout << "    scaled Jacobian (min / 5% / median): " << os.str() << "\n";
+  const std::vector<HybridJacobian> jac = hybrid_jacobians(h);
+  if (!jac.empty()) std::cout << "    scaled Jacobian (min / 5% / median): " << hybrid_jacobian_text(jac) << "\n";
 }
 
 void print_summary(const LayerReport& r, const std::map<Index, std::string>& names, bool multi) {

@@ -114,25 +114,36 @@ MeshInfo count_mesh(const Mesh& m) {
   return info;
 }
 
+namespace {
+const char* const kHybridNames[] = {"prisms", "pyramids", "hexahedra"};
+}  // namespace
+
 std::vector<HybridJacobian> hybrid_jacobians(const Mesh& m) {
-  const std::pair<HybridType, const char*> kinds[] = {
-      {HybridType::Prism, "prisms"}, {HybridType::Pyramid, "pyramids"}, {HybridType::Hex, "hexahedra"}};
+  const HybridType types[] = {HybridType::Prism, HybridType::Pyramid, HybridType::Hex};
   std::vector<HybridJacobian> out;
-  for (const auto& [type, name] : kinds) {
-    std::vector<double> j = hybrid_scaled_jacobians(m, type);
-    if (j.empty()) continue;
-    std::sort(j.begin(), j.end());
-    out.push_back({name, static_cast<std::int64_t>(j.size()), j.front(), j[j.size() / 20], j[j.size() / 2]});
+  for (int k = 0; k < 3; ++k) {
+    Distribution d = Distribution::of(hybrid_scaled_jacobians(m, types[k]));
+    if (d.count > 0) out.push_back({kHybridNames[k], std::move(d)});
   }
+  return out;
+}
+
+std::vector<HybridJacobian> hybrid_jacobians(const HybridOutput& h) {
+  const Distribution* d[] = {&h.prism_jacobian, &h.pyramid_jacobian, &h.hex_jacobian};
+  std::vector<HybridJacobian> out;
+  for (int k = 0; k < 3; ++k)
+    if (d[k]->count > 0) out.push_back({kHybridNames[k], *d[k]});
   return out;
 }
 
 std::string hybrid_jacobian_text(const std::vector<HybridJacobian>& h) {
   std::ostringstream os;
   os << std::setprecision(3);
-  for (std::size_t k = 0; k < h.size(); ++k)
-    os << (k ? ", " : "") << h[k].type << ' ' << h[k].min << " / " << h[k].p5 << " / " << h[k].median << " ("
-       << h[k].count << ")";
+  for (std::size_t k = 0; k < h.size(); ++k) {
+    const Distribution& d = h[k].values;
+    os << (k ? ", " : "") << h[k].type << ' ' << d.min << " / " << d.quantiles[1] << " / " << d.quantiles[3] << " ("
+       << d.count << ")";
+  }
   return os.str();
 }
 
@@ -253,8 +264,9 @@ void print_info_json(const MeshInfo& info, std::ostream& os) {
   j.end_array();
   j.key("hybrid_scaled_jacobian").begin_array();
   for (const HybridJacobian& h : info.hybrid_jacobian) {
-    j.begin_object().key("type").value(h.type).key("count").value(static_cast<long long>(h.count));
-    j.key("min").value(h.min).key("p5").value(h.p5).key("median").value(h.median).end_object();
+    const Distribution& d = h.values;
+    j.begin_object().key("type").value(h.type).key("count").value(static_cast<long long>(d.count));
+    j.key("min").value(d.min).key("p5").value(d.quantiles[1]).key("median").value(d.quantiles[3]).end_object();
   }
   j.end_array().end_object();
   if (info.ranks > 1) {

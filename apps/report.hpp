@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "layers/report.hpp"
 #include "mesh/check.hpp"
 #include "mesh/mesh.hpp"
 #include "mesh/quality.hpp"
@@ -22,11 +23,12 @@ struct TagCount {
 // The scaled Jacobian (hybrid_scaled_jacobian) of the hybrid elements of one type.
 struct HybridJacobian {
   std::string type;  // "prisms", "pyramids", "hexahedra"
-  std::int64_t count = 0;
-  double min = 0, p5 = 0, median = 0;
+  Distribution values;
 };
 // Per volume hybrid type present in m.
 std::vector<HybridJacobian> hybrid_jacobians(const Mesh& m);
+// The same from the layer report's hybrid output.
+std::vector<HybridJacobian> hybrid_jacobians(const HybridOutput& h);
 // "prisms 0.707 / 0.707 / 0.707 (5360), hexahedra ..." (min / 5 % / median).
 std::string hybrid_jacobian_text(const std::vector<HybridJacobian>& h);
 
