@@ -23,8 +23,8 @@ namespace {
 const char* kLayersUsage =
     "usage: lamina layers MESH --wall TAGS --layers N (--first-height H | --yplus Y --reynolds RE --ref-length L)\n"
     "                     [--growth R] [--slide TAGS] [--thickness T] [--gap-fraction F] [--normals KIND]\n"
-    "                     [--feature-angle DEG] [--volume-quality Q] [--hybrid] [--replace-layers]\n"
-    "                     -o OUT [--report R.json]\n"
+    "                     [--feature-angle DEG] [--fan-angle DEG] [--volume-quality Q] [--hybrid]\n"
+    "                     [--replace-layers] -o OUT [--report R.json]\n"
     "\n"
     "Inserts N boundary layers on the wall surfaces inside the existing mesh,\n"
     "layer by layer, with the constrained point inserter (no remeshing of the\n"
@@ -51,6 +51,10 @@ const char* kLayersUsage =
     "                      merged: no multi-normals; mono: one smoothed normal\n"
     "                      per vertex, no merging\n"
     "  --feature-angle DEG turn above which an open edge splits normals (default 30)\n"
+    "  --fan-angle DEG     widest wedge between the normals of a split vertex:\n"
+    "                      wider ones (trailing edges) get fan columns between\n"
+    "                      them, as many along the whole ridge (default 90,\n"
+    "                      at least 10; 180: no fans)\n"
     "  --volume-quality Q  after the layers, improve the tets outside them whose\n"
     "                      mean ratio is below Q by swaps and vertex moves\n"
     "                      (default 0.2; 0: off; layer elements are never touched)\n"
@@ -234,7 +238,7 @@ int cmd_layers(const Context& ctx, const std::vector<std::string>& argv) {
                                       {"--growth", true, ""}, {"--yplus", true, ""}, {"--reynolds", true, ""},
                                       {"--ref-length", true, ""}, {"--slide", true, ""}, {"--thickness", true, ""},
                                       {"--hybrid", false, ""}, {"--output", true, "-o"}, {"--report", true, ""},
-                                      {"--normals", true, ""}, {"--feature-angle", true, ""},
+                                      {"--normals", true, ""}, {"--feature-angle", true, ""}, {"--fan-angle", true, ""},
                                       {"--volume-quality", true, ""}, {"--gap-fraction", true, ""},
                                       {"--replace-layers", false, ""}});
   if (args.help) {
@@ -284,6 +288,11 @@ int cmd_layers(const Context& ctx, const std::vector<std::string>& argv) {
     o.feature_angle_deg = parse_double(args.get("--feature-angle"), "--feature-angle");
     if (!(o.feature_angle_deg > 0 && o.feature_angle_deg < 180))
       throw UsageError("--feature-angle: expected a value in (0, 180) degrees, got " + args.get("--feature-angle"));
+  }
+  if (args.has("--fan-angle")) {
+    o.fan_angle_deg = parse_double(args.get("--fan-angle"), "--fan-angle");
+    if (!(o.fan_angle_deg >= 10 && o.fan_angle_deg <= 180))
+      throw UsageError("--fan-angle: expected a value in [10, 180] degrees, got " + args.get("--fan-angle"));
   }
   if (args.has("--gap-fraction")) {
     o.gap_fraction = parse_double(args.get("--gap-fraction"), "--gap-fraction");

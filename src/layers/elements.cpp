@@ -78,6 +78,7 @@ void LayerBuilder::collect_elements(LayerStats& st) {
 }
 
 Index LayerBuilder::record_hybrids() {
+  split_transition_elements();
   settle_gap_elements();
   conform_hybrids();
   Index sheared = 0;

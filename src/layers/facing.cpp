@@ -21,8 +21,9 @@ void LayerBuilder::note_decline(Index c, Status s) {
 }
 
 // The unit area-weighted normal of column c's wall faces, into the domain
-// (wall triangles point out of it).
+// (wall triangles point out of it); a fan column's: its bounds' mean.
 Vec3 LayerBuilder::column_wall_normal(Index c) const {
+  if (is_fan_column(c)) return unit(add(column_wall_normal(fan_[c].lo), column_wall_normal(fan_[c].hi)));
   Vec3 n{0, 0, 0};
   for (Index k = wall2faces_start_[c]; k < wall2faces_start_[c + 1]; ++k) {
     const Index* t = m_.tri(wall_tris_[wall2faces_[k]]);

@@ -48,6 +48,8 @@ void check_options(const LayerOptions& o) {
   if (o.wall_tags.empty()) throw_error("layers: no wall surface given");
   if (!(o.feature_angle_deg > 0 && o.feature_angle_deg < 180))
     throw_error("layers: feature angle must be in (0, 180) degrees, got ", o.feature_angle_deg);
+  if (!(o.fan_angle_deg >= 10 && o.fan_angle_deg <= 180))
+    throw_error("layers: fan angle must be in [10, 180] degrees, got ", o.fan_angle_deg);
   if (!(o.merge_min_top_area >= 0 && o.merge_min_top_area < 1))
     throw_error("layers: merge top-area fraction must be in [0, 1), got ", o.merge_min_top_area);
   if (!(o.volume_target_mean_ratio >= 0 && o.volume_target_mean_ratio <= 1))
@@ -67,6 +69,7 @@ const char* to_string(ColumnStop s) {
     case ColumnStop::ThicknessCap: return "thickness-cap";
     case ColumnStop::FacingLayers: return "meets-facing-layers";
     case ColumnStop::GapLimit: return "gap-limit";
+    case ColumnStop::FanBound: return "fan-bound-stopped";
     case ColumnStop::kCount: break;
   }
   return "unknown";
@@ -267,6 +270,10 @@ bool LayerBuilder::insert_column(Index c, const Vec3& q) {
   const MoveConstraint mc = slide_constraint(c);
   Index nv = kInvalid;
   Status s = Status::InvalidInput;
+  // Above the first layer a fan column goes into its wedge after both its
+  // bounds (before them, its cells' tets can stand in their way).
+  if (is_fan_column(c) && !shares_bottom(c) && (new_top_[fan_[c].lo] == kInvalid || new_top_[fan_[c].hi] == kInvalid))
+    return false;
   if (shares_bottom(c) && !last_sibling(c)) {
     // A sub-column whose siblings are not all extruded yet: the
     // multi-normal cavity (multi.cpp). The last one closes the gaps with
@@ -418,8 +425,9 @@ bool LayerBuilder::next_layer() {
     face_up_[f] = unit_normal(m_.point(columns_[cols[0]].back()), m_.point(columns_[cols[2]].back()),
                               m_.point(columns_[cols[1]].back()));
   }
-  std::vector<Vec3> targets(nc, Vec3{0, 0, 0});
-  std::vector<Index> todo;
+  std::vector<Vec3> targets(nc, Vec3{0, 0, 0}), steps(nc, Vec3{0, 0, 0});
+  std::vector<double> heights(nc, 0.0);
+  std::vector<Index> todo, fans;
   find_mates();
   map_column_tops();
   for (Index c = 0; c < nc; ++c) {
@@ -436,15 +444,31 @@ bool LayerBuilder::next_layer() {
       continue;
     }
     st.height_min = std::min(st.height_min, h);
+    heights[c] = h;
+    if (is_fan_column(c)) {
+      fans.push_back(c);  // stepped from its bounds' steps, below
+      continue;
+    }
     bool ok = false;
-    const Vec3 x = step(c, &ok);
+    steps[c] = step(c, &ok);
     if (!ok) {
       column_stop_[c] = ColumnStop::NoNormal;
       continue;
     }
-    const Vec3 top = m_.point(columns_[c].back());
-    for (int d = 0; d < 3; ++d) targets[c][d] = top[d] + h * x[d];
     todo.push_back(c);
+  }
+  for (Index c : fans) {
+    bool ok = false;
+    steps[c] = fan_step(c, steps, &ok);
+    if (!ok) {
+      column_stop_[c] = ColumnStop::FanBound;
+      continue;
+    }
+    todo.push_back(c);
+  }
+  for (Index c : todo) {
+    const Vec3 top = m_.point(columns_[c].back());
+    for (int d = 0; d < 3; ++d) targets[c][d] = top[d] + heights[c] * steps[c][d];
   }
   st.attempted = static_cast<Index>(todo.size());
   // Volume vertices the layer would reach move out of its way first.
@@ -473,6 +497,9 @@ bool LayerBuilder::next_layer() {
     if (!grouped[c]) singles.push_back(c);
   // Multi-normals (sub-columns sharing their bottom) before mono-normals.
   std::vector<Index> remaining = order_multi_first(order_columns(singles, targets));
+  // Fan columns above the first layer after all others (insert_column).
+  std::stable_partition(remaining.begin(), remaining.end(),
+                        [&](Index c) { return !is_fan_column(c) || shares_bottom(c); });
   std::vector<Index> multi_cols;
   for (Index c : remaining)
     if (shares_bottom(c)) multi_cols.push_back(c);
@@ -492,8 +519,15 @@ bool LayerBuilder::next_layer() {
     }
     remaining.insert(remaining.end(), g->begin(), g->end());
   }
+  // Fan columns waiting for a bound that went in with its merged group just now.
+  std::vector<Index> still;
+  for (Index c : remaining)
+    if (!is_fan_column(c) || !insert_column(c, targets[c])) still.push_back(c);
+  remaining.swap(still);
   for (Index c : remaining) {
-    column_stop_[c] = column_facing_[c] ? ColumnStop::FacingLayers : ColumnStop::Insertion;
+    const bool unbound = is_fan_column(c) && (new_top_[fan_[c].lo] == kInvalid || new_top_[fan_[c].hi] == kInvalid);
+    column_stop_[c] = unbound ? ColumnStop::FanBound
+                              : (column_facing_[c] ? ColumnStop::FacingLayers : ColumnStop::Insertion);
     st.declines.add(column_status_[c]);
   }
   for (Index c = 0; c < nc; ++c)

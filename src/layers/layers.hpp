@@ -51,6 +51,13 @@ struct LayerOptions {
   // fill the gaps between them.
   bool multi_normals = true;
   double feature_angle_deg = 30.0;
+  // Fans (multi.cpp): where the two sub-columns of a split wall vertex lean
+  // more than this apart (a trailing edge: nearly 180 deg), columns with no
+  // wall face of their own go between them, evenly spaced, so no wedge of
+  // the fan is wider than this; every fan of a ridge line gets as many.
+  // None at corners, next to them, or on a ridge line reaching a closed
+  // ridge. 180: no fans.
+  double fan_angle_deg = 90.0;
   double smoothing_weight = 0.5;   // blend of a column's own step with its neighbours' mean
   // Options of the constrained inserter. New boundary triangles on sliding
   // planes are as thin as the layer (angles ~ h / edge), so no minimum angle
@@ -71,6 +78,7 @@ enum class ColumnStop : std::uint8_t {
   ThicknessCap,
   FacingLayers,    // declined on the layers of a wall part facing it across a narrow gap (facing.cpp)
   GapLimit,        // its gap-fitted thickness is reached with growth 1 (gaps.cpp)
+  FanBound,        // a fan column whose bounds stopped or turn (nearly) opposite (multi.cpp)
   kCount
 };
 const char* to_string(ColumnStop s);
@@ -184,14 +192,28 @@ class LayerBuilder {
   // Wall face (index into wall_tris()) -> its 3 columns (wall order).
   const std::vector<std::array<Index, 3>>& face_columns() const { return face2cols_; }
   // Gap cells between sub-columns: columns in cyclic order (ridge edge:
-  // a1, a2, b2, b1; corner: the fan of its sub-columns).
+  // a1, a2, b2, b1, or a1, a2, b, b where one end is not split; corner: the
+  // fan of its sub-columns). Between ends with different fans, one cell:
+  // the first `ends` columns are one end's wedge path, the others the
+  // other end's, reversed.
   struct GapCell {
     std::vector<Index> cols;
     ElementBase base = ElementBase::Edge;
+    int ends = 0;
   };
   const std::vector<GapCell>& gaps() const { return gaps_; }
-  // Columns created by multi-normal splits (not the first of each vertex).
+  // Columns created by multi-normal splits (not the first of each vertex),
+  // fan columns among them.
   Index num_split_columns() const { return num_split_; }
+  // Fan columns: no wall face, between the two sub-columns lo and hi of a
+  // split wall vertex, at fraction t of the turn from lo to hi.
+  struct FanColumn {
+    Index lo = kInvalid, hi = kInvalid;
+    double t = 0;
+  };
+  Index num_fan_columns() const { return num_fan_; }
+  bool is_fan_column(Index c) const { return c < static_cast<Index>(fan_.size()) && fan_[c].lo != kInvalid; }
+  FanColumn fan_column(Index c) const { return is_fan_column(c) ? fan_[c] : FanColumn{}; }
   const std::vector<Index>& wall_tris() const { return wall_tris_; }
   // Records the layer elements as HybridElement (prisms, pyramids) in the
   // mesh, tagged with their layer: first every element that can is re-cut
@@ -264,10 +286,16 @@ class LayerBuilder {
   };
   bool order_fan(Index v, const std::vector<Index>& faces, std::vector<FanFace>& fan) const;
   int fan_sectors(Index v, const std::vector<FanFace>& fan, std::vector<int>& sector,
-                  std::vector<SplitEdgeRef>& split) const;
+                  std::vector<SplitEdgeRef>& split, bool* closed_ridge = nullptr) const;
   int vertex_sectors(Index c, const std::vector<Index>& faces, std::vector<FanFace>& fan, std::vector<int>& sector,
-                     std::vector<SplitEdgeRef>& split) const;
+                     std::vector<SplitEdgeRef>& split, bool* closed_ridge = nullptr) const;
   Index add_sub_column(Index c, Index v);
+  void add_fans(const std::vector<SplitEdgeRef>& edges, const std::vector<int>& col2sectors);
+  static constexpr double kMaxFanTurnDeg = 175.0;  // wider wedges get no fan
+  double wedge_turn_deg(Index lo, Index hi) const;
+  void add_fan_columns(Index lo, Index hi, int wedges);
+  std::vector<Index> wedge_path(Index a1, Index a2) const;
+  Vec3 fan_step(Index c, const std::vector<Vec3>& steps, bool* ok) const;
   void add_gap_cells(const std::vector<SplitEdgeRef>& edges);
   void rebuild_wall2faces();
   Index face_column(Index f, Index v) const;
@@ -279,6 +307,8 @@ class LayerBuilder {
   static constexpr int kMaxGapColumns = 8;  // a corner gap holds at most 8 columns
   bool gap_element(const Index* bottom, const Index* top, int n, LayerElement& e) const;
   void settle_gap_elements();
+  void split_transition_elements();
+  bool split_transition(const LayerElement& e, std::vector<LayerElement>& parts) const;
   std::vector<Index> order_multi_first(const std::vector<Index>& order) const;
 
   Mesh& m_;
@@ -302,6 +332,8 @@ class LayerBuilder {
   std::vector<Index> col_sibling_;             // column -> first column of its wall vertex
   std::vector<std::vector<Index>> siblings_;   // first column of a split vertex -> its columns (fan order), else empty
   Index num_split_ = 0;
+  std::vector<FanColumn> fan_;                 // column -> its fan bounds (lo == kInvalid: not a fan column)
+  Index num_fan_ = 0;
   std::vector<std::vector<Index>> columns_;  // column -> vertices bottom to top
   std::vector<int> column_layers_;
   std::vector<ColumnStop> column_stop_;

@@ -303,6 +303,8 @@ PY
   expect_grep 'normals' bad-normals.out
   expect_exit 2 bad-angle.out "$lamina" layers c.msh --wall wall --layers 2 --first-height 1e-3 --feature-angle 190 -o x.msh
   expect_grep 'feature-angle' bad-angle.out
+  expect_exit 2 bad-fan.out "$lamina" layers c.msh --wall wall --layers 2 --first-height 1e-3 --fan-angle 5 -o x.msh
+  expect_grep 'fan-angle: expected a value in \[10, 180\] degrees, got 5' bad-fan.out
   test -e x.msh && fail "x.msh written by a failed run"
   ;;
 layers)

@@ -149,6 +149,11 @@ TEST(Layers, RejectsBadOptions) {
     o.volume_target_mean_ratio = bad == 1.0 ? 1.5 : bad;
     EXPECT_THROW(LayerBuilder(m, o), Error) << "volume_target_mean_ratio " << bad;
   }
+  for (double bad : {5.0, 181.0, std::nan("")}) {
+    o = planar_options(3, 0.01, 1.2);
+    o.fan_angle_deg = bad;
+    EXPECT_THROW(LayerBuilder(m, o), Error) << "fan_angle_deg " << bad;
+  }
 }
 
 TEST(Layers, ColumnsOnANonSlidingSideStopAndNameItsTag) {

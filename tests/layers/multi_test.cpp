@@ -570,3 +570,87 @@ TEST(MultiNormals, RidgeEndingAtClosedRidgesSplitsAlongTheFloor) {
       EXPECT_EQ(b.column_layers()[c], layers) << "column " << c;
   }
 }
+
+// The blade's trailing edge (bl_tip) turns by about 160 deg: with the
+// default fan angle (90 deg) each of its vertices gets a fan column between
+// its two sub-columns; without fans (180) the ridge gap is one slab per
+// layer. Fan columns stand on no wall face, step between their bounds and
+// reach every layer; the mesh is valid after every layer; between two fans
+// the ridge gaps are ladders of hexahedra, next to the tip corner (no fans)
+// one transition cell whose tets are split into hexahedra and prisms. The
+// hexahedra are far squarer than the slabs (scaled Jacobian, 5 % quantile).
+TEST(Fans, TrailingEdgeGetsFanColumns) {
+  constexpr int kLayers = 6;
+  double q5[2] = {0, 0};
+  for (bool fans : {true, false}) {
+    SCOPED_TRACE(fans ? "fans" : "no fans");
+    Mesh m = gmsh_case("bl_tip");
+    LayerOptions o;
+    o.layers = kLayers;
+    o.first_height = 0.08 / 500;
+    o.growth = 1.2;
+    o.wall_tags = {1};
+    o.slide_tags = {3};
+    o.fan_angle_deg = fans ? 90 : 180;
+    LayerBuilder b(m, o);
+    const Index nc = static_cast<Index>(b.wall_verts().size());
+    Index fan_cols = 0;
+    std::set<Index> on_faces;
+    for (const auto& f : b.face_columns()) on_faces.insert(f.begin(), f.end());
+    for (Index c = 0; c < nc; ++c) {
+      if (!b.is_fan_column(c)) continue;
+      ++fan_cols;
+      const LayerBuilder::FanColumn f = b.fan_column(c);
+      EXPECT_EQ(on_faces.count(c), 0u) << "fan column " << c << " has a wall face";
+      EXPECT_EQ(b.wall_verts()[f.lo], b.wall_verts()[c]);
+      EXPECT_EQ(b.wall_verts()[f.hi], b.wall_verts()[c]);
+      EXPECT_NEAR(f.t, 0.5, 1e-12);  // one fan column: the wedge halved
+    }
+    EXPECT_EQ(fan_cols, b.num_fan_columns());
+    if (fans) {
+      EXPECT_GT(fan_cols, 20);
+    } else {
+      EXPECT_EQ(fan_cols, 0);
+    }
+    ASSERT_NO_FATAL_FAILURE(run_valid_layers(m, b, kLayers));
+    for (Index c = 0; c < nc; ++c) EXPECT_EQ(b.column_layers()[c], kLayers) << "column " << c;
+    // Each fan column's first step lies in its wedge, between its bounds.
+    auto first_step = [&](Index c) { return unit(sub(m.point(b.column_vertex(c, 1)), m.point(b.column_vertex(c, 0)))); };
+    auto angle = [](const Vec3& x, const Vec3& y) { return std::acos(std::clamp(dot(x, y), -1.0, 1.0)) * 180 / M_PI; };
+    for (Index c = 0; c < nc; ++c) {
+      if (!b.is_fan_column(c)) continue;
+      const LayerBuilder::FanColumn f = b.fan_column(c);
+      const Vec3 d = first_step(c), lo = first_step(f.lo), hi = first_step(f.hi);
+      EXPECT_GT(angle(lo, hi), 90.0) << "fan column " << c;
+      EXPECT_LE(angle(d, lo) + angle(d, hi), angle(lo, hi) + 1.0) << "fan column " << c;
+      EXPECT_GT(std::min(angle(d, lo), angle(d, hi)), 0.3 * angle(lo, hi)) << "fan column " << c;
+    }
+    const LayerReport r = make_layer_report(m, b, o);
+    EXPECT_TRUE(r.valid);
+    ASSERT_EQ(r.coverage.count(1), 1u);
+    EXPECT_EQ(r.coverage.at(1).full_fraction, 1.0);
+    b.record_hybrids();
+    expect_valid(m);
+    std::vector<double> sj;
+    Index transition_cells = 0, transition_elements = 0;
+    for (const auto& g : b.gaps()) transition_cells += g.ends > 0;
+    for (const LayerElement& e : b.elements()) {
+      if (e.base != ElementBase::Edge || e.is_tet) continue;
+      transition_elements += b.gaps()[e.gap].ends > 0;
+      if (e.type == HybridType::Hex) sj.push_back(hybrid_scaled_jacobian(m, HybridType::Hex, e.verts.data()));
+    }
+    if (fans) {
+      EXPECT_GT(transition_cells, 0);
+      EXPECT_GT(transition_elements, 0);
+    } else {
+      EXPECT_EQ(transition_cells, 0);
+    }
+    ASSERT_GT(sj.size(), 100u);
+    std::sort(sj.begin(), sj.end());
+    EXPECT_GT(sj.front(), 0);
+    q5[fans ? 0 : 1] = sj[sj.size() / 20];
+    if (fans) test::expect_hybrid_roundtrip(m, "layers_fans_roundtrip");
+  }
+  EXPECT_GT(q5[0], 0.5);
+  EXPECT_LT(q5[1], 0.2);
+}
