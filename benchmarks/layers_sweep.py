@@ -5,7 +5,7 @@ Meshes the layer cases of tests/data with gmsh (and, when ../shared/cases
 has them, the ONERA M6, uniform and curvature-refined, the hemisphere-cylinder
 and the UGAWG cube-cylinder), then runs `lamina layers` N times with
 options drawn at random (layers, growth, first height from 1e-4 to 0.2 of
-the wall size, normals mode, feature angle, sliding planes on or off,
+the wall size, normals mode, feature angle, fan angle, sliding planes on or off,
 thickness cap, gap fraction, volume quality, hybrid output). A run passes
 when it exits 0 and `lamina check` finds its output valid, or exits 1 or 2
 with a message. Anything else (a crash, a hang past the timeout, an exit 1
@@ -84,6 +84,8 @@ def draw(rng, mesh, wall, slide, h):
         args += ["--volume-quality", str(rng.choice([0, 0.5, 0.9]))]
     if rng.random() < 0.4:
         args += ["--hybrid"]
+    if rng.random() < 0.5:
+        args += ["--fan-angle", str(rng.choice([10, 30, 45, 135, 180]))]
     return args
 
 

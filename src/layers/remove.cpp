@@ -1,6 +1,7 @@
 #include "layers/remove.hpp"
 
 #include <algorithm>
+#include <array>
 #include <vector>
 
 #include "mesh/vec3.hpp"
@@ -28,24 +29,61 @@ std::array<Index, 4> sorted_verts(const Mesh& m, Index t) {
   return v;
 }
 
-// Per vertex, the prism lateral edges (i, i+3) at it, as a compact graph.
+using Edge = std::array<Index, 2>;
+
+// Per vertex, the prism lateral edges (i, i+3) and the given edges at it,
+// as a compact graph.
 struct Lateral {
   std::vector<Index> start, next;
-  explicit Lateral(const Mesh& m) : start(m.num_verts() + 1, 0) {
+  explicit Lateral(const Mesh& m, const std::vector<Edge>& extra = {}) : start(m.num_verts() + 1, 0) {
+    std::vector<Edge> edges = extra;
     for (const HybridElement& h : m.hybrids)
       if (h.type == HybridType::Prism)
-        for (int i = 0; i < 3; ++i) ++start[h.verts[i] + 1], ++start[h.verts[i + 3] + 1];
+        for (int i = 0; i < 3; ++i) edges.push_back({h.verts[i], h.verts[i + 3]});
+    for (const Edge& e : edges) ++start[e[0] + 1], ++start[e[1] + 1];
     for (Index v = 0; v < m.num_verts(); ++v) start[v + 1] += start[v];
     next.resize(start.back());
     std::vector<Index> fill(start.begin(), start.end() - 1);
-    for (const HybridElement& h : m.hybrids)
-      if (h.type == HybridType::Prism)
-        for (int i = 0; i < 3; ++i) {
-          next[fill[h.verts[i]]++] = h.verts[i + 3];
-          next[fill[h.verts[i + 3]]++] = h.verts[i];
-        }
+    for (const Edge& e : edges) {
+      next[fill[e[0]]++] = e[1];
+      next[fill[e[1]]++] = e[0];
+    }
   }
 };
+
+// Hexahedra with two lateral edges (i, i+4) that step from one depth d to
+// d + 1 stand in the layers: their other lateral edges step so too (the fan
+// columns of a trailing edge, on no prism, are found so). Repeated until no
+// hexahedron adds a depth; returns the lateral edges of those hexahedra.
+std::vector<Edge> hex_depths(const Mesh& m, std::vector<int>& depth) {
+  std::vector<Edge> edges;
+  std::vector<char> done(m.hybrids.size(), 0);
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (std::size_t k = 0; k < m.hybrids.size(); ++k) {
+      const HybridElement& h = m.hybrids[k];
+      if (h.type != HybridType::Hex || done[k]) continue;
+      int d = -1, steps = 0;
+      bool one_depth = true;
+      for (int i = 0; i < 4; ++i) {
+        const int lo = depth[h.verts[i]], hi = depth[h.verts[i + 4]];
+        if (lo < 0 || hi != lo + 1) continue;
+        one_depth = one_depth && (d < 0 || lo == d);
+        d = lo;
+        ++steps;
+      }
+      if (steps < 2 || !one_depth) continue;
+      done[k] = 1;
+      for (int i = 0; i < 4; ++i) {
+        const Index lo = h.verts[i], hi = h.verts[i + 4];
+        if (depth[lo] < 0) depth[lo] = d, changed = true;
+        if (depth[hi] < 0) depth[hi] = d + 1, changed = true;
+        if (depth[lo] == d && depth[hi] == d + 1) edges.push_back({lo, hi});
+      }
+    }
+  }
+  return edges;
+}
 
 // The neighbours of v one layer lower or more, the column's own first:
 // lateral edges, then the other vertices of v's ball; nearest first in each.
@@ -110,8 +148,10 @@ void depth_from_index(const Mesh& m, const std::vector<Index>& wall_tags, const 
     if (ours[v] && level[v] > 0) depth[v] = level[v];
 }
 
+// Depths from the layer index when there is one, else up the prism lateral
+// edges from the walls, then across hexahedra (their edges to hex_edges).
 std::vector<int> depths(const Mesh& m, const std::vector<Index>& wall_tags, const std::vector<Index>& slide_tags,
-                        const std::vector<int>* tet2layer, const Lateral& lat) {
+                        const std::vector<int>* tet2layer, const Lateral& lat, std::vector<Edge>* hex_edges) {
   std::vector<int> depth(m.num_verts(), -1);
   std::vector<Index> queue;
   for (Index k = 0; k < m.num_tris(); ++k)
@@ -131,6 +171,8 @@ std::vector<int> depths(const Mesh& m, const std::vector<Index>& wall_tags, cons
       if (depth[u] < 0) depth[u] = depth[v] + 1, queue.push_back(u);
     }
   }
+  std::vector<Edge> edges = hex_depths(m, depth);
+  if (hex_edges) hex_edges->swap(edges);
   return depth;
 }
 
@@ -138,14 +180,15 @@ std::vector<int> depths(const Mesh& m, const std::vector<Index>& wall_tags, cons
 
 std::vector<int> layer_depths(const Mesh& m, const std::vector<Index>& wall_tags,
                               const std::vector<Index>& slide_tags, const std::vector<int>* tet2layer) {
-  return depths(m, wall_tags, slide_tags, tet2layer, Lateral(m));
+  return depths(m, wall_tags, slide_tags, tet2layer, Lateral(m), nullptr);
 }
 
 LayerRemoval remove_layers(Mesh& m, const std::vector<Index>& wall_tags, const std::vector<Index>& slide_tags,
                            const std::vector<int>* tet2layer) {
   LayerRemoval r;
-  const Lateral lat(m);
-  std::vector<int> depth = depths(m, wall_tags, slide_tags, tet2layer, lat);
+  std::vector<Edge> hex_edges;
+  std::vector<int> depth = depths(m, wall_tags, slide_tags, tet2layer, Lateral(m), &hex_edges);
+  const Lateral lat(m, hex_edges);  // a point collapses down its own column first
   const std::vector<char> fixed = off_slide_boundary(m, slide_tags);
   std::vector<Index> points;
   for (Index v = 0; v < m.num_verts(); ++v)

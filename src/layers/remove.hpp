@@ -6,8 +6,10 @@
 // vertex of layer tets lies 1 + the lowest of their layers above the wall.
 // Else from the mesh's prism records (a --hybrid output without the index,
 // or another mesher's prism layers): breadth first from the wall vertices
-// over the prisms' lateral edges, a vertex's depth is its layer; points in
-// no recorded prism are not found then. Each layer point is collapsed into a neighbour one
+// over the prisms' lateral edges, a vertex's depth is its layer; then across
+// hexahedra two of whose lateral edges (i, i+4) are known to step one layer
+// up (the ridge gaps, and their fan columns on no prism); other points are
+// not found then. Each layer point is collapsed into a neighbour one
 // layer lower (operators/collapse.hpp), the top layer first, so the volume
 // above comes down onto the wall and every step keeps the mesh valid. A point
 // no collapse can take (every choice would invert a tet) stays in the mesh as
@@ -35,7 +37,7 @@ struct LayerRemoval {
 
 // Per vertex: its layer above the wall (0 on the wall), -1 off the layers
 // of these walls. tet2layer (per tet slot, -1 outside the layers) is used
-// when non-empty, else the prism records. Layer points may lie on the
+// when non-empty, else the prism and hex records. Layer points may lie on the
 // sliding tags; any other boundary is a wall (another wall's layers are not
 // counted, also where it meets these).
 std::vector<int> layer_depths(const Mesh& m, const std::vector<Index>& wall_tags,

@@ -7,6 +7,7 @@
 
 #include "io/msh.hpp"
 #include "layer_test_util.hpp"
+#include "layers/layers.hpp"
 #include "layers/remove.hpp"
 #include "layers/run.hpp"
 #include "mesh/generate.hpp"
@@ -173,6 +174,29 @@ TEST(RemoveLayers, AnotherWallsLayersAreLeftAlone) {
   const LayerRemoval r = remove_layers(m, {1}, {}, &run.tet2layer);
   EXPECT_EQ(r.points, 0);
   EXPECT_EQ(live_verts(m), m.num_verts());
+}
+
+// Trailing-edge fans (bl_tip): the fan columns stand on no prism, only in
+// the ridge gaps' hexahedra. From the element records alone (no layer
+// index) every fan column point is found at its own layer through them.
+TEST(RemoveLayers, FanColumnsAreFoundThroughHexahedra) {
+  Mesh m = test::gmsh_case("bl_tip");
+  LayerOptions o;
+  o.wall_tags = {1};
+  o.slide_tags = {3};
+  o.layers = 4;
+  o.first_height = 0.08 / 500;
+  LayerBuilder b(m, o);
+  b.run();
+  b.record_hybrids();
+  std::vector<std::pair<Index, int>> fan_points;  // (vertex, its layer)
+  for (Index c = 0; c < static_cast<Index>(b.wall_verts().size()); ++c)
+    for (int k = 1; b.is_fan_column(c) && k <= b.column_layers()[c]; ++k) fan_points.emplace_back(b.column_vertex(c, k), k);
+  ASSERT_GT(fan_points.size(), 50u);
+  const std::vector<int> depth = layer_depths(m, {1}, {3});
+  Index at_layer = 0;
+  for (const auto& [v, k] : fan_points) at_layer += depth[v] == k;
+  EXPECT_EQ(at_layer, static_cast<Index>(fan_points.size()));
 }
 
 // A mesh without prisms has no layers to remove and is left as it is.
