@@ -210,7 +210,8 @@ std::vector<std::vector<Vec3>> column_normals(const Mesh& m, const B& b, const I
 }
 
 // Per column: layers reached, why it stopped, the first height over the
-// requested one (min over the planes of the wall faces it stands on).
+// requested one (min over the planes of the wall faces it stands on; none
+// for a fan column).
 void column_measures(const Mesh& m, const LayerBuilder& b, const InterfaceSurface& s, const FeatureReport& f,
                      double h0, int layers, std::vector<ClassStats>& out) {
   const std::vector<std::vector<Vec3>> col2normals = column_normals(m, b, s);
@@ -221,6 +222,7 @@ void column_measures(const Mesh& m, const LayerBuilder& b, const InterfaceSurfac
     st.layers_sum += b.column_layers()[c];
     if (b.column_layers()[c] >= layers) ++st.full;
     if (b.column_stops()[c] != ColumnStop::Active) ++st.stops[stop_reason(b, c)];
+    if (b.is_fan_column(c)) continue;  // on no wall face: no first cell, no skew bound of its own
     bool ok = false;
     const double bound = least_skew_deg(col2normals[c], b.column_slide_normals(c), &ok);
     if (ok) st.skew_bound.push_back(bound);
