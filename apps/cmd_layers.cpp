@@ -167,6 +167,9 @@ void print_summary(const LayerReport& r, const std::map<Index, std::string>& nam
     const char* hint = stop_hint(why);
     if (hint) std::cout << hint;
   }
+  if (r.fan_columns > 0)
+    std::cout << "  fans: " << r.fan_columns << " fan columns at " << r.fan_vertices
+              << " ridge vertices whose sub-columns lean more than --fan-angle apart\n";
   if (r.gap_columns > 0)
     std::cout << "  gaps to facing walls: " << r.gap_columns << " columns fitted (growth down to " << r.gap_min_growth
               << ", thickness down to " << r.gap_min_thickness_ratio << " of requested)\n";

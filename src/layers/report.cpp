@@ -143,6 +143,18 @@ void gap_fit(const LayerBuilder& b, const LayerOptions& o, LayerReport& r) {
   }
 }
 
+// Column counts (see LayerReport::columns).
+void column_counts(const LayerBuilder& b, LayerReport& r) {
+  r.columns = static_cast<Index>(b.wall_verts().size());
+  r.split_columns = b.num_split_columns();
+  r.fan_columns = b.num_fan_columns();
+  std::vector<Index> at;
+  for (Index c = 0; c < r.columns; ++c)
+    if (b.is_fan_column(c)) at.push_back(b.wall_verts()[c]);
+  std::sort(at.begin(), at.end());
+  r.fan_vertices = static_cast<Index>(std::unique(at.begin(), at.end()) - at.begin());
+}
+
 }  // namespace
 
 Distribution Distribution::of(std::vector<double> v) {
@@ -178,6 +190,7 @@ LayerReport make_layer_report(const Mesh& m, const LayerBuilder& b, const LayerO
     if (s == ColumnStop::NonSlidingSurface) ++r.non_sliding_tags[b.column_blocking_tag()[c]];
   }
   gap_fit(b, o, r);
+  column_counts(b, r);
   const ValidityReport v = check_mesh(m);
   r.valid = v.ok();
   r.problems = v.num_problems();
@@ -237,6 +250,10 @@ void write_layer_report_json(const LayerReport& r, std::ostream& os) {
   j.key("non_sliding_surfaces").begin_object();
   for (const auto& [tag, n] : r.non_sliding_tags)
     j.key(tag == kInvalid ? std::string("more-than-two-planes") : std::to_string(tag)).value(n);
+  j.end_object();
+  j.key("columns").begin_object();
+  j.key("all").value(r.columns).key("split").value(r.split_columns);
+  j.key("fan").value(r.fan_columns).key("fan_vertices").value(r.fan_vertices);
   j.end_object();
   j.key("gap_fit").begin_object();
   j.key("columns").value(r.gap_columns).key("min_growth").value(r.gap_min_growth);

@@ -63,6 +63,9 @@ struct LayerReport {
   // lowest growth and their lowest fitted thickness over the requested one.
   Index gap_columns = 0;
   double gap_min_growth = 0, gap_min_thickness_ratio = 0;
+  // Columns: all, those multi-normals added (split vertices' further
+  // sectors and fans), the fan columns and the wall vertices they are at.
+  Index columns = 0, split_columns = 0, fan_columns = 0, fan_vertices = 0;
   bool valid = false;
   std::size_t problems = 0;
   double seconds = 0;

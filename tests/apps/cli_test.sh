@@ -299,6 +299,22 @@ assert above(mono) > 50 and above(multi) < 1, (above(mono), above(multi))
 PY
   expect_grep '^    \(--normals multi gives the vertices of open ridges and corners one column per sector\)$' mono.out
   expect_no_grep 'normals multi gives' multi.out
+  # A blade's trailing edge (about 160 deg): fan columns between its
+  # sub-columns by default, none with --fan-angle 180.
+  "$gmsh" -3 "$src/../data/bl_tip.geo" -o tip.msh -format msh41 > gmsh-tip.log 2>&1 || fail "gmsh failed on bl_tip"
+  expect_exit 0 fans.out "$lamina" layers tip.msh --wall 1 --slide 3 --layers 2 --first-height 1.6e-4 -o fans.msh \
+    --report fans.json
+  expect_grep '^  fans: [1-9][0-9]* fan columns at [1-9][0-9]* ridge vertices' fans.out
+  expect_exit 0 nofans.out "$lamina" layers tip.msh --wall 1 --slide 3 --layers 2 --first-height 1.6e-4 \
+    --fan-angle 180 -o nofans.msh --report nofans.json
+  expect_no_grep 'fans:' nofans.out
+  python3 - fans.json nofans.json <<'PY' || fail "fan columns not reported as expected"
+import json, sys
+fans, nofans = (json.load(open(p)) for p in sys.argv[1:])
+assert fans["valid"] and nofans["valid"]
+assert fans["columns"]["fan"] > 0 and nofans["columns"]["fan"] == 0, (fans["columns"], nofans["columns"])
+assert fans["columns"]["all"] == nofans["columns"]["all"] + fans["columns"]["fan"], (fans["columns"], nofans["columns"])
+PY
   expect_exit 2 bad-normals.out "$lamina" layers c.msh --wall wall --layers 2 --first-height 1e-3 --normals many -o x.msh
   expect_grep 'normals' bad-normals.out
   expect_exit 2 bad-angle.out "$lamina" layers c.msh --wall wall --layers 2 --first-height 1e-3 --feature-angle 190 -o x.msh

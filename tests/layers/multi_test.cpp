@@ -629,6 +629,9 @@ TEST(Fans, TrailingEdgeGetsFanColumns) {
     EXPECT_TRUE(r.valid);
     ASSERT_EQ(r.coverage.count(1), 1u);
     EXPECT_EQ(r.coverage.at(1).full_fraction, 1.0);
+    EXPECT_EQ(r.fan_columns, fan_cols);
+    EXPECT_EQ(r.fan_vertices, fan_cols);  // one fan column per vertex at 90 deg
+    EXPECT_EQ(r.columns, nc);
     b.record_hybrids();
     expect_valid(m);
     std::vector<double> sj;
