@@ -41,6 +41,7 @@ CASES = {
     "step": ("bl_step.geo", "1", "3", 0.2),
     "fins": ("bl_fins.geo", "1", "", 0.12),
     "saddle": ("bl_saddle.geo", "1", "", 0.3),
+    "tip": ("bl_tip.geo", "1", "3", 0.08),
     "cyl": ("bl_cyl.geo", "1", "3", 0.1),
     "channel": ("bl_channel.geo", "1", "2", 0.05),
     "annulus": ("bl_annulus.geo", "1", "2", 0.05),
@@ -126,6 +127,8 @@ def main():
     os.makedirs(a.out, exist_ok=True)
     meshes = {}
     for c in a.cases.split(","):
+        if c not in CASES:
+            sys.exit(f"layers_sweep: unknown case '{c}' (known: {', '.join(CASES)})")
         m = mesh_case(c, a.out)
         if m:
             meshes[c] = m
