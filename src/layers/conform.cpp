@@ -298,10 +298,19 @@ Index LayerBuilder::conform_hybrids() {
       if (is_pinned(sd)) pinned[sd.quad] = diagonal_02(q[k], sd.cut02);
     }
   };
-  // Hybrid -> flexible -> fixed, until every element can be cut as it wants.
-  for (bool changed = true; changed;) {
-    changed = false;
+  // Hybrid -> flexible -> fixed, until every element can be cut as it wants:
+  // passes in element order, as if every element were looked at in each,
+  // but only those a change can affect are (what an element wants depends
+  // on its quads' partners and pins alone): the element that changed, in
+  // the next pass, and its partners, later in this pass or in the next. The
+  // ladders of hexahedra at trailing-edge fans took 19 full passes.
+  std::vector<char> dirty(ne, 1), next_dirty(ne, 0);
+  for (bool any = true; any;) {
+    any = false;
     for (Index i = 0; i < ne; ++i) {
+      if (!dirty[i]) continue;
+      dirty[i] = 0;
+      bool changed = false;
       if (state[i] == kHybrid) {
         Quad q[kMaxQuads];
         for (int k = 0, nq = quads_of(elements_[i], q); k < nq; ++k)
@@ -313,10 +322,17 @@ Index LayerBuilder::conform_hybrids() {
           }
       }
       Index t[kMaxHybridParts][4];
-      if (state[i] != kFlexible || flexible_split(i, t)) continue;
-      changed = true;
-      if (!settle(i)) make_fixed(i);
+      if (state[i] == kFlexible && !flexible_split(i, t)) {
+        changed = true;
+        if (!settle(i)) make_fixed(i);
+      }
+      if (!changed) continue;
+      any = true;
+      next_dirty[i] = 1;
+      for (const Side& sd : sides[i])
+        if (sd.partner != kInvalid) (sd.partner > i ? dirty : next_dirty)[sd.partner] = 1;
     }
+    dirty.swap(next_dirty);
   }
   Index recut = 0;
   for (Index i = 0; i < ne; ++i) {
