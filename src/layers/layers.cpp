@@ -272,8 +272,7 @@ bool LayerBuilder::insert_column(Index c, const Vec3& q) {
   Status s = Status::InvalidInput;
   // Above the first layer a fan column goes into its wedge after both its
   // bounds (before them, its cells' tets can stand in their way).
-  if (is_fan_column(c) && !shares_bottom(c) && (new_top_[fan_[c].lo] == kInvalid || new_top_[fan_[c].hi] == kInvalid))
-    return false;
+  if (!shares_bottom(c) && fan_waits(c)) return false;
   if (shares_bottom(c) && !last_sibling(c)) {
     // A sub-column whose siblings are not all extruded yet: the
     // multi-normal cavity (multi.cpp). The last one closes the gaps with
@@ -525,9 +524,8 @@ bool LayerBuilder::next_layer() {
     if (!is_fan_column(c) || !insert_column(c, targets[c])) still.push_back(c);
   remaining.swap(still);
   for (Index c : remaining) {
-    const bool unbound = is_fan_column(c) && (new_top_[fan_[c].lo] == kInvalid || new_top_[fan_[c].hi] == kInvalid);
-    column_stop_[c] = unbound ? ColumnStop::FanBound
-                              : (column_facing_[c] ? ColumnStop::FacingLayers : ColumnStop::Insertion);
+    column_stop_[c] = fan_waits(c) ? ColumnStop::FanBound
+                                   : (column_facing_[c] ? ColumnStop::FacingLayers : ColumnStop::Insertion);
     st.declines.add(column_status_[c]);
   }
   for (Index c = 0; c < nc; ++c)

@@ -296,6 +296,10 @@ class LayerBuilder {
   void add_fan_columns(Index lo, Index hi, int wedges);
   std::vector<Index> wedge_path(Index a1, Index a2) const;
   Vec3 fan_step(Index c, const std::vector<Vec3>& steps, bool* ok) const;
+  // A fan column whose bounds do not both have this layer's point yet.
+  bool fan_waits(Index c) const {
+    return is_fan_column(c) && (new_top_[fan_[c].lo] == kInvalid || new_top_[fan_[c].hi] == kInvalid);
+  }
   void add_gap_cells(const std::vector<SplitEdgeRef>& edges);
   void rebuild_wall2faces();
   Index face_column(Index f, Index v) const;

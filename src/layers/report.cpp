@@ -4,19 +4,15 @@
 #include <cmath>
 
 #include "base/json.hpp"
+#include "layers/gap_geometry.hpp"
 #include "layers/skew.hpp"
 #include "mesh/check.hpp"
+#include "mesh/hybrid.hpp"
 #include "mesh/quality.hpp"
 #include "mesh/vec3.hpp"
 
 namespace lamina {
 namespace {
-
-// Inward unit normal of wall triangle k (wall triangles point out of the domain).
-Vec3 inward(const Mesh& m, Index k) {
-  const Vec3 a = m.point(m.tri(k)[0]), b = m.point(m.tri(k)[1]), c = m.point(m.tri(k)[2]);
-  return unit(cross(sub(c, a), sub(b, a)));
-}
 
 // Per wall vertex: the lowest first height over its columns (several with
 // multi-normals), each column measured over its own faces; a ridge vertex
@@ -28,7 +24,7 @@ void first_heights(const Mesh& m, const LayerBuilder& b, double h0, LayerReport&
   for (Index c = 0; c < nc; ++c)
     if (vert2first[b.wall_verts()[c]] == kInvalid) vert2first[b.wall_verts()[c]] = c;
   for (Index f = 0; f < static_cast<Index>(b.wall_tris().size()); ++f) {
-    const Vec3 n = inward(m, b.wall_tris()[f]);
+    const Vec3 n = detail::inward_normal(m, b.wall_tris()[f]);
     for (Index c : b.face_columns()[f]) {
       col_normals[c].push_back(n);
       vert_normals[vert2first[b.wall_verts()[c]]].push_back(n);
@@ -156,6 +152,22 @@ void column_counts(const LayerBuilder& b, LayerReport& r) {
 }
 
 }  // namespace
+
+HybridOutput hybrid_output(const Mesh& m, const LayerBuilder& b) {
+  HybridOutput h;
+  h.written = true;
+  const std::vector<Index> covered = tet2hybrid(m);
+  for (const LayerElement& e : b.elements())
+    if (!e.is_tet && e.complete && !e.merged && (e.tets[0] == kInvalid || covered[e.tets[0]] == kInvalid))
+      ++h.elements_as_tets;
+  h.prism_jacobian = Distribution::of(hybrid_scaled_jacobians(m, HybridType::Prism));
+  h.pyramid_jacobian = Distribution::of(hybrid_scaled_jacobians(m, HybridType::Pyramid));
+  h.hex_jacobian = Distribution::of(hybrid_scaled_jacobians(m, HybridType::Hex));
+  h.prisms = h.prism_jacobian.count;
+  h.pyramids = h.pyramid_jacobian.count;
+  h.hexes = h.hex_jacobian.count;
+  return h;
+}
 
 Distribution Distribution::of(std::vector<double> v) {
   Distribution d;

@@ -73,6 +73,9 @@ struct LayerReport {
 };
 
 LayerReport make_layer_report(const Mesh& m, const LayerBuilder& b, const LayerOptions& o);
+// What record_hybrids left in m: the records by type with their scaled
+// Jacobians, and the complete layer elements that went out as tets.
+HybridOutput hybrid_output(const Mesh& m, const LayerBuilder& b);
 void write_layer_report_json(const LayerReport& r, std::ostream& os);
 
 }  // namespace lamina

@@ -3,7 +3,6 @@
 #include <algorithm>
 
 #include "io/vtu.hpp"
-#include "mesh/hybrid.hpp"
 
 namespace lamina {
 
@@ -14,18 +13,7 @@ LayerRun build_layers(Mesh& m, const LayerOptions& options, bool hybrid) {
   run.report = make_layer_report(m, b, options);
   if (hybrid) {
     b.record_hybrids();
-    HybridOutput& h = run.report.hybrid;
-    h.written = true;
-    const std::vector<Index> covered = tet2hybrid(m);
-    for (const LayerElement& e : b.elements())
-      if (!e.is_tet && e.complete && !e.merged && (e.tets[0] == kInvalid || covered[e.tets[0]] == kInvalid))
-        ++h.elements_as_tets;
-    h.prism_jacobian = Distribution::of(hybrid_scaled_jacobians(m, HybridType::Prism));
-    h.pyramid_jacobian = Distribution::of(hybrid_scaled_jacobians(m, HybridType::Pyramid));
-    h.hex_jacobian = Distribution::of(hybrid_scaled_jacobians(m, HybridType::Hex));
-    h.prisms = h.prism_jacobian.count;
-    h.pyramids = h.pyramid_jacobian.count;
-    h.hexes = h.hex_jacobian.count;
+    run.report.hybrid = hybrid_output(m, b);
   }
   std::vector<int> slot2layer(m.num_tet_slots(), -1);
   for (const LayerElement& e : b.elements()) {
