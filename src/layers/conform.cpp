@@ -119,6 +119,77 @@ bool flip_tets(const Mesh& m, const VolumeFlip& f, const Quad& q, bool cut02, In
   return true;
 }
 
+// Per element quad, found once: the element across (or none), the quad's
+// id, whether it lies on the boundary, and the cut it has now.
+struct Side {
+  Index partner = kInvalid, quad = kInvalid;
+  bool boundary = false, cut02 = false;
+};
+using Sides = std::vector<std::array<Side, kMaxQuads>>;
+
+// Quads only the volume's tets share (a ridge's top hex), per quad id:
+// where those tets can take the rule's cut (volume_flip, flip_tets) and the
+// pair gets no worse in mean ratio (the volume's quality the layer report
+// gave stands for the hybrid output too), the flip, and the quad then
+// follows the rule as if another hybrid shared it; a tet across two such
+// quads flips neither. open: the elements not fixed.
+std::vector<VolumeFlip> volume_flips(const Mesh& m, const FrozenSet& frozen, const std::vector<LayerElement>& elements,
+                                     const std::vector<char>& open, const Sides& sides, Index nquads) {
+  std::vector<VolumeFlip> flips(nquads);
+  std::vector<Index> across;
+  for (std::size_t i = 0; i < elements.size(); ++i) {
+    if (!open[i]) continue;
+    Quad q[kMaxQuads];
+    for (int k = 0, nq = quads_of(elements[i], q); k < nq; ++k) {
+      const Side& sd = sides[i][k];
+      Index t[2][4];
+      if (sd.partner != kInvalid || sd.boundary || sd.cut02 == rule_02(q[k])) continue;
+      const VolumeFlip f = volume_flip(m, frozen, elements[i], q[k]);
+      if (f.tets[0] == kInvalid || !flip_tets(m, f, q[k], rule_02(q[k]), t)) continue;
+      auto ratio = [&](const Index* x) {
+        return tet_mean_ratio(m.point(x[0]), m.point(x[1]), m.point(x[2]), m.point(x[3]));
+      };
+      const double before = std::min(tet_mean_ratio(m, f.tets[0]), tet_mean_ratio(m, f.tets[1]));
+      if (std::min(ratio(t[0]), ratio(t[1])) < before) continue;
+      flips[sd.quad] = f;
+      across.insert(across.end(), f.tets, f.tets + 2);
+    }
+  }
+  std::sort(across.begin(), across.end());
+  for (VolumeFlip& f : flips)
+    for (Index t : {f.tets[0], f.tets[1]})
+      if (t != kInvalid &&
+          std::upper_bound(across.begin(), across.end(), t) - std::lower_bound(across.begin(), across.end(), t) > 1)
+        f = VolumeFlip{};
+  return flips;
+}
+
+// The two boundary triangles tris of quad q replaced by the two of the
+// rule's cut (from its smallest vertex), outward as they were.
+void recut_boundary_quad(Mesh& m, const Index tris[2], const Quad& q) {
+  const Index* a = m.tri(tris[0]);
+  const Index tri_tag = m.tri2tag[tris[0]];
+  // The outward cycle of the quad: a has three of its vertices in outward
+  // order; the missing one goes between the two a-vertices that are
+  // opposite in the quad.
+  Index cyc[4];
+  const Index missing = *std::find_if(q.begin(), q.end(), [&](Index v) { return v != a[0] && v != a[1] && v != a[2]; });
+  int pos = 0;
+  for (int c = 0; c < 3; ++c) {
+    cyc[pos++] = a[c];
+    const Index next = a[(c + 1) % 3];
+    const int ic = static_cast<int>(std::find(q.begin(), q.end(), a[c]) - q.begin());
+    const int in = static_cast<int>(std::find(q.begin(), q.end(), next) - q.begin());
+    if ((ic + 2) % 4 == in) cyc[pos++] = missing;
+  }
+  const int r = static_cast<int>(std::min_element(cyc, cyc + 4) - cyc);
+  const Index c0 = cyc[r], c1 = cyc[(r + 1) % 4], c2 = cyc[(r + 2) % 4], c3 = cyc[(r + 3) % 4];
+  m.remove_tri(std::max(tris[0], tris[1]));
+  m.remove_tri(std::min(tris[0], tris[1]));
+  m.add_tri(c0, c1, c2, tri_tag);
+  m.add_tri(c0, c2, c3, tri_tag);
+}
+
 }  // namespace
 
 Index LayerBuilder::conform_hybrids() {
@@ -166,13 +237,7 @@ Index LayerBuilder::conform_hybrids() {
     }
     return n;
   };
-  // Per element quad, found once: the element across (or none), the quad's
-  // id, whether it lies on the boundary, and the cut it has now.
-  struct Side {
-    Index partner = kInvalid, quad = kInvalid;
-    bool boundary = false, cut02 = false;
-  };
-  std::vector<std::array<Side, kMaxQuads>> sides(ne);
+  Sides sides(ne);
   Index nquads = 0;
   for (std::size_t a = 0; a < quad_entries.size(); ++nquads) {
     std::size_t b = a + 1;
@@ -199,40 +264,9 @@ Index LayerBuilder::conform_hybrids() {
     return c02 ? std::array<Index, 2>{std::min(q[0], q[2]), std::max(q[0], q[2])}
                : std::array<Index, 2>{std::min(q[1], q[3]), std::max(q[1], q[3])};
   };
-  // Quads only the volume's tets share (a ridge's top hex): where those can
-  // take the rule's cut (volume_flip, flip_tets), the quad follows the rule
-  // as if another hybrid shared it. A tet across two such quads flips
-  // neither.
-  std::vector<VolumeFlip> flips(nquads);
-  {
-    std::vector<Index> across;
-    for (Index i = 0; i < ne; ++i) {
-      if (state[i] == kFixed) continue;
-      Quad q[kMaxQuads];
-      for (int k = 0, nq = quads_of(elements_[i], q); k < nq; ++k) {
-        const Side& sd = sides[i][k];
-        Index t[2][4];
-        if (sd.partner != kInvalid || sd.boundary || sd.cut02 == rule_02(q[k])) continue;
-        const VolumeFlip f = volume_flip(m_, frozen_, elements_[i], q[k]);
-        if (f.tets[0] == kInvalid || !flip_tets(m_, f, q[k], rule_02(q[k]), t)) continue;
-        // No worse a pair than before (mean ratio): the volume's quality the
-        // layer report gave stands for the hybrid output too.
-        auto ratio = [&](const Index* x) {
-          return tet_mean_ratio(m_.point(x[0]), m_.point(x[1]), m_.point(x[2]), m_.point(x[3]));
-        };
-        const double before = std::min(tet_mean_ratio(m_, f.tets[0]), tet_mean_ratio(m_, f.tets[1]));
-        if (std::min(ratio(t[0]), ratio(t[1])) < before) continue;
-        flips[sd.quad] = f;
-        across.insert(across.end(), f.tets, f.tets + 2);
-      }
-    }
-    std::sort(across.begin(), across.end());
-    for (VolumeFlip& f : flips)
-      for (Index t : {f.tets[0], f.tets[1]})
-        if (t != kInvalid && std::upper_bound(across.begin(), across.end(), t) -
-                                     std::lower_bound(across.begin(), across.end(), t) > 1)
-          f = VolumeFlip{};
-  }
+  std::vector<char> open(ne);
+  for (Index i = 0; i < ne; ++i) open[i] = state[i] != kFixed;
+  const std::vector<VolumeFlip> flips = volume_flips(m_, frozen_, elements_, open, sides, nquads);
   auto flippable = [&](const Side& sd) { return sd.quad != kInvalid && flips[sd.quad].tets[0] != kInvalid; };
   auto is_pinned = [&](const Side& sd) { return pinned[sd.quad][0] != kInvalid; };
   auto shared_open = [&](const Side& sd) { return sd.partner != kInvalid && state[sd.partner] != kFixed; };
@@ -362,33 +396,7 @@ Index LayerBuilder::conform_hybrids() {
     for (int k = 0, nq = state[i] == kHybrid ? quads_of(e, q) : 0; k < nq; ++k) {
       Index tris[2];
       if (boundary_tris(e, q[k], tris) != 2 || cut_02(m_, e, q[k]) == rule_02(q[k])) continue;
-      // The outward cycle of the quad, from the first triangle's orientation.
-      const Index* a = m_.tri(tris[0]);
-      const Index tri_tag = m_.tri2tag[tris[0]];
-      Index cyc[4];
-      {
-        // a has three of the quad's vertices in outward order; the missing one
-        // goes between the two a-vertices that are opposite in the quad.
-        const Index missing = *std::find_if(q[k].begin(), q[k].end(), [&](Index v) {
-          return v != a[0] && v != a[1] && v != a[2];
-        });
-        int pos = 0;
-        for (int c = 0; c < 3; ++c) {
-          cyc[pos++] = a[c];
-          const Index next = a[(c + 1) % 3];
-          // a[c] -> next is the shared diagonal when they are opposite corners of the quad.
-          const int ic = static_cast<int>(std::find(q[k].begin(), q[k].end(), a[c]) - q[k].begin());
-          const int in = static_cast<int>(std::find(q[k].begin(), q[k].end(), next) - q[k].begin());
-          if ((ic + 2) % 4 == in) cyc[pos++] = missing;
-        }
-      }
-      const int r = static_cast<int>(std::min_element(cyc, cyc + 4) - cyc);
-      const Index c0 = cyc[r], c1 = cyc[(r + 1) % 4], c2 = cyc[(r + 2) % 4], c3 = cyc[(r + 3) % 4];
-      const Index hi = std::max(tris[0], tris[1]), lo = std::min(tris[0], tris[1]);
-      m_.remove_tri(hi);
-      m_.remove_tri(lo);
-      m_.add_tri(c0, c1, c2, tri_tag);
-      m_.add_tri(c0, c2, c3, tri_tag);
+      recut_boundary_quad(m_, tris, q[k]);
     }
     for (int k = 0; k < n; ++k) {
       frozen_.erase(e.tets[k]);
