@@ -591,14 +591,19 @@ std::vector<int> sample_layers(const Mesh& m) {
   return layer;
 }
 
-std::string sample_with_layers() {
-  const Mesh m = sample_mesh();
-  const std::vector<int> layer = sample_layers(m);
+// The text of m written as MSH 4.1 with the layer index, in tmp_dir()/name.
+std::string msh_text_with_layers(const Mesh& m, const std::vector<int>& layer, bool binary, const std::string& name) {
   io::MshWriteOptions o;
+  o.binary = binary;
   o.tet2layer = &layer;
-  const std::string path = tmp_dir() + "/layers.msh";
+  const std::string path = tmp_dir() + "/" + name;
   io::write_msh(m, path, o);
   return io::read_file(path);
+}
+
+std::string sample_with_layers() {
+  const Mesh m = sample_mesh();
+  return msh_text_with_layers(m, sample_layers(m), false, "layers.msh");
 }
 
 }  // namespace
@@ -771,13 +776,7 @@ void expect_same_hex_mesh(const Mesh& m, const Mesh& r) {
 
 std::string hex_file(bool binary) {
   const Mesh m = hex_mesh();
-  const std::vector<int> layer = record_layers(m);
-  io::MshWriteOptions o;
-  o.binary = binary;
-  o.tet2layer = &layer;
-  const std::string path = tmp_dir() + (binary ? "/hex.bin.msh" : "/hex.msh");
-  io::write_msh(m, path, o);
-  return io::read_file(path);
+  return msh_text_with_layers(m, record_layers(m), binary, binary ? "hex.bin.msh" : "hex.msh");
 }
 
 }  // namespace
