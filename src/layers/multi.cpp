@@ -105,6 +105,85 @@ int split_ridge_end(const Mesh& m, const std::vector<Index>& wall_tris, double c
   return 2;
 }
 
+// A saddle: a closed fan no direction sees whole (the paper's F117
+// corners). Cutting it at every open ridge gives sectors whose directions
+// wind around the vertex the wrong way (their point cell would be
+// inverted), so a subset of its open ridges (`split` from split0 on) is
+// cut: every sector seen by its own direction (visibility above cos 85
+// deg), every cut's gap wedge opening the way its two faces do (its
+// directions turn about the ridge as the faces' normals do, by sin 2 deg
+// at least), and with 3 or more sectors a point cell of the directions
+// oriented as at a convex corner. The subset whose worst sector leans
+// least wins; 1 (no subset qualifies) leaves the vertex whole.
+template <class Fan, class Splits>
+int split_saddle(const Mesh& m, const std::vector<Index>& wall_tris, Index v, const Fan& fan, std::vector<int>& sector,
+                 Splits& split, std::size_t split0) {
+  const int nf = static_cast<int>(fan.size());
+  const int ncut = static_cast<int>(split.size() - split0);
+  if (ncut < 2 || ncut > 12 || fan.back().y != fan[0].x) return 1;
+  std::vector<int> pos(ncut);  // a cut lies before fan[pos]
+  for (int i = 0; i < ncut; ++i) {
+    pos[i] = 0;
+    while (pos[i] < nf && fan[pos[i]].face != split[split0 + i].f) ++pos[i];
+    if (pos[i] == nf) return 1;
+  }
+  auto normal_of = [&](int k) { return inward_normal(m, wall_tris[fan[(k + nf) % nf].face]); };
+  const Vec3 pv = m.point(v);
+  auto det3 = [](const Vec3& a, const Vec3& b, const Vec3& c) { return dot(a, cross(b, c)); };
+  const double min_turn = std::sin(2.0 * M_PI / 180.0);
+  unsigned best_mask = 0;
+  double best_vis = std::cos(85.0 * M_PI / 180.0);
+  std::vector<int> cuts;
+  std::vector<Vec3> dirs;
+  for (unsigned mask = 0; mask < (1u << ncut); ++mask) {
+    cuts.clear();
+    for (int i = 0; i < ncut; ++i)
+      if (mask & (1u << i)) cuts.push_back(pos[i]);
+    const int k = static_cast<int>(cuts.size());
+    if (k < 2) continue;
+    std::sort(cuts.begin(), cuts.end());
+    dirs.clear();
+    double vis = 1;
+    for (int i = 0; i < k && vis > best_vis; ++i) {
+      const MostNormal mn = arc_normal(m, wall_tris, fan, cuts[i], (cuts[(i + 1) % k] - cuts[i] + nf) % nf);
+      vis = mn.ok ? std::min(vis, mn.visibility) : -1;
+      dirs.push_back(mn.n);
+    }
+    if (vis <= best_vis) continue;
+    bool ok = true;
+    double wedge_sign = 0;
+    for (int i = 0; i < k && ok; ++i) {  // cut i + 1 lies between arcs i and i + 1
+      const int j = cuts[(i + 1) % k];
+      const Vec3 e = unit(sub(m.point(fan[j].x), pv));
+      const double faces = det3(normal_of(j - 1), normal_of(j), e), turn = det3(dirs[i], dirs[(i + 1) % k], e);
+      ok = faces * turn > 0 && std::abs(turn) >= min_turn;
+      wedge_sign = faces;
+    }
+    // At a convex corner the point cell's fan of tets has the wedges' opposite sign.
+    for (int s = 1; ok && s + 1 < k; ++s) ok = det3(dirs[0], dirs[s], dirs[s + 1]) * wedge_sign < 0;
+    if (!ok) continue;
+    best_mask = mask;
+    best_vis = vis;
+  }
+  if (best_mask == 0) return 1;
+  cuts.clear();
+  Splits kept(split.begin(), split.begin() + split0);
+  for (int i = 0; i < ncut; ++i)
+    if (best_mask & (1u << i)) {
+      cuts.push_back(pos[i]);
+      kept.push_back(split[split0 + i]);
+    }
+  split = kept;
+  std::sort(cuts.begin(), cuts.end());
+  const int k = static_cast<int>(cuts.size());
+  // Sector ids in fan order, fan[0]'s arc 0.
+  for (int j = 0; j < nf; ++j) {
+    const int before = static_cast<int>(std::upper_bound(cuts.begin(), cuts.end(), j) - cuts.begin());
+    sector[j] = cuts[0] == 0 ? before - 1 : before % k;
+  }
+  return k;
+}
+
 }  // namespace
 
 // The wall faces `face_ids` (indices into wall_tris_) around v as a fan,
@@ -180,12 +259,15 @@ int LayerBuilder::fan_sectors(Index v, const std::vector<FanFace>& fan, std::vec
   if (ns == 1 && split.size() == split0 + 1)
     return split_ridge_end(m_, wall_tris_, cos_feature, v, fan, sector, split);
   if (!closed || ns < 2) return ns;
-  // A saddle (no direction sees the whole fan) stays whole too: its sectors
-  // would close around the empty cone.
+  // A saddle (no direction sees the whole fan) is cut at some of its open
+  // ridges only (split_saddle).
   const std::vector<int> whole(fan.size(), 0);
-  if (sectors_visible(m_, wall_tris_, fan, whole, 1, 0.0) &&
-      sectors_visible(m_, wall_tris_, fan, sector, ns, std::cos(85.0 * M_PI / 180.0)))
+  if (!sectors_visible(m_, wall_tris_, fan, whole, 1, 0.0)) {
+    const int k = split_saddle(m_, wall_tris_, v, fan, sector, split, split0);
+    if (k >= 2) return k;
+  } else if (sectors_visible(m_, wall_tris_, fan, sector, ns, std::cos(85.0 * M_PI / 180.0))) {
     return ns;
+  }
   split.resize(split0);
   sector.assign(nf, 0);
   return 1;

@@ -3,6 +3,7 @@
 // elements recovered into K, validity after every layer, hybrid read-back.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -12,6 +13,7 @@
 #include "io/mesh_io.hpp"
 #include "io/msh.hpp"
 #include "layer_test_util.hpp"
+#include "layers/features.hpp"
 #include "layers/layers.hpp"
 #include "layers/report.hpp"
 #include "mesh/check.hpp"
@@ -363,53 +365,91 @@ TEST(MultiNormals, CubeBodyRidgesAndCornersAreStructured) {
   }
 }
 
-// The saddle body (tests/data/bl_saddle.geo): its vertex at the origin has
-// faces whose normals surround it, so no direction sees them all. The
-// layers must end valid with that column stopped for that reason, and the
-// ridges and corners around it still split and covered.
-TEST(MultiNormals, SaddleCornerEndsValid) {
-  Mesh m = gmsh_case("bl_saddle");
-  LayerOptions o;
-  o.layers = 6;
-  o.first_height = 0.3 / 500;
-  o.growth = 1.2;
-  o.wall_tags = {1};
-  LayerBuilder b(m, o);
-  while (b.next_layer()) {
-    const ValidityReport v = check_mesh(m);
-    ASSERT_TRUE(v.ok()) << v.summary();
-  }
-  const LayerReport r = make_layer_report(m, b, o);
-  EXPECT_TRUE(r.valid);
-  EXPECT_GT(b.num_split_columns(), 0);
-  bool saddle_stopped = false;
-  for (Index c = 0; c < static_cast<Index>(b.wall_verts().size()); ++c) {
-    const Vec3 p = m.point(b.wall_verts()[c]);
-    if (std::abs(p[0]) + std::abs(p[1]) + std::abs(p[2]) < 1e-12)
-      saddle_stopped |= b.column_stops()[c] == ColumnStop::NoNormal && b.column_layers()[c] == 0;
-  }
-  EXPECT_TRUE(saddle_stopped);
-  EXPECT_GT(r.coverage.at(1).full_fraction, 0.85);
-  // The mixed corner at (0.288, 0.799, -0.529) (four open ridges and one
-  // closed, its fan barely visible as a whole: one column would need a step
-  // 30 times the height, capped at 3) is split into sectors each visible on
-  // its own: every column has its first height, its prisms stand within
-  // 45 deg of their faces.
-  EXPECT_GE(r.first_height_ratio.min, 0.95);
-  Index prisms = 0;
-  auto mixed = [](const Vec3& p) { return dist(p, Vec3{0.288, 0.799, -0.529}) < 1e-9; };
-  const double skew = max_skew_near(m, b, mixed, &prisms);
-  EXPECT_GT(prisms, 0);
-  EXPECT_LE(skew, 45.0);
+bool at_origin(const Vec3& p) { return std::abs(p[0]) + std::abs(p[1]) + std::abs(p[2]) < 1e-12; }
+
+// Columns standing at the saddle vertex of bl_saddle (the origin).
+std::vector<Index> saddle_columns(const Mesh& m, const LayerBuilder& b) {
+  std::vector<Index> out;
+  for (Index c = 0; c < static_cast<Index>(b.wall_verts().size()); ++c)
+    if (at_origin(m.point(b.wall_verts()[c]))) out.push_back(c);
+  return out;
 }
 
-// The saddle body with the 20 layers: the saddle vertex's column
-// never grows, and the faces around it end every layer in pyramids and
-// tets whose tops tilt more and more. Its neighbours' steps ignore those
-// faces (they still have others), so no prism of any layer leans more than
-// the first layer's worst column must (35.1 deg, at the closed ridges'
-// bisectors). With those faces steering, later layers leaned up to 45.2
-// deg there and 17.7 deg on smooth parts.
+// The saddle body (tests/data/bl_saddle.geo): its vertex at the origin has
+// faces whose normals surround it, so no direction sees them all (the
+// paper's F117 corners). Cut at all three of its open ridges, its sectors'
+// directions would wind the wrong way round (an inverted point cell); cut at
+// two of them (split_saddle), each sector is seen by its own direction. With
+// multi-normals the vertex gets those two columns and both reach every
+// layer; with merged normals alone its one column has no visible normal and
+// stops. Valid after every layer either way.
+TEST(MultiNormals, SaddleCornerEndsValid) {
+  for (bool multi : {true, false}) {
+    SCOPED_TRACE(multi ? "multi-normals" : "merged normals");
+    Mesh m = gmsh_case("bl_saddle");
+    LayerOptions o;
+    o.layers = 6;
+    o.first_height = 0.3 / 500;
+    o.growth = 1.2;
+    o.wall_tags = {1};
+    o.multi_normals = multi;
+    LayerBuilder b(m, o);
+    const std::vector<Index> saddle = saddle_columns(m, b);
+    ASSERT_EQ(saddle.size(), multi ? 2u : 1u);
+    while (b.next_layer()) {
+      const ValidityReport v = check_mesh(m);
+      ASSERT_TRUE(v.ok()) << v.summary();
+    }
+    const LayerReport r = make_layer_report(m, b, o);
+    EXPECT_TRUE(r.valid);
+    if (!multi) {
+      EXPECT_EQ(b.column_stops()[saddle[0]], ColumnStop::NoNormal);
+      EXPECT_EQ(b.column_layers()[saddle[0]], 0);
+      EXPECT_GT(r.coverage.at(1).full_fraction, 0.85);
+      continue;
+    }
+    EXPECT_GT(b.num_split_columns(), 0);
+    for (Index c : saddle) {
+      EXPECT_FALSE(b.is_fan_column(c));
+      EXPECT_EQ(b.column_stops()[c], ColumnStop::Active) << "column " << c;
+      EXPECT_EQ(b.column_layers()[c], o.layers) << "column " << c;
+    }
+    // Two sectors: ridge gaps at the two cut ridges, no point cell.
+    Index saddle_edge_gaps = 0;
+    for (const LayerBuilder::GapCell& g : b.gaps()) {
+      const bool here = std::find(g.cols.begin(), g.cols.end(), saddle[0]) != g.cols.end() &&
+                        std::find(g.cols.begin(), g.cols.end(), saddle[1]) != g.cols.end();
+      EXPECT_FALSE(here && g.base == ElementBase::Point);
+      saddle_edge_gaps += here && g.base == ElementBase::Edge;
+    }
+    EXPECT_EQ(saddle_edge_gaps, 2);
+    EXPECT_EQ(r.coverage.at(1).full_fraction, 1.0);
+    EXPECT_EQ(r.column_stops.count("no-visible-normal"), 0u);
+    // Each sector's prisms lean less than 45 deg (the least its faces
+    // allow is 39.5 in the first layer).
+    Index prisms = 0;
+    EXPECT_LE(max_skew_near(m, b, at_origin, &prisms), 45.0);
+    EXPECT_EQ(prisms, 10 * o.layers);  // every face at the saddle, every layer
+    // The mixed corner at (0.288, 0.799, -0.529) (four open ridges and one
+    // closed, its fan barely visible as a whole: one column would need a
+    // step 30 times the height, capped at 3) is split into sectors each
+    // visible on its own: every column has its first height, its prisms
+    // stand within 45 deg of their faces.
+    EXPECT_GE(r.first_height_ratio.min, 0.95);
+    auto mixed = [](const Vec3& p) { return dist(p, Vec3{0.288, 0.799, -0.529}) < 1e-9; };
+    const double skew = max_skew_near(m, b, mixed, &prisms);
+    EXPECT_GT(prisms, 0);
+    EXPECT_LE(skew, 45.0);
+  }
+}
+
+// The saddle body with the 20 layers and merged normals (no
+// multi-normals: the saddle vertex's column never grows). The faces around
+// it end every layer in pyramids and tets whose tops tilt more and more;
+// its neighbours' steps ignore those faces (they still have others), so the
+// prisms on faces with no ridge, corner or saddle vertex lean 12.4 deg at
+// most. With those faces steering, 14.4 deg. (With multi-normals the saddle
+// vertex grows: see SaddleCornerEndsValid and LayerReportSkew.)
 TEST(MultiNormals, SaddleNeighboursIgnoreTheStoppedColumnsFaces) {
   Mesh m = gmsh_case("bl_saddle");
   LayerOptions o;
@@ -417,21 +457,32 @@ TEST(MultiNormals, SaddleNeighboursIgnoreTheStoppedColumnsFaces) {
   o.first_height = 0.3 / 500;
   o.growth = 1.2;
   o.wall_tags = {1};
+  o.multi_normals = false;
+  const FeatureReport f = detect_features(m, wall_interface(m, o.wall_tags));
   LayerBuilder b(m, o);
   ASSERT_NO_FATAL_FAILURE(run_valid_layers(m, b, o.layers, false));
+  const std::vector<Index> saddle = saddle_columns(m, b);
+  ASSERT_EQ(saddle.size(), 1u);
+  EXPECT_EQ(b.column_stops()[saddle[0]], ColumnStop::NoNormal);
+  auto smooth = [&](Index v) {
+    const FeatureVertex* fv = f.find(v);
+    return !fv || !(fv->ridge || fv->corner || fv->saddle);
+  };
   double worst = 0;
   Index prisms = 0;
   for (const LayerElement& e : b.elements()) {
     if (e.base != ElementBase::Face || e.is_tet || e.type != HybridType::Prism) continue;
+    const Index* t = m.tri(e.wall_tri);
+    if (!smooth(t[0]) || !smooth(t[1]) || !smooth(t[2])) continue;
     ++prisms;
-    const Vec3 n = unit(cross(sub(m.point(e.verts[1]), m.point(e.verts[0])), sub(m.point(e.verts[2]), m.point(e.verts[0]))));
+    const Vec3 n = inward(m, e.wall_tri);
     for (int i = 0; i < 3; ++i) {
       const Vec3 edge = unit(sub(m.point(e.verts[i + 3]), m.point(e.verts[i])));
       worst = std::max(worst, std::acos(std::max(-1.0, std::min(1.0, dot(edge, n)))) * 180.0 / M_PI);
     }
   }
-  EXPECT_GT(prisms, 2000);
-  EXPECT_LE(worst, 36.0);
+  EXPECT_GE(prisms, 300);
+  EXPECT_LE(worst, 13.0);
 }
 
 // A mixed corner (two open ridges, one closed) whose sectors are each
