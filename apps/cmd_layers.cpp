@@ -98,7 +98,7 @@ const char* stop_hint(const std::string& why) {
            "    fits the stacks into the gap, a --thickness below half the gap stops them before they meet)\n";
   if (why == to_string(ColumnStop::NoNormal))
     return "    (no single direction sees all the wall faces around these vertices, as at a saddle point:\n"
-           "    their faces get fewer layers)\n";
+           "    their faces get fewer layers; --normals multi splits a saddle whose open ridges allow it)\n";
   if (why == std::string(to_string(ColumnStop::Insertion)) + ":" + to_string(Status::Frozen))
     return "    (a layer element beside the column is in the way, usually at concave ridges and corners\n"
            "    where the layers grow thicker than the wall cells next to them: fewer or thinner layers\n"

@@ -72,7 +72,7 @@ struct LayerOptions {
 // Why a column stopped (or kActive).
 enum class ColumnStop : std::uint8_t {
   Active = 0,
-  NoNormal,        // empty cone of visible directions (saddle)
+  NoNormal,        // empty cone of visible directions (a saddle multi-normals do not split)
   Insertion,       // the constrained inserter declined (see stop_status)
   NonSlidingSurface,  // the wall vertex touches a surface it may not slide on
   ThicknessCap,
@@ -179,9 +179,10 @@ class LayerBuilder {
   std::vector<Vec3> column_slide_normals(Index c) const;
   // The sectors multi-normals split the wall vertex of column c into, by
   // the builder's rules whatever multi_normals is (multi.cpp: split at open
-  // ridges, mixed corners when every sector is visible, a second cut where
-  // one open ridge ends; whole on two sliding planes, for a fan that is not
-  // a single one, or of more than 8 sectors): the inward unit normals of
+  // ridges, mixed corners when every sector is visible, saddles at a subset
+  // of their open ridges, a second cut where one open ridge ends; whole on
+  // two sliding planes, for a fan that is not a single one, or of more than
+  // 8 sectors): the inward unit normals of
   // each sector's faces. `faces`: all the vertex's wall faces (indices into
   // wall_tris()).
   std::vector<std::vector<Vec3>> wall_vertex_sectors(Index c, const std::vector<Index>& faces) const;

@@ -1,15 +1,17 @@
-// Multi-normals at open ridges and convex corners (Section 3, "Possible
-// enhancements with multi-normals and merge"; Algorithm 2, step 4).
+// Multi-normals at open ridges, convex corners and saddles (Section 3,
+// "Possible enhancements with multi-normals and merge"; Algorithm 2, step 4).
 //
 // A wall vertex whose faces turn by more than the feature angle across a
 // convex edge gets one column per smooth sector of its faces (the faces
 // between two such edges, edge-adjacent; a mixed corner's closed ridges stay
 // inside a sector, and it is split only when each sector and the whole fan
-// are visible; where a single open ridge ends and its one sector would lean
-// over 45 deg, a smooth fan edge is cut too): the sub-columns share the wall
-// vertex, and each wall-face corner at it points at the sub-column of its
-// sector, so every sector is extruded along the most normal direction of its
-// own faces. A sub-column is inserted with the cavity seeded by the shells of
+// are visible; a saddle, whose whole fan no direction sees, is cut at the
+// subset of its open ridges that leaves every sector visible and its gap
+// cells the right way round; where a single open ridge ends and its one
+// sector would lean over 45 deg, a smooth fan edge is cut too): the
+// sub-columns share the wall vertex, and each wall-face corner at it points
+// at the sub-column of its sector, so every sector is extruded along the
+// most normal direction of its own faces. A sub-column is inserted with the cavity seeded by the shells of
 // the interface edges shared by two of its faces (the tet on its face when it
 // has a single one), minus K. Between the sub-columns lie gap cells: the
 // ridge edge A-B gives the edge-based element [A, A1, A2, B, B1, B2] in the
@@ -222,9 +224,11 @@ bool LayerBuilder::order_fan(Index v, const std::vector<Index>& face_ids, std::v
 // there: the sector's most normal direction bisects it, as a mono column
 // would). A mixed corner (open and closed ridges) is split like an open one
 // when every sector is visible on its own (most_normal of its faces, with
-// visibility above cos 85 deg); otherwise, and at saddles, it counts as one
-// sector: mono-normal (merged normals). A fan where one open ridge ends may
-// get a second cut (split_ridge_end).
+// visibility above cos 85 deg); otherwise it counts as one sector:
+// mono-normal (merged normals). A saddle is cut at some of its open ridges
+// (split_saddle), or stays one sector, which has no visible normal, when
+// no subset of them will do. A fan where one open ridge ends may get a
+// second cut (split_ridge_end).
 int LayerBuilder::fan_sectors(Index v, const std::vector<FanFace>& fan, std::vector<int>& sector,
                               std::vector<SplitEdgeRef>& split, bool* closed_ridge) const {
   const double cos_feature = std::cos(opt_.feature_angle_deg * M_PI / 180.0);
