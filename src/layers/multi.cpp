@@ -107,65 +107,92 @@ int split_ridge_end(const Mesh& m, const std::vector<Index>& wall_tris, double c
   return 2;
 }
 
-// A saddle: a closed fan no direction sees whole (the paper's F117
-// corners). Cutting it at every open ridge gives sectors whose directions
-// wind around the vertex the wrong way (their point cell would be
-// inverted), so a subset of its open ridges (`split` from split0 on) is
-// cut: every sector seen by its own direction (visibility above cos 85
-// deg), every cut's gap wedge opening the way its two faces do (its
-// directions turn about the ridge as the faces' normals do, by sin 2 deg
-// at least), and with 3 or more sectors a point cell of the directions
-// oriented as at a convex corner. The subset whose worst sector leans
-// least wins; 1 (no subset qualifies) leaves the vertex whole.
+// The worst visibility of the sectors a closed fan cut before fan[cuts[i]]
+// gives (cuts sorted, 2 or more), when it is above `floor` and the cuts'
+// gap cells are the right way round; -2 otherwise. Right way round: each
+// cut's two directions turn about its ridge as the faces' normals do there
+// (by sin 2 deg at least: no flat wedge), and with 3 or more sectors the
+// point cell of the directions is oriented as at a convex corner. (At
+// bl_saddle's saddle vertex the directions of the sectors of all three
+// open ridges wind the other way round: that point cell would be inverted.)
+template <class Fan>
+double cut_set_visibility(const Mesh& m, const std::vector<Index>& wall_tris, Index v, const Fan& fan,
+                          const std::vector<int>& cuts, double floor) {
+  const int nf = static_cast<int>(fan.size()), k = static_cast<int>(cuts.size());
+  auto normal_of = [&](int j) { return inward_normal(m, wall_tris[fan[(j + nf) % nf].face]); };
+  auto det3 = [](const Vec3& a, const Vec3& b, const Vec3& c) { return dot(a, cross(b, c)); };
+  std::vector<Vec3> dirs;
+  double vis = 1;
+  for (int i = 0; i < k; ++i) {
+    const MostNormal mn = arc_normal(m, wall_tris, fan, cuts[i], (cuts[(i + 1) % k] - cuts[i] + nf) % nf);
+    vis = mn.ok ? std::min(vis, mn.visibility) : -2;
+    if (vis <= floor) return -2;
+    dirs.push_back(mn.n);
+  }
+  const double min_turn = std::sin(2.0 * M_PI / 180.0);
+  double wedge_sign = 0;
+  for (int i = 0; i < k; ++i) {  // cut i + 1 lies between arcs i and i + 1
+    const int j = cuts[(i + 1) % k];
+    const Vec3 e = unit(sub(m.point(fan[j].x), m.point(v)));
+    const double faces = det3(normal_of(j - 1), normal_of(j), e), turn = det3(dirs[i], dirs[(i + 1) % k], e);
+    if (faces * turn <= 0 || std::abs(turn) < min_turn) return -2;
+    wedge_sign = faces;
+  }
+  // At a convex corner the point cell's fan of tets has the wedges' opposite sign.
+  for (int s = 1; s + 1 < k; ++s)
+    if (det3(dirs[0], dirs[s], dirs[s + 1]) * wedge_sign >= 0) return -2;
+  return vis;
+}
+
+// Positions in the fan of the open ridges split[split0..], in that order
+// (a cut lies before fan[pos]); empty when one is not found.
 template <class Fan, class Splits>
-int split_saddle(const Mesh& m, const std::vector<Index>& wall_tris, Index v, const Fan& fan, std::vector<int>& sector,
-                 Splits& split, std::size_t split0) {
+std::vector<int> cut_positions(const Fan& fan, const Splits& split, std::size_t split0) {
+  const int nf = static_cast<int>(fan.size());
+  std::vector<int> pos;
+  for (std::size_t i = split0; i < split.size(); ++i) {
+    int j = 0;
+    while (j < nf && fan[j].face != split[i].f) ++j;
+    if (j == nf) return {};
+    pos.push_back(j);
+  }
+  return pos;
+}
+
+// A saddle: a closed fan no direction sees whole (the paper's F117
+// corners), whose open ridges (`split` from split0 on) may not all be cut
+// (cut_set_visibility). It is cut at the
+// subset of them whose worst sector leans least, if that sector's
+// visibility is above `floor`. Returns the sector count (`sector`, `split`
+// set), or 1 when no subset qualifies.
+template <class Fan, class Splits>
+int split_open_subset(const Mesh& m, const std::vector<Index>& wall_tris, Index v, const Fan& fan,
+                      std::vector<int>& sector, Splits& split, std::size_t split0, double floor) {
   const int nf = static_cast<int>(fan.size());
   const int ncut = static_cast<int>(split.size() - split0);
   if (ncut < 2 || ncut > 12 || fan.back().y != fan[0].x) return 1;
-  std::vector<int> pos(ncut);  // a cut lies before fan[pos]
-  for (int i = 0; i < ncut; ++i) {
-    pos[i] = 0;
-    while (pos[i] < nf && fan[pos[i]].face != split[split0 + i].f) ++pos[i];
-    if (pos[i] == nf) return 1;
-  }
-  auto normal_of = [&](int k) { return inward_normal(m, wall_tris[fan[(k + nf) % nf].face]); };
-  const Vec3 pv = m.point(v);
-  auto det3 = [](const Vec3& a, const Vec3& b, const Vec3& c) { return dot(a, cross(b, c)); };
-  const double min_turn = std::sin(2.0 * M_PI / 180.0);
+  const std::vector<int> pos = cut_positions(fan, split, split0);
+  if (pos.empty()) return 1;
+  // Equal worst visibilities (a sector that is the same in both): the
+  // subset with more cuts, whose other sectors lean less.
+  constexpr double kTie = 1e-12;
   unsigned best_mask = 0;
-  double best_vis = std::cos(85.0 * M_PI / 180.0);
+  double best_vis = floor;
+  std::size_t best_cuts = 0;
   std::vector<int> cuts;
-  std::vector<Vec3> dirs;
   for (unsigned mask = 0; mask < (1u << ncut); ++mask) {
     cuts.clear();
     for (int i = 0; i < ncut; ++i)
       if (mask & (1u << i)) cuts.push_back(pos[i]);
-    const int k = static_cast<int>(cuts.size());
-    if (k < 2) continue;
+    if (cuts.size() < 2) continue;
     std::sort(cuts.begin(), cuts.end());
-    dirs.clear();
-    double vis = 1;
-    for (int i = 0; i < k && vis > best_vis; ++i) {
-      const MostNormal mn = arc_normal(m, wall_tris, fan, cuts[i], (cuts[(i + 1) % k] - cuts[i] + nf) % nf);
-      vis = mn.ok ? std::min(vis, mn.visibility) : -1;
-      dirs.push_back(mn.n);
-    }
-    if (vis <= best_vis) continue;
-    bool ok = true;
-    double wedge_sign = 0;
-    for (int i = 0; i < k && ok; ++i) {  // cut i + 1 lies between arcs i and i + 1
-      const int j = cuts[(i + 1) % k];
-      const Vec3 e = unit(sub(m.point(fan[j].x), pv));
-      const double faces = det3(normal_of(j - 1), normal_of(j), e), turn = det3(dirs[i], dirs[(i + 1) % k], e);
-      ok = faces * turn > 0 && std::abs(turn) >= min_turn;
-      wedge_sign = faces;
-    }
-    // At a convex corner the point cell's fan of tets has the wedges' opposite sign.
-    for (int s = 1; ok && s + 1 < k; ++s) ok = det3(dirs[0], dirs[s], dirs[s + 1]) * wedge_sign < 0;
-    if (!ok) continue;
+    const double vis = cut_set_visibility(m, wall_tris, v, fan, cuts, std::max(floor, best_vis - kTie));
+    if (vis <= floor) continue;
+    const bool better = vis > best_vis + kTie || (vis > best_vis - kTie && cuts.size() > best_cuts);
+    if (best_mask != 0 && !better) continue;
     best_mask = mask;
     best_vis = vis;
+    best_cuts = cuts.size();
   }
   if (best_mask == 0) return 1;
   cuts.clear();
@@ -226,7 +253,7 @@ bool LayerBuilder::order_fan(Index v, const std::vector<Index>& face_ids, std::v
 // when every sector is visible on its own (most_normal of its faces, with
 // visibility above cos 85 deg); otherwise it counts as one sector:
 // mono-normal (merged normals). A saddle is cut at some of its open ridges
-// (split_saddle), or stays one sector, which has no visible normal, when
+// (split_open_subset), or stays one sector, which has no visible normal, when
 // no subset of them will do. A fan where one open ridge ends may get a
 // second cut (split_ridge_end).
 int LayerBuilder::fan_sectors(Index v, const std::vector<FanFace>& fan, std::vector<int>& sector,
@@ -264,12 +291,13 @@ int LayerBuilder::fan_sectors(Index v, const std::vector<FanFace>& fan, std::vec
     return split_ridge_end(m_, wall_tris_, cos_feature, v, fan, sector, split);
   if (!closed || ns < 2) return ns;
   // A saddle (no direction sees the whole fan) is cut at some of its open
-  // ridges only (split_saddle).
+  // ridges only (split_open_subset).
+  const double cos85 = std::cos(85.0 * M_PI / 180.0);
   const std::vector<int> whole(fan.size(), 0);
   if (!sectors_visible(m_, wall_tris_, fan, whole, 1, 0.0)) {
-    const int k = split_saddle(m_, wall_tris_, v, fan, sector, split, split0);
+    const int k = split_open_subset(m_, wall_tris_, v, fan, sector, split, split0, cos85);
     if (k >= 2) return k;
-  } else if (sectors_visible(m_, wall_tris_, fan, sector, ns, std::cos(85.0 * M_PI / 180.0))) {
+  } else if (sectors_visible(m_, wall_tris_, fan, sector, ns, cos85)) {
     return ns;
   }
   split.resize(split0);
