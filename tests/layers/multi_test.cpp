@@ -89,6 +89,18 @@ LayerOptions options(int layers, bool multi, std::vector<Index> slides) {
   return o;
 }
 
+// Options for a gmsh case of tests/data (wall tag 1): first height the wall
+// size / 500, growth 1.2, as in benchmarks/sharp_cases.sh.
+LayerOptions case_options(int layers, double wall_size, bool multi) {
+  LayerOptions o;
+  o.layers = layers;
+  o.first_height = wall_size / 500;
+  o.growth = 1.2;
+  o.wall_tags = {1};
+  o.multi_normals = multi;
+  return o;
+}
+
 Vec3 inward(const Mesh& m, Index tri) {
   const Vec3 a = m.point(m.tri(tri)[0]), b = m.point(m.tri(tri)[1]), c = m.point(m.tri(tri)[2]);
   return unit(cross(sub(c, a), sub(b, a)));
@@ -313,12 +325,7 @@ TEST(MultiNormals, CubeBodyRidgesAndCornersAreStructured) {
   for (bool multi : {true, false}) {
     SCOPED_TRACE(multi ? "multi-normals" : "mono-normals");
     Mesh m = gmsh_case("bl_cube");
-    LayerOptions o;
-    o.layers = 3;
-    o.first_height = 0.25 / 500;
-    o.growth = 1.2;
-    o.wall_tags = {1};
-    o.multi_normals = multi;
+    const LayerOptions o = case_options(3, 0.25, multi);
     LayerBuilder b(m, o);
     std::map<Index, int> vert_cols;
     for (Index w : b.wall_verts()) ++vert_cols[w];
@@ -379,7 +386,7 @@ std::vector<Index> saddle_columns(const Mesh& m, const LayerBuilder& b) {
 // faces whose normals surround it, so no direction sees them all (the
 // paper's F117 corners). Cut at all three of its open ridges, its sectors'
 // directions would wind the wrong way round (an inverted point cell); cut at
-// two of them (split_saddle), each sector is seen by its own direction. With
+// two of them (split_open_subset), each sector is seen by its own direction. With
 // multi-normals the vertex gets those two columns and both reach every
 // layer; with merged normals alone its one column has no visible normal and
 // stops. Valid after every layer either way.
@@ -387,12 +394,7 @@ TEST(MultiNormals, SaddleCornerEndsValid) {
   for (bool multi : {true, false}) {
     SCOPED_TRACE(multi ? "multi-normals" : "merged normals");
     Mesh m = gmsh_case("bl_saddle");
-    LayerOptions o;
-    o.layers = 6;
-    o.first_height = 0.3 / 500;
-    o.growth = 1.2;
-    o.wall_tags = {1};
-    o.multi_normals = multi;
+    const LayerOptions o = case_options(6, 0.3, multi);
     LayerBuilder b(m, o);
     const std::vector<Index> saddle = saddle_columns(m, b);
     ASSERT_EQ(saddle.size(), multi ? 2u : 1u);
@@ -452,12 +454,7 @@ TEST(MultiNormals, SaddleCornerEndsValid) {
 // vertex grows: see SaddleCornerEndsValid and LayerReportSkew.)
 TEST(MultiNormals, SaddleNeighboursIgnoreTheStoppedColumnsFaces) {
   Mesh m = gmsh_case("bl_saddle");
-  LayerOptions o;
-  o.layers = 20;
-  o.first_height = 0.3 / 500;
-  o.growth = 1.2;
-  o.wall_tags = {1};
-  o.multi_normals = false;
+  const LayerOptions o = case_options(20, 0.3, false);
   const FeatureReport f = detect_features(m, wall_interface(m, o.wall_tags));
   LayerBuilder b(m, o);
   ASSERT_NO_FATAL_FAILURE(run_valid_layers(m, b, o.layers, false));
