@@ -177,14 +177,13 @@ class LayerBuilder {
   // Column c's sliding planes: none, one or two unit normals (at its wall
   // vertex); its points stay in them.
   std::vector<Vec3> column_slide_normals(Index c) const;
-  // The sectors multi-normals split the wall vertex of column c into, by
-  // the builder's rules whatever multi_normals is (multi.cpp: split at open
+  // The sectors multi-normals split the wall vertex of column c into, by the
+  // builder's rules whatever multi_normals is (multi.cpp: split at open
   // ridges, mixed corners when every sector is visible, saddles at a subset
   // of their open ridges, a second cut where one open ridge ends; whole on
-  // two sliding planes, for a fan that is not a single one, or of more than
-  // 8 sectors): the inward unit normals of
-  // each sector's faces. `faces`: all the vertex's wall faces (indices into
-  // wall_tris()).
+  // two sliding planes, for a fan that is not a single one, or of more than 8
+  // sectors): the inward unit normals of each sector's faces. `faces`: all
+  // the vertex's wall faces (indices into wall_tris()).
   std::vector<std::vector<Vec3>> wall_vertex_sectors(Index c, const std::vector<Index>& faces) const;
   // Column c, layer k: the vertex (k = 0: its wall vertex). With
   // multi-normals a wall vertex has several columns (wall_verts()[c] is the

@@ -10,15 +10,15 @@
 // cells the right way round; where a single open ridge ends and its one
 // sector would lean over 45 deg, a smooth fan edge is cut too): the
 // sub-columns share the wall vertex, and each wall-face corner at it points
-// at the sub-column of its sector, so every sector is extruded along the
-// most normal direction of its own faces. A sub-column is inserted with the cavity seeded by the shells of
-// the interface edges shared by two of its faces (the tet on its face when it
-// has a single one), minus K. Between the sub-columns lie gap cells: the
-// ridge edge A-B gives the edge-based element [A, A1, A2, B, B1, B2] in the
-// first layer (tets when one end is not split) and the hexahedron of the
-// quad A1-A2-B2-B1 above (a prism when one end is not split); a corner gives
-// the point-based tet [A, A1, A2, A3] (or a fan) and then prisms (3
-// sub-columns) or hexahedra (4). Their tets join K and the
+// at the sub-column of its sector, so every sector is extruded along the most
+// normal direction of its own faces. A sub-column is inserted with the cavity
+// seeded by the shells of the interface edges shared by two of its faces (the
+// tet on its face when it has a single one), minus K. Between the sub-columns
+// lie gap cells: the ridge edge A-B gives the edge-based element [A, A1, A2,
+// B, B1, B2] in the first layer (tets when one end is not split) and the
+// hexahedron of the quad A1-A2-B2-B1 above (a prism when one end is not
+// split); a corner gives the point-based tet [A, A1, A2, A3] (or a fan) and
+// then prisms (3 sub-columns) or hexahedra (4). Their tets join K and the
 // layer elements.
 //
 // Fan columns and the cells next to them: fans.cpp.
@@ -159,12 +159,11 @@ std::vector<int> cut_positions(const Fan& fan, const Splits& split, std::size_t 
   return pos;
 }
 
-// A saddle: a closed fan no direction sees whole (the paper's F117
-// corners), whose open ridges (`split` from split0 on) may not all be cut
-// (cut_set_visibility). It is cut at the
-// subset of them whose worst sector leans least, if that sector's
-// visibility is above `floor`. Returns the sector count (`sector`, `split`
-// set), or 1 when no subset qualifies.
+// A saddle: a closed fan no direction sees whole (the paper's F117 corners),
+// whose open ridges (`split` from split0 on) may not all be cut
+// (cut_set_visibility). It is cut at the subset of them whose worst sector
+// leans least, if that sector's visibility is above `floor`. Returns the
+// sector count (`sector`, `split` set), or 1 when no subset qualifies.
 template <class Fan, class Splits>
 int split_open_subset(const Mesh& m, const std::vector<Index>& wall_tris, Index v, const Fan& fan,
                       std::vector<int>& sector, Splits& split, std::size_t split0, double floor) {

@@ -34,13 +34,13 @@ struct LateralEdgeSkew {
 std::vector<LateralEdgeSkew> lateral_edge_skews(const Mesh& m, const LayerBuilder& b);
 
 // Per column of b (index into b.wall_verts()): the least skew the wall
-// geometry leaves the columns of its wall vertex when multi-normals split
-// it: the largest over the vertex's sectors (LayerBuilder::
-// wall_vertex_sectors, whatever multi_normals is) of their least_skew_deg,
-// in the column's sliding planes; 90 for a sector no direction sees (a
-// saddle left whole). Closed ridges and smooth fans stay one sector, as one column
-// serves them, so a mono-normal column across an open ridge is held to
-// what split columns reach there.
+// geometry leaves the columns of its wall vertex when multi-normals split it:
+// the largest over the vertex's sectors (LayerBuilder::wall_vertex_sectors,
+// whatever multi_normals is) of their least_skew_deg, in the column's sliding
+// planes; 90 for a sector no direction sees (a saddle left whole). Closed
+// ridges and smooth fans stay one sector, as one column serves them, so a
+// mono-normal column across an open ridge is held to what split columns reach
+// there.
 std::vector<double> wall_skew_bounds(const Mesh& m, const LayerBuilder& b);
 
 }  // namespace lamina
