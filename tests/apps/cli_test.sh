@@ -315,6 +315,26 @@ assert fans["valid"] and nofans["valid"]
 assert fans["columns"]["fan"] > 0 and nofans["columns"]["fan"] == 0, (fans["columns"], nofans["columns"])
 assert fans["columns"]["all"] == nofans["columns"]["all"] + fans["columns"]["fan"], (fans["columns"], nofans["columns"])
 PY
+  # The saddle body's vertex no direction sees: with merged normals its
+  # column stops and the hint names --normals multi; multi-normals split it.
+  "$gmsh" -3 "$src/../data/bl_saddle.geo" -o saddle.msh -format msh41 > gmsh-saddle.log 2>&1 \
+    || fail "gmsh failed on bl_saddle"
+  for kind in merged multi; do
+    expect_exit 0 saddle-$kind.out "$lamina" layers saddle.msh --wall 1 --layers 3 --first-height 6e-4 \
+      --normals $kind -o saddle-$kind.msh --report saddle-$kind.json
+  done
+  expect_grep '^  columns stopped \(no-visible-normal\): 1$' saddle-merged.out
+  expect_grep 'their faces get fewer layers; --normals multi splits a saddle whose open ridges allow it\)$' saddle-merged.out
+  expect_no_grep 'no-visible-normal' saddle-multi.out
+  python3 - saddle-merged.json saddle-multi.json <<'PY' || fail "the saddle vertex is not split by multi-normals"
+import json, sys
+merged, multi = (json.load(open(p)) for p in sys.argv[1:])
+assert merged["valid"] and multi["valid"]
+assert merged["column_stops"].get("no-visible-normal") == 1, merged["column_stops"]
+assert "no-visible-normal" not in multi["column_stops"], multi["column_stops"]
+assert merged["coverage"]["1"]["full_fraction"] < 0.95, merged["coverage"]
+assert multi["coverage"]["1"]["full_fraction"] == 1.0, multi["coverage"]
+PY
   expect_exit 2 bad-normals.out "$lamina" layers c.msh --wall wall --layers 2 --first-height 1e-3 --normals many -o x.msh
   expect_grep 'normals' bad-normals.out
   expect_exit 2 bad-angle.out "$lamina" layers c.msh --wall wall --layers 2 --first-height 1e-3 --feature-angle 190 -o x.msh
