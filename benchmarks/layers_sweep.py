@@ -41,6 +41,7 @@ CASES = {
     "step": ("bl_step.geo", "1", "3", 0.2),
     "fins": ("bl_fins.geo", "1", "", 0.12),
     "saddle": ("bl_saddle.geo", "1", "", 0.3),
+    "saddle-flat": ("bl_saddle.geo", "1", "", 0.3, "-setnumber zs 0.5"),
     "tip": ("bl_tip.geo", "1", "3", 0.08),
     "cyl": ("bl_cyl.geo", "1", "3", 0.1),
     "channel": ("bl_channel.geo", "1", "2", 0.05),

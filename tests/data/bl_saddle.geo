@@ -9,14 +9,15 @@
 // Note: a vertex where three planes meet (any box union, an L-shaped body)
 // always has a visible direction; a saddle needs four or more face planes.
 SetFactory("Built-in");
-DefineConstant[ h = {0.3, Name "wall size"}, H = {1.5, Name "far-field size"} ];
+DefineConstant[ h = {0.3, Name "wall size"}, H = {1.5, Name "far-field size"},
+                zs = {1, Name "z scale of the link (below 1: flatter)"} ];
 Point(1) = {0, 0, 0, h};               // V, the saddle vertex
-Point(2) = {-0.542, 0.073, -0.837, h};  // P1
-Point(3) = {0.288, 0.799, -0.529, h};   // P2
-Point(4) = {-0.153, 0.957, 0.247, h};   // P3
-Point(5) = {0.056, -0.996, -0.073, h};  // P4
-Point(6) = {0.504, 0.789, 0.352, h};    // P5
-Point(7) = {-0.286, -0.338, -0.897, h}; // P6
+Point(2) = {-0.542, 0.073, -0.837 * zs, h};  // P1
+Point(3) = {0.288, 0.799, -0.529 * zs, h};   // P2
+Point(4) = {-0.153, 0.957, 0.247 * zs, h};   // P3
+Point(5) = {0.056, -0.996, -0.073 * zs, h};  // P4
+Point(6) = {0.504, 0.789, 0.352 * zs, h};    // P5
+Point(7) = {-0.286, -0.338, -0.897 * zs, h}; // P6
 // spokes V-Pi
 Line(1) = {1, 2}; Line(2) = {1, 3}; Line(3) = {1, 4};
 Line(4) = {1, 5}; Line(5) = {1, 6}; Line(6) = {1, 7};
