@@ -142,6 +142,30 @@ Vec3 LayerBuilder::fan_step(Index c, const std::vector<Vec3>& steps, bool* ok) c
   return x;
 }
 
+// In the first layer, the columns of a vertex without fans that ends a
+// transition cell (a ridge gap between ends with different fans) go
+// before all others, in their order. The other end's cone, inserted first,
+// made tets across the cell from its new points to this vertex, and this
+// vertex's columns could not see past them (on the flatter saddle bodies
+// of bl_saddle.geo, columns stopped in the first layer).
+void LayerBuilder::transition_ends_first(std::vector<Index>& order) const {
+  if (num_fan_ == 0) return;
+  auto has_fans = [&](Index c) {
+    const auto& sibs = siblings_[col_sibling_[c]];
+    return std::any_of(sibs.begin(), sibs.end(), [&](Index u) { return is_fan_column(u); });
+  };
+  std::vector<char> early(columns_.size(), 0);
+  for (const GapCell& g : gaps_) {
+    if (g.ends == 0) continue;
+    for (Index c : g.cols) {
+      if (has_fans(c)) continue;
+      early[c] = 1;
+      for (Index u : siblings_[col_sibling_[c]]) early[u] = 1;
+    }
+  }
+  std::stable_partition(order.begin(), order.end(), [&](Index c) { return early[c] != 0; });
+}
+
 // Above the first layer, the tets of a cell between ends with different
 // fans (add_gap_cells) may tile the strip between the two wedge paths as
 // hexahedra (a quad step) and prisms (a triangle step): each transition

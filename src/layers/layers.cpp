@@ -496,6 +496,7 @@ bool LayerBuilder::next_layer() {
     if (!grouped[c]) singles.push_back(c);
   // Multi-normals (sub-columns sharing their bottom) before mono-normals.
   std::vector<Index> remaining = order_multi_first(order_columns(singles, targets));
+  if (layer_ == 0) transition_ends_first(remaining);
   // Fan columns above the first layer after all others (insert_column).
   std::stable_partition(remaining.begin(), remaining.end(),
                         [&](Index c) { return !is_fan_column(c) || shares_bottom(c); });

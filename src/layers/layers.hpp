@@ -314,6 +314,7 @@ class LayerBuilder {
   void split_transition_elements();
   bool split_transition(const LayerElement& e, std::vector<LayerElement>& parts) const;
   std::vector<Index> order_multi_first(const std::vector<Index>& order) const;
+  void transition_ends_first(std::vector<Index>& order) const;
 
   Mesh& m_;
   LayerOptions opt_;

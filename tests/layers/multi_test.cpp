@@ -705,3 +705,26 @@ TEST(Fans, TrailingEdgeGetsFanColumns) {
   EXPECT_GT(q5[0], 0.5);
   EXPECT_LT(q5[1], 0.2);
 }
+
+// A flatter saddle body (bl_saddle.geo at zs 0.5): a ridge line there has
+// fans at one end of a gap and none at the other (a transition cell). In
+// the first layer the fan-less end's columns go first; when the fan end
+// went first, its cone made tets across the cell to the other end's wall
+// vertex, whose column could not see past them and stopped with no layer
+// (and 3 more stopped by layer 4). Now every column reaches all 6 layers,
+// valid after each.
+TEST(Fans, TransitionCellEndsWithoutFansGoFirst) {
+  Mesh m = gmsh_case("bl_saddle", "-setnumber zs 0.5");
+  const LayerOptions o = case_options(6, 0.3, true);
+  LayerBuilder b(m, o);
+  EXPECT_GT(b.num_fan_columns(), 0);
+  Index transitions = 0;
+  for (const LayerBuilder::GapCell& g : b.gaps()) transitions += g.ends > 0;
+  EXPECT_GT(transitions, 0);
+  ASSERT_NO_FATAL_FAILURE(run_valid_layers(m, b, o.layers));
+  for (Index c = 0; c < static_cast<Index>(b.wall_verts().size()); ++c) {
+    EXPECT_EQ(b.column_stops()[c], ColumnStop::Active) << "column " << c;
+    EXPECT_EQ(b.column_layers()[c], o.layers) << "column " << c;
+  }
+  EXPECT_EQ(make_layer_report(m, b, o).coverage.at(1).full_fraction, 1.0);
+}
