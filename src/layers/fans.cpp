@@ -105,6 +105,11 @@ void LayerBuilder::add_fan_columns(Index lo, Index hi, int wedges) {
   sibs.push_back(hi);
 }
 
+Index LayerBuilder::fan_siblings(Index c) const {
+  const auto& sibs = siblings_[col_sibling_[c]];
+  return static_cast<Index>(std::count_if(sibs.begin(), sibs.end(), [&](Index u) { return is_fan_column(u); }));
+}
+
 // The columns of a split wall vertex from its sub-column a1 to a2 across
 // their wedge: a1, the fan columns between them in turning order, a2 ({a1}
 // when a1 == a2).
@@ -150,15 +155,11 @@ Vec3 LayerBuilder::fan_step(Index c, const std::vector<Vec3>& steps, bool* ok) c
 // of bl_saddle.geo, columns stopped in the first layer).
 void LayerBuilder::transition_ends_first(std::vector<Index>& order) const {
   if (num_fan_ == 0) return;
-  auto has_fans = [&](Index c) {
-    const auto& sibs = siblings_[col_sibling_[c]];
-    return std::any_of(sibs.begin(), sibs.end(), [&](Index u) { return is_fan_column(u); });
-  };
   std::vector<char> early(columns_.size(), 0);
   for (const GapCell& g : gaps_) {
     if (g.ends == 0) continue;
     for (Index c : g.cols) {
-      if (has_fans(c)) continue;
+      if (fan_siblings(c) > 0) continue;
       early[c] = 1;
       for (Index u : siblings_[col_sibling_[c]]) early[u] = 1;
     }

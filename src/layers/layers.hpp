@@ -51,7 +51,7 @@ struct LayerOptions {
   // fill the gaps between them.
   bool multi_normals = true;
   double feature_angle_deg = 30.0;
-  // Fans (multi.cpp): where the two sub-columns of a split wall vertex lean
+  // Fans (fans.cpp): where the two sub-columns of a split wall vertex lean
   // more than this apart (a trailing edge: nearly 180 deg), columns with no
   // wall face of their own go between them, evenly spaced, so no wedge of
   // the fan is wider than this; every fan of a ridge line gets as many.
@@ -78,7 +78,7 @@ enum class ColumnStop : std::uint8_t {
   ThicknessCap,
   FacingLayers,    // declined on the layers of a wall part facing it across a narrow gap (facing.cpp)
   GapLimit,        // its gap-fitted thickness is reached with growth 1 (gaps.cpp)
-  FanBound,        // a fan column whose bounds stopped or turn (nearly) opposite (multi.cpp)
+  FanBound,        // a fan column whose bounds stopped or turn (nearly) opposite (fans.cpp)
   kCount
 };
 const char* to_string(ColumnStop s);
@@ -294,6 +294,8 @@ class LayerBuilder {
   static constexpr double kMaxFanTurnDeg = 175.0;  // wider wedges get no fan
   double wedge_turn_deg(Index lo, Index hi) const;
   void add_fan_columns(Index lo, Index hi, int wedges);
+  // The fan columns among the columns of c's wall vertex.
+  Index fan_siblings(Index c) const;
   std::vector<Index> wedge_path(Index a1, Index a2) const;
   Vec3 fan_step(Index c, const std::vector<Vec3>& steps, bool* ok) const;
   // A fan column whose bounds do not both have this layer's point yet.

@@ -42,6 +42,21 @@ using detail::tets_fill;
 
 namespace {
 
+// Inward unit normal of fan face k (cyclic: any k).
+template <class Fan>
+Vec3 fan_normal(const Mesh& m, const std::vector<Index>& wall_tris, const Fan& fan, int k) {
+  const int nf = static_cast<int>(fan.size());
+  return inward_normal(m, wall_tris[fan[(k % nf + nf) % nf].face]);
+}
+
+// Position of wall face `face` in the fan; fan.size() when it is not there.
+template <class Fan>
+int fan_position(const Fan& fan, Index face) {
+  int j = 0;
+  while (j < static_cast<int>(fan.size()) && fan[j].face != face) ++j;
+  return j;
+}
+
 // Every sector's faces (fan faces with that sector id) are seen by one
 // direction with visibility above min_visibility.
 template <class Fan>
@@ -51,7 +66,7 @@ bool sectors_visible(const Mesh& m, const std::vector<Index>& wall_tris, const F
   for (int s = 0; s < ns; ++s) {
     normals.clear();
     for (std::size_t a = 0; a < fan.size(); ++a)
-      if (sector[a] == s) normals.push_back(inward_normal(m, wall_tris[fan[a].face]));
+      if (sector[a] == s) normals.push_back(fan_normal(m, wall_tris, fan, static_cast<int>(a)));
     const MostNormal mn = most_normal(normals.data(), static_cast<int>(normals.size()));
     if (!mn.ok || mn.visibility < min_visibility) return false;
   }
@@ -61,9 +76,8 @@ bool sectors_visible(const Mesh& m, const std::vector<Index>& wall_tris, const F
 // Most normal direction of the `count` fan faces from position `from` (cyclic).
 template <class Fan>
 MostNormal arc_normal(const Mesh& m, const std::vector<Index>& wall_tris, const Fan& fan, int from, int count) {
-  const int nf = static_cast<int>(fan.size());
   std::vector<Vec3> normals;
-  for (int k = 0; k < count; ++k) normals.push_back(inward_normal(m, wall_tris[fan[(from + k) % nf].face]));
+  for (int k = 0; k < count; ++k) normals.push_back(fan_normal(m, wall_tris, fan, from + k));
   return most_normal(normals.data(), static_cast<int>(normals.size()));
 }
 
@@ -81,10 +95,9 @@ int split_ridge_end(const Mesh& m, const std::vector<Index>& wall_tris, double c
   if (nf < 4 || fan.back().y != fan[0].x) return 1;
   const MostNormal whole = arc_normal(m, wall_tris, fan, 0, nf);
   if (!whole.ok || whole.visibility >= std::cos(45.0 * M_PI / 180.0) - 1e-9) return 1;
-  int cut = 0;  // the ridge lies before fan[cut]
-  while (cut < nf && fan[cut].face != split.back().f) ++cut;
+  const int cut = fan_position(fan, split.back().f);  // the ridge lies before fan[cut]
   if (cut == nf) return 1;
-  auto normal_of = [&](int k) { return inward_normal(m, wall_tris[fan[(k + nf) % nf].face]); };
+  auto normal_of = [&](int k) { return fan_normal(m, wall_tris, fan, k); };
   int best = -1;
   double best_vis = whole.visibility + std::sin(5.0 * M_PI / 180.0);  // at least ~5 deg better
   for (int d = 1; d < nf; ++d) {
@@ -119,7 +132,6 @@ template <class Fan>
 double cut_set_visibility(const Mesh& m, const std::vector<Index>& wall_tris, Index v, const Fan& fan,
                           const std::vector<int>& cuts, double floor) {
   const int nf = static_cast<int>(fan.size()), k = static_cast<int>(cuts.size());
-  auto normal_of = [&](int j) { return inward_normal(m, wall_tris[fan[(j + nf) % nf].face]); };
   auto det3 = [](const Vec3& a, const Vec3& b, const Vec3& c) { return dot(a, cross(b, c)); };
   std::vector<Vec3> dirs;
   double vis = 1;
@@ -134,7 +146,8 @@ double cut_set_visibility(const Mesh& m, const std::vector<Index>& wall_tris, In
   for (int i = 0; i < k; ++i) {  // cut i + 1 lies between arcs i and i + 1
     const int j = cuts[(i + 1) % k];
     const Vec3 e = unit(sub(m.point(fan[j].x), m.point(v)));
-    const double faces = det3(normal_of(j - 1), normal_of(j), e), turn = det3(dirs[i], dirs[(i + 1) % k], e);
+    const double faces = det3(fan_normal(m, wall_tris, fan, j - 1), fan_normal(m, wall_tris, fan, j), e);
+    const double turn = det3(dirs[i], dirs[(i + 1) % k], e);
     if (faces * turn <= 0 || std::abs(turn) < min_turn) return -2;
     wedge_sign = faces;
   }
@@ -148,13 +161,10 @@ double cut_set_visibility(const Mesh& m, const std::vector<Index>& wall_tris, In
 // (a cut lies before fan[pos]); empty when one is not found.
 template <class Fan, class Splits>
 std::vector<int> cut_positions(const Fan& fan, const Splits& split, std::size_t split0) {
-  const int nf = static_cast<int>(fan.size());
   std::vector<int> pos;
   for (std::size_t i = split0; i < split.size(); ++i) {
-    int j = 0;
-    while (j < nf && fan[j].face != split[i].f) ++j;
-    if (j == nf) return {};
-    pos.push_back(j);
+    pos.push_back(fan_position(fan, split[i].f));
+    if (pos.back() == static_cast<int>(fan.size())) return {};
   }
   return pos;
 }
@@ -445,8 +455,7 @@ void LayerBuilder::add_gap_cells(const std::vector<SplitEdgeRef>& edges) {
     }
   }
   for (Index c = 0; c < static_cast<Index>(siblings_.size()); ++c)
-    if (siblings_[c].size() - std::count_if(siblings_[c].begin(), siblings_[c].end(),
-                                            [&](Index u) { return is_fan_column(u); }) >= 3)
+    if (static_cast<Index>(siblings_[c].size()) - fan_siblings(c) >= 3)
       gaps_.push_back({siblings_[c], ElementBase::Point});
   const Index nc = static_cast<Index>(columns_.size());
   col2gaps_start_.assign(nc + 1, 0);
