@@ -177,7 +177,7 @@ void print_summary(const LayerReport& r, const std::map<Index, std::string>& nam
   std::cout << "  volume outside the layers: " << r.volume_mean_ratio.count << " tets, min dihedral "
             << r.volume_min_dihedral_deg.min << " deg, min mean ratio " << r.volume_mean_ratio.min << " (before "
             << "improvement " << vi.worst_before << "; " << vi.edge_removals << " edge removals, " << vi.face_swaps
-            << " face swaps, " << vi.moves << " vertex moves)\n";
+            << " face swaps, " << vi.moves << " vertex moves, " << vi.insertions << " new vertices)\n";
 }
 
 // Median over the wall triangles of the height of the tet on each (over

@@ -281,10 +281,10 @@ bool run_case(Case& c, const std::string& dir) {
   b.improve_volume();
   const ImproveStats& vi = b.volume_stats();
   std::printf("volume improvement outside K: %.3f s wall, %.3f s cpu; tets below mean ratio %.2f: %d -> %d, worst "
-              "%.3g -> %.3g; %d edge removals, %d face swaps, %d vertex moves, %d passes\n",
+              "%.3g -> %.3g; %d edge removals, %d face swaps, %d vertex moves, %d new vertices, %d passes\n",
               wall_now() - wi, cpu_now() - ci, c.options.volume_target_mean_ratio, static_cast<int>(vi.below_before),
               static_cast<int>(vi.below_after), vi.worst_before, vi.worst_after, static_cast<int>(vi.edge_removals),
-              static_cast<int>(vi.face_swaps), static_cast<int>(vi.moves), vi.passes);
+              static_cast<int>(vi.face_swaps), static_cast<int>(vi.moves), static_cast<int>(vi.insertions), vi.passes);
   const LayerReport r = make_layer_report(m, b, c.options);
   for (const auto& [tag, cov] : r.coverage)
     std::printf("  coverage tag %d: %d faces, %.2f%% with all layers, mean layers %.2f\n", static_cast<int>(tag),

@@ -682,7 +682,7 @@ void LayerBuilder::improve_volume() {
   log::info("volume outside the layers: ", volume_stats_.below_before, " -> ", volume_stats_.below_after,
             " tets below mean ratio ", io.target_mean_ratio, ", worst ", volume_stats_.worst_before, " -> ",
             volume_stats_.worst_after, " (", volume_stats_.edge_removals, " edge removals, ", volume_stats_.face_swaps,
-            " face swaps, ", volume_stats_.moves, " vertex moves)");
+            " face swaps, ", volume_stats_.moves, " vertex moves, ", volume_stats_.insertions, " new vertices)");
 }
 
 }  // namespace lamina

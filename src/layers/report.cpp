@@ -253,7 +253,7 @@ void write_layer_report_json(const LayerReport& r, std::ostream& os) {
   j.key("volume_improvement").begin_object();
   j.key("below_before").value(vi.below_before).key("below_after").value(vi.below_after);
   j.key("worst_mean_ratio_before").value(vi.worst_before).key("worst_mean_ratio_after").value(vi.worst_after);
-  j.key("edge_removals").value(vi.edge_removals).key("face_swaps").value(vi.face_swaps).key("moves").value(vi.moves);
+  j.key("edge_removals").value(vi.edge_removals).key("face_swaps").value(vi.face_swaps).key("moves").value(vi.moves).key("insertions").value(vi.insertions);
   j.key("passes").value(vi.passes);
   j.end_object();
   j.key("column_stops").begin_object();

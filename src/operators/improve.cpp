@@ -53,6 +53,17 @@ class Improver {
         ++st.moves;
         return true;
       }
+    // No vertex of t may move (all on frozen tets, as four column tops on
+    // the layers): a new vertex in t and its neighbours.
+    for (Index v : tv) {
+      m_.ball(v, ball_);
+      Vec3 plane{0, 0, 0};
+      if (free_vertex(v, &plane)) return false;
+    }
+    if (split_tet_region(m_, t, frozen_) == Status::Applied) {
+      ++st.insertions;
+      return true;
+    }
     return false;
   }
 

@@ -4,8 +4,10 @@
 // Every unfrozen tet whose mean ratio is below a bound is attacked, worst
 // first: removal of one of its edges (swap.hpp), a swap of one of its
 // faces, or a move of one of its free vertices (interior vertices whose
-// ball has no frozen tet, or vertices of one sliding plane, in it) towards the position each tet of the ball would
-// make regular. Each step is applied only when the worst tet of the region
+// ball has no frozen tet, or vertices of one sliding plane, in it) towards
+// the position each tet of the ball would make regular; when none of its
+// vertices is free (a flat tet on four column tops of the layers), a new
+// vertex in it and its neighbours (split_tet_region). Each step is applied only when the worst tet of the region
 // it changes gets better, so the mesh is valid after every step and the
 // smallest mean ratio outside K never drops. Frozen tets, boundary
 // triangles and region interfaces are never touched.
@@ -30,6 +32,7 @@ struct ImproveStats {
   Index below_before = 0, below_after = 0;  // unfrozen tets below the target
   double worst_before = 0, worst_after = 0; // smallest mean ratio of an unfrozen tet
   Index edge_removals = 0, face_swaps = 0, moves = 0;
+  Index insertions = 0;  // split_tet_region: tets none of whose vertices may move
   int passes = 0;
 };
 

@@ -5,6 +5,7 @@
 
 #include "mesh/predicates.hpp"
 #include "mesh/quality.hpp"
+#include "mesh/vec3.hpp"
 
 namespace lamina {
 namespace {
@@ -209,6 +210,133 @@ Status swap_face(Mesh& m, Index t, int face, const FrozenSet* frozen) {
   const double worst_old = std::min(tet_mean_ratio(m, t), tet_mean_ratio(m, u));
   if (!(worst_new > worst_old)) return Status::NoGain;
   replace_tets(m, {t, u}, fresh);
+  return Status::Applied;
+}
+
+namespace {
+
+constexpr std::size_t kMaxSplitRegion = 16;  // split_tet_region takes in at most this many tets
+
+// The faces of the region (outward) and its vertices; false when the
+// boundary is not a sphere (F = 2V - 4 over its vertices) or a vertex of the
+// region is not on it (the star would drop it).
+bool region_faces(const Mesh& m, const std::vector<Index>& region, std::vector<FaceLink>& faces,
+                  std::vector<Index>& verts) {
+  faces.clear();
+  verts.clear();
+  std::vector<Index> on_boundary;
+  for (Index u : region) {
+    for (int i = 0; i < 4; ++i) {
+      const FaceLink l = m.mirror(u, i);
+      if (link_is_tet(l) && std::find(region.begin(), region.end(), link_tet(l)) != region.end()) continue;
+      faces.push_back(link_tet_face(u, i));
+      const Triple f = m.face_verts(u, i);
+      on_boundary.insert(on_boundary.end(), f.begin(), f.end());
+    }
+    verts.insert(verts.end(), m.tet(u), m.tet(u) + 4);
+  }
+  for (auto* v : {&verts, &on_boundary}) {
+    std::sort(v->begin(), v->end());
+    v->erase(std::unique(v->begin(), v->end()), v->end());
+  }
+  return on_boundary.size() == verts.size() && faces.size() + 4 == 2 * verts.size();
+}
+
+// The tet on outward face f of a region with the apex x.
+Quad star_tet(const Mesh& m, FaceLink f, Index x) {
+  const Triple v = m.face_verts(link_tet(f), link_face(f));
+  return {v[0], v[2], v[1], x};
+}
+
+bool sees(const Mesh& m, FaceLink f, const Vec3& x) {
+  const Triple v = m.face_verts(link_tet(f), link_face(f));
+  return orient3d_sign(m.point(v[0]), m.point(v[2]), m.point(v[1]), x) > 0;
+}
+
+// Grows region (from t and its neighbours) until x sees every face: the
+// tet across each face x does not see joins, if usable. False when such a
+// face is a boundary triangle, frozen, of another region, or the region
+// would pass kMaxSplitRegion tets or stop being a ball.
+bool grow_split_region(const Mesh& m, const Vec3& x, const FrozenSet* frozen, std::vector<Index>& region,
+                       std::vector<FaceLink>& faces, std::vector<Index>& verts) {
+  Status why = Status::Applied;
+  while (region_faces(m, region, faces, verts)) {
+    bool grown = false;
+    for (FaceLink f : faces) {
+      if (sees(m, f, x)) continue;
+      const FaceLink across = m.mirror(link_tet(f), link_face(f));
+      if (!link_is_tet(across) || !usable(m, link_tet(across), m.tet2tag[region[0]], frozen, &why)) return false;
+      if (std::find(region.begin(), region.end(), link_tet(across)) != region.end()) continue;
+      if (region.size() == kMaxSplitRegion) return false;
+      region.push_back(link_tet(across));
+      grown = true;
+    }
+    if (!grown) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+Status split_tet_region(Mesh& m, Index t, const FrozenSet* frozen, Index* new_vertex) {
+  if (t < 0 || t >= m.num_tet_slots() || !m.tet_alive(t)) return Status::InvalidInput;
+  Status why = Status::Applied;
+  if (!usable(m, t, m.tet2tag[t], frozen, &why)) return why;
+  // The first region: t and its neighbours across faces between tets,
+  // unfrozen and of its tag.
+  std::vector<Index> first{t};
+  for (int i = 0; i < 4; ++i) {
+    const FaceLink l = m.mirror(t, i);
+    if (link_is_tet(l) && usable(m, link_tet(l), m.tet2tag[t], frozen, &why)) first.push_back(link_tet(l));
+  }
+  if (first.size() < 2) return Status::NoGain;
+  std::vector<FaceLink> faces;
+  std::vector<Index> verts;
+  if (!region_faces(m, first, faces, verts)) return Status::NoGain;
+  // Candidates: the mean of the points that make each face's tet regular
+  // (the improvement's vertex target), the centroid of the region's
+  // vertices, and half way between them.
+  Vec3 regular{0, 0, 0}, centroid{0, 0, 0};
+  for (FaceLink fl : faces) {
+    const Triple f = m.face_verts(link_tet(fl), link_face(fl));
+    const Vec3 &a = m.point(f[0]), &b = m.point(f[1]), &c = m.point(f[2]);
+    const Vec3 n = cross(sub(b, a), sub(c, a));
+    const double len = norm(n);
+    if (!(len > 0)) return Status::NoGain;
+    const double h = (norm(sub(b, a)) + norm(sub(c, b)) + norm(sub(a, c))) / 3 * std::sqrt(2.0 / 3.0);
+    for (int k = 0; k < 3; ++k) regular[k] += (a[k] + b[k] + c[k]) / 3 - n[k] / len * h;
+  }
+  for (Index v : verts)
+    for (int k = 0; k < 3; ++k) centroid[k] += m.point(v)[k];
+  regular = scale(regular, 1.0 / static_cast<double>(faces.size()));
+  centroid = scale(centroid, 1.0 / static_cast<double>(verts.size()));
+  const Vec3 candidates[3] = {regular, centroid, scale(add(regular, centroid), 0.5)};
+  // The best candidate: its star's worst tet against the region's.
+  double gain = 0;
+  int best = -1;
+  std::vector<Index> region, best_region;
+  for (int k = 0; k < 3; ++k) {
+    region = first;
+    if (!grow_split_region(m, candidates[k], frozen, region, faces, verts)) continue;
+    double worst_old = INFINITY, worst_new = INFINITY;
+    for (Index u : region) worst_old = std::min(worst_old, tet_mean_ratio(m, u));
+    for (FaceLink f : faces) {
+      const Triple v = m.face_verts(link_tet(f), link_face(f));
+      worst_new = std::min(worst_new, tet_mean_ratio(m.point(v[0]), m.point(v[2]), m.point(v[1]), candidates[k]));
+    }
+    if (worst_new - worst_old > gain) {
+      gain = worst_new - worst_old;
+      best = k;
+      best_region = region;
+    }
+  }
+  if (best < 0) return Status::NoGain;
+  region_faces(m, best_region, faces, verts);
+  const Index x = m.add_vertex(candidates[best]);
+  std::vector<Quad> fresh;
+  for (FaceLink f : faces) fresh.push_back(star_tet(m, f, x));
+  replace_tets(m, best_region, fresh);
+  if (new_vertex) *new_vertex = x;
   return Status::Applied;
 }
 

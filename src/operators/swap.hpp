@@ -1,6 +1,7 @@
 // Topological swaps outside a frozen set: the face swap (2 tets -> 3) and
 // edge removal (the n tets of an edge's shell -> 2 (n - 2), the 3 -> 2 swap
-// for n = 3), and the relinking every local re-triangulation needs.
+// for n = 3), the star of a new point over a tet and its neighbours, and
+// the relinking every local re-triangulation needs.
 //
 // A swap is applied only when every new tet is positive (exact orientation)
 // and the worst mean ratio of the re-triangulated region gets strictly
@@ -42,5 +43,17 @@ Status remove_edge(Mesh& m, Index a, Index b, const FrozenSet* frozen = nullptr)
 // triangle or region interface), Frozen, Inverted (the pair is not convex
 // across the face), NoGain.
 Status swap_face(Mesh& m, Index t, int face, const FrozenSet* frozen = nullptr);
+
+// Replaces tet t and its neighbours across its faces between tets (those
+// unfrozen and of t's region) by the star of a new vertex, for a tet no
+// swap or vertex move can mend: a flat tet whose four vertices are all
+// frozen, as on the top of boundary layers. The vertex goes to the best of
+// three points (the mean of the points making each face's tet regular, the
+// region's vertex centroid, half way between) from which every face of the
+// region is seen, if the star's worst mean ratio is better than the
+// region's. Declines with Frozen or ConstrainedFace (t itself), NoGain (no
+// neighbour to take in, or no point that sees every face and gains); the
+// mesh is then bit-identical. new_vertex (if not null) gets the vertex.
+Status split_tet_region(Mesh& m, Index t, const FrozenSet* frozen = nullptr, Index* new_vertex = nullptr);
 
 }  // namespace lamina

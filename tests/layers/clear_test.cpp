@@ -125,9 +125,16 @@ TEST(ClearBand, WallFacesFollowTriangleRenames) {
 // outside K had tets of no volume (mean ratio 3.5e-21 on this case). Then
 // the volume improvement after the last layer (improve_volume) raises the
 // worst tet outside K and leaves K as it was.
-TEST(ClearBand, VolumeOutsideTheLayersHasNoFlatTetsAndGetsImproved) {
+//
+// With h0 = 1.005e-3 the worst tet outside K is flat on four column tops of
+// the last layer, which no swap or move mends (0.017 deg). The improvement
+// then splits it with a new vertex (split_tet_region): 4.5 deg.
+class ClearBandImprove : public ::testing::TestWithParam<double> {};
+
+TEST_P(ClearBandImprove, VolumeOutsideTheLayersHasNoFlatTetsAndGetsImproved) {
   const Mesh input = test::gmsh_case("bl_cyl");
   LayerOptions o = cylinder_options();
+  o.first_height = GetParam();
   o.volume_target_mean_ratio = 0;  // no improvement
   Mesh plain = input;
   LayerBuilder bp(plain, o);
@@ -162,4 +169,7 @@ TEST(ClearBand, VolumeOutsideTheLayersHasNoFlatTetsAndGetsImproved) {
       }
     }
   EXPECT_EQ(ri.coverage.at(1).full_fraction, rp.coverage.at(1).full_fraction);
+  EXPECT_GT(st.insertions, 0);
 }
+
+INSTANTIATE_TEST_SUITE_P(FirstHeights, ClearBandImprove, ::testing::Values(1e-3, 1.005e-3));

@@ -108,9 +108,12 @@ TEST(RemoveLayers, StepWithTheLayerIndexGoesWhole) {
   const LayerRemoval r = remove_layers(m, {1}, {3}, &tet2layer);
   test::expect_valid(m);
   EXPECT_EQ(r.depth, 5);
-  EXPECT_EQ(r.points, layered.num_verts() - before);
+  // The new vertices are the layer points and those the volume improvement
+  // added above the layers (split_tet_region), which stay.
+  const Index added = run.report.volume_improvement.insertions;
+  EXPECT_EQ(r.points, layered.num_verts() - before - added);
   EXPECT_EQ(r.removed, r.points);
-  EXPECT_EQ(live_verts(m), before);
+  EXPECT_EQ(live_verts(m), before + added);
   m.compact();
   const LayerRun again = build_layers(m, o, false);
   EXPECT_TRUE(again.report.valid);

@@ -1,5 +1,6 @@
-// Face swaps and edge removal: applied only where the worst tet gets better,
-// valid out, and never through frozen tets or the boundary.
+// Face swaps, edge removal and the star of a new point: applied only where
+// the worst tet gets better, valid out, and never through frozen tets or
+// the boundary.
 #include "operators/swap.hpp"
 
 #include <gtest/gtest.h>
@@ -174,6 +175,74 @@ TEST(Swap, EdgeRemovalOnAPerturbedBoxStaysValidAndOnlyImproves) {
   EXPECT_GT(applied, 0) << seen.summary();
   EXPECT_NEAR(test::total_volume(m), volume, 1e-9);
   expect_valid(m);
+}
+
+// A perturbed box: the tets below 0.4 get the star of a new point where one
+// is better; the mesh is valid, the volume and boundary the same, each new
+// tet better than the worst of the tets it replaced, and a declined split
+// leaves the mesh as it was.
+TEST(Swap, SplitReplacesPoorTetsByABetterStar) {
+  Mesh m = generate_box(4);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> d(-0.12, 0.12);
+  for (Index v = 0; v < m.num_verts(); ++v) {
+    Vec3 p = m.point(v);
+    if (std::min({p[0], p[1], p[2]}) <= 0 || std::max({p[0], p[1], p[2]}) >= 1) continue;  // boundary
+    for (double& x : p) x += d(rng);
+    m.set_point(v, p);
+  }
+  expect_valid(m);
+  const double volume = test::total_volume(m);
+  const auto boundary = test::boundary_of(m);
+  int applied = 0;
+  StatusCounts seen;
+  const Index slots = m.num_tet_slots();
+  for (Index t = 0; t < slots; ++t) {
+    if (!m.tet_alive(t) || tet_mean_ratio(m, t) > 0.4) continue;
+    const Mesh before = m;
+    const Index verts = m.num_verts();
+    Index x = kInvalid;
+    const Status st = split_tet_region(m, t, nullptr, &x);
+    seen.add(st);
+    if (st != Status::Applied) {
+      ASSERT_TRUE(m.same_content(before)) << to_string(st);
+      continue;
+    }
+    ++applied;
+    EXPECT_EQ(x, verts);
+    ASSERT_EQ(m.num_verts(), verts + 1);
+    // The replaced tets: alive before, not the same now.
+    double old_worst = 1;
+    for (Index s = 0; s < before.num_tet_slots(); ++s) {
+      if (!before.tet_alive(s)) continue;
+      if (s < m.num_tet_slots() && m.tet_alive(s) && std::equal(m.tet(s), m.tet(s) + 4, before.tet(s))) continue;
+      old_worst = std::min(old_worst, tet_mean_ratio(before, s));
+    }
+    EXPECT_LE(old_worst, tet_mean_ratio(before, t));
+    const std::vector<Index> ball = m.ball(x);
+    EXPECT_GE(ball.size(), 4u);
+    for (Index s : ball) EXPECT_GT(tet_mean_ratio(m, s), old_worst);
+    expect_valid(m);
+  }
+  EXPECT_GT(applied, 0) << seen.summary();
+  EXPECT_NEAR(test::total_volume(m), volume, 1e-9);
+  EXPECT_EQ(test::boundary_of(m), boundary);
+  expect_valid(m);
+}
+
+TEST(Swap, SplitNeverTakesAFrozenTet) {
+  Mesh m = generate_box(3);
+  FrozenSet k;
+  k.insert(0);
+  const Mesh before = m;
+  EXPECT_EQ(split_tet_region(m, 0, &k), Status::Frozen);
+  EXPECT_TRUE(m.same_content(before));
+  // Every neighbour of tet 1 frozen: nothing to take in.
+  FrozenSet around;
+  for (int i = 0; i < 4; ++i)
+    if (link_is_tet(m.mirror(1, i))) around.insert(link_tet(m.mirror(1, i)));
+  EXPECT_EQ(split_tet_region(m, 1, &around), Status::NoGain);
+  EXPECT_TRUE(m.same_content(before));
 }
 
 }  // namespace
