@@ -45,6 +45,9 @@ void check_options(const LayerOptions& o) {
     throw_error("layers: gap fraction must be in [0, 0.5] (each side's share of a gap), got ", o.gap_fraction);
   if (!(o.max_stretch >= 1) || !std::isfinite(o.max_stretch))
     throw_error("layers: max stretch must be >= 1 and finite, got ", o.max_stretch);
+  if (o.smoothing_passes < 0 || o.smoothing_passes > 100 || o.level_passes < 0 || o.level_passes > 100)
+    throw_error("layers: smoothing and levelling passes must be in [0, 100], got ", o.smoothing_passes, " and ",
+                o.level_passes);
   if (o.wall_tags.empty()) throw_error("layers: no wall surface given");
   if (!(o.feature_angle_deg > 0 && o.feature_angle_deg < 180))
     throw_error("layers: feature angle must be in (0, 180) degrees, got ", o.feature_angle_deg);
@@ -540,6 +543,7 @@ bool LayerBuilder::next_layer() {
   st.cleared = cleared_;
   collect_elements(st);
   smooth_layer(st);
+  level_layer(st);
   if (opt_.swap_diagonals) swap_diagonals(st);
   // Gap elements after the swaps, which re-cut face prisms only.
   collect_gap_elements(st);

@@ -42,6 +42,7 @@ struct LayerOptions {
   double max_stretch = 3.0;        // cap on |x| (the step at folds)
   int max_sweeps = 10;             // re-sweeps over points not inserted yet
   int smoothing_passes = 2;        // layer optimisation: direction smoothing passes (0: none)
+  int level_passes = 3;            // layer optimisation: offset levelling passes (level.cpp; 0: none)
   bool swap_diagonals = true;      // layer optimisation: quad diagonal swaps
   bool merge_normals = true;       // fictive extrusion: merge normals where predicted elements invert
   double merge_min_top_area = 0.2; // ... or where a face's top would shrink below this fraction of its bottom (0: off)
@@ -103,7 +104,8 @@ struct LayerStats {
   Index attempted = 0, inserted = 0;
   Index prisms = 0, pyramids = 0, tets = 0;  // elements of this layer by kind
   int sweeps = 0;
-  Index smoothed = 0;     // layer points moved by the optimisation
+  Index smoothed = 0;     // layer points moved by the optimisation's direction smoothing
+  Index levelled = 0;     // moves of layer points by its offset levelling (level.cpp)
   Index swaps = 0;        // quad diagonals swapped by the optimisation
   Index merged = 0;       // points inserted along merged normals (each for 2+ columns)
   Index multi = 0;        // points inserted along multi-normals (sub-columns of a split wall vertex)
@@ -238,6 +240,9 @@ class LayerBuilder {
   void drop_stale_input_hybrids();
   void collect_elements(LayerStats& st);
   void smooth_layer(LayerStats& st);
+  // level.cpp
+  void level_layer(LayerStats& st);
+  bool levels(Index c, const Vec3& step) const;
   void swap_diagonals(LayerStats& st);
   std::vector<std::vector<Index>> merge_groups(const std::vector<Index>& todo, std::vector<Vec3>& targets);
   bool insert_group(const std::vector<Index>& group, const Vec3& q);

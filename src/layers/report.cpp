@@ -225,7 +225,7 @@ void write_layer_report_json(const LayerReport& r, std::ostream& os) {
     j.key("prisms").value(s.prisms).key("pyramids").value(s.pyramids).key("tets").value(s.tets);
     j.key("edge_elements").value(s.edge_elements).key("point_elements").value(s.point_elements);
     j.key("multi").value(s.multi).key("merged").value(s.merged).key("cleared").value(s.cleared);
-    j.key("sweeps").value(s.sweeps).key("smoothed").value(s.smoothed).key("swaps").value(s.swaps);
+    j.key("sweeps").value(s.sweeps).key("smoothed").value(s.smoothed).key("levelled").value(s.levelled).key("swaps").value(s.swaps);
     j.key("seconds").value(s.seconds);
     j.key("prisms_per_second").value(s.seconds > 0 ? s.prisms / s.seconds : 0.0);
     j.end_object();

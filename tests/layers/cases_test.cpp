@@ -224,6 +224,15 @@ TEST(LayerCases, M6SharpTrailingEdgeEveryColumnGetsItsTwentyLayers) {
   // the swept root leading edge, the projection of the best one in space
   // leaned 3.5 deg more (mono) than the faces needed.
   EXPECT_LE(r.column_skew_excess_deg.max, 0.5);
+  // The restated skew targets (as in LayerReportSkew.SharpCasesMeet...):
+  // met since offset levelling (level.cpp); before it, the wing-tip
+  // junction's column 158 reached 12.59 deg in layer 20 against 12.47
+  // (wall bound 11.47 + 1). Now 12.26.
+  LateralEdgeSkew at;
+  Index edges = 0;
+  const double worst = test::worst_restated_skew_margin(m, b, o, &at, &edges);
+  EXPECT_GT(edges, 40000);
+  EXPECT_LE(worst, 0) << "column " << at.column << " layer " << at.layer << ": skew " << at.skew_deg;
   o.multi_normals = o.merge_normals = false;
   LayerBuilder mono(mono_mesh, o);
   mono.run();

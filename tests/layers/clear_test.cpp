@@ -126,9 +126,10 @@ TEST(ClearBand, WallFacesFollowTriangleRenames) {
 // the volume improvement after the last layer (improve_volume) raises the
 // worst tet outside K and leaves K as it was.
 //
-// With h0 = 1.005e-3 the worst tet outside K is flat on four column tops of
-// the last layer, which no swap or move mends (0.017 deg). The improvement
-// then splits it with a new vertex (split_tet_region): 4.5 deg.
+// With h0 = 1.005e-3 (and on this case without offset levelling, level.cpp,
+// at 1e-3) the worst tet outside K is flat on four column tops of the last
+// layer, which no swap or move mends (0.017 deg; 0.25 deg). The improvement
+// then splits it with a new vertex (split_tet_region): 4.5 and 4.8 deg.
 class ClearBandImprove : public ::testing::TestWithParam<double> {};
 
 TEST_P(ClearBandImprove, VolumeOutsideTheLayersHasNoFlatTetsAndGetsImproved) {

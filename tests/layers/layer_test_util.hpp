@@ -5,7 +5,9 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <set>
@@ -14,7 +16,9 @@
 #include "base/error.hpp"
 #include "io/mesh_io.hpp"
 #include "io/msh.hpp"
+#include "layers/features.hpp"
 #include "layers/layers.hpp"
+#include "layers/skew.hpp"
 #include "mesh/check.hpp"
 #include "mesh/hybrid.hpp"
 
@@ -23,6 +27,30 @@ namespace lamina::test {
 inline void expect_valid(const Mesh& m) {
   const ValidityReport r = check_mesh(m);
   EXPECT_TRUE(r.ok()) << r.summary();
+}
+
+// The skew targets as the closing notes propose to restate them: max(45,
+// b + 1) deg at ridges and corners and max(10, b + 1) on smooth parts, b
+// the wall vertex's bound (wall_skew_bounds). Returns the largest margin
+// (skew - target) over the prism lateral edges, the edge in *at and their
+// number in *edges.
+inline double worst_restated_skew_margin(const Mesh& m, const LayerBuilder& b, const LayerOptions& o,
+                                         LateralEdgeSkew* at, Index* edges) {
+  const InterfaceSurface s = wall_interface(m, o.wall_tags);
+  const FeatureReport f = detect_features(m, s);
+  const std::vector<double> bound = wall_skew_bounds(m, b);
+  double worst = -INFINITY;
+  *edges = 0;
+  for (const LateralEdgeSkew& e : lateral_edge_skews(m, b)) {
+    EXPECT_NE(e.column, kInvalid);
+    if (e.column == kInvalid) continue;
+    const FeatureVertex* fv = f.find(b.wall_verts()[e.column]);
+    const bool feature = fv && (fv->ridge || fv->corner || fv->saddle);
+    const double margin = e.skew_deg - std::max(feature ? 45.0 : 10.0, bound[e.column] + 1.0);
+    if (margin > worst) worst = margin, *at = e;
+    ++*edges;
+  }
+  return worst;
 }
 
 // Runs gmsh -3 on tests/data/<name>.geo (with gmsh arguments `args`) into

@@ -148,22 +148,11 @@ TEST(LayerReportSkew, SharpCasesMeetTheRestatedTargets) {
     LayerBuilder b(m, o);
     b.run();
     expect_valid(m);
-    const InterfaceSurface s = wall_interface(m, o.wall_tags);
-    const FeatureReport f = detect_features(m, s);
-    const std::vector<double> bound = wall_skew_bounds(m, b);
-    double worst = -INFINITY;
     LateralEdgeSkew at;
     Index edges = 0;
-    for (const LateralEdgeSkew& e : lateral_edge_skews(m, b)) {
-      ASSERT_NE(e.column, kInvalid);
-      const FeatureVertex* fv = f.find(b.wall_verts()[e.column]);
-      const bool feature = fv && (fv->ridge || fv->corner || fv->saddle);
-      const double margin = e.skew_deg - std::max(feature ? 45.0 : 10.0, bound[e.column] + 1.0);
-      if (margin > worst) worst = margin, at = e;
-      ++edges;
-    }
+    const double worst = test::worst_restated_skew_margin(m, b, o, &at, &edges);
     EXPECT_GT(edges, 1000);
     EXPECT_LE(worst, 0.05) << "column " << at.column << " layer " << at.layer << ": skew " << at.skew_deg
-                           << " deg, wall bound " << bound[at.column];
+                           << " deg, least possible " << at.least_deg;
   }
 }
