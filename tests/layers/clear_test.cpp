@@ -22,16 +22,6 @@ using namespace lamina;
 
 namespace {
 
-LayerOptions cylinder_options() {
-  LayerOptions o;
-  o.layers = 20;
-  o.growth = 1.3;
-  o.first_height = 1e-3;
-  o.wall_tags = {1};
-  o.slide_tags = {3};
-  return o;
-}
-
 // Every wall face still names a wall triangle with its columns' vertices
 // (boundary triangles removed in sliding planes renumber others).
 void expect_wall_faces_consistent(const Mesh& m, const LayerBuilder& b, Index wall_tag) {
@@ -49,7 +39,7 @@ void expect_wall_faces_consistent(const Mesh& m, const LayerBuilder& b, Index wa
 
 TEST(ClearBand, ThickLayersOnACylinderGetEveryColumn) {
   Mesh m = test::gmsh_case("bl_cyl");
-  const LayerOptions o = cylinder_options();
+  const LayerOptions o = test::cylinder_options();
   LayerBuilder b(m, o);
   Index cleared = 0;
   for (int k = 0; k < o.layers; ++k) {
@@ -134,7 +124,7 @@ class ClearBandImprove : public ::testing::TestWithParam<double> {};
 
 TEST_P(ClearBandImprove, VolumeOutsideTheLayersHasNoFlatTetsAndGetsImproved) {
   const Mesh input = test::gmsh_case("bl_cyl");
-  LayerOptions o = cylinder_options();
+  LayerOptions o = test::cylinder_options();
   o.first_height = GetParam();
   o.volume_target_mean_ratio = 0;  // no improvement
   Mesh plain = input;

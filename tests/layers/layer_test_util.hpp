@@ -68,6 +68,18 @@ inline Mesh gmsh_case(const std::string& name, const std::string& args = "") {
   return m;
 }
 
+// Thick layers on the cylinder of tests/data/bl_cyl.geo (wall 1, symmetry
+// plane 3; wall size 0.1): 20 layers from h0 = 1e-3 at growth 1.3.
+inline LayerOptions cylinder_options() {
+  LayerOptions o;
+  o.layers = 20;
+  o.growth = 1.3;
+  o.first_height = 1e-3;
+  o.wall_tags = {1};
+  o.slide_tags = {3};
+  return o;
+}
+
 // Layers on the sphere of generate_sphere_in_box (tag 7).
 inline LayerOptions sphere_wall_options(int layers = 6, double first_height = 2e-3) {
   LayerOptions o;

@@ -18,15 +18,10 @@ using namespace lamina;
 
 namespace {
 
-// bl_cyl: the cylinder of the clear-band tests, 20 layers at growth 1.3
-// (0.35 thick on a wall of size 0.1).
+// bl_cyl: the cylinder of the clear-band tests (0.35 thick on a wall of
+// size 0.1), without the volume improvement.
 LayerOptions cylinder_options(int level_passes) {
-  LayerOptions o;
-  o.layers = 20;
-  o.growth = 1.3;
-  o.first_height = 1e-3;
-  o.wall_tags = {1};
-  o.slide_tags = {3};
+  LayerOptions o = test::cylinder_options();
   o.level_passes = level_passes;
   o.volume_target_mean_ratio = 0;
   return o;

@@ -52,6 +52,21 @@ Mesh three_around(double half) {
                      {{0, 1, 2, 3}, {0, 1, 3, 4}, {0, 1, 4, 2}});
 }
 
+// generate_box(4) with its interior vertices moved by up to `amplitude` per
+// coordinate.
+Mesh perturbed_box(unsigned seed, double amplitude) {
+  Mesh m = generate_box(4);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> d(-amplitude, amplitude);
+  for (Index v = 0; v < m.num_verts(); ++v) {
+    Vec3 p = m.point(v);
+    if (std::min({p[0], p[1], p[2]}) <= 0 || std::max({p[0], p[1], p[2]}) >= 1) continue;  // boundary
+    for (double& x : p) x += d(rng);
+    m.set_point(v, p);
+  }
+  return m;
+}
+
 void expect_valid(const Mesh& m) {
   const ValidityReport r = check_mesh(m);
   EXPECT_TRUE(r.ok()) << r.summary();
@@ -132,15 +147,7 @@ TEST(Swap, FaceSwapOfANonConvexPairIsDeclined) {
 }
 
 TEST(Swap, EdgeRemovalOnAPerturbedBoxStaysValidAndOnlyImproves) {
-  Mesh m = generate_box(4);
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> d(-0.1, 0.1);
-  for (Index v = 0; v < m.num_verts(); ++v) {
-    Vec3 p = m.point(v);
-    if (std::min({p[0], p[1], p[2]}) <= 0 || std::max({p[0], p[1], p[2]}) >= 1) continue;  // boundary
-    for (double& x : p) x += d(rng);
-    m.set_point(v, p);
-  }
+  Mesh m = perturbed_box(7, 0.1);
   expect_valid(m);
   const double volume = test::total_volume(m);
   int applied = 0;
@@ -182,15 +189,7 @@ TEST(Swap, EdgeRemovalOnAPerturbedBoxStaysValidAndOnlyImproves) {
 // tet better than the worst of the tets it replaced, and a declined split
 // leaves the mesh as it was.
 TEST(Swap, SplitReplacesPoorTetsByABetterStar) {
-  Mesh m = generate_box(4);
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<double> d(-0.12, 0.12);
-  for (Index v = 0; v < m.num_verts(); ++v) {
-    Vec3 p = m.point(v);
-    if (std::min({p[0], p[1], p[2]}) <= 0 || std::max({p[0], p[1], p[2]}) >= 1) continue;  // boundary
-    for (double& x : p) x += d(rng);
-    m.set_point(v, p);
-  }
+  Mesh m = perturbed_box(11, 0.12);
   expect_valid(m);
   const double volume = test::total_volume(m);
   const auto boundary = test::boundary_of(m);
