@@ -18,14 +18,16 @@
 // (relocate_vertex).
 //
 // Only smooth columns level or count as neighbours: every face within
-// kLevelMaxLeanDeg of the step, one wall vertex per top (no merged top, no
-// fan or multi-normal sub-column). Next to a ridge the offsets differ by the
-// ridge's turn, not the curvature, and levelling there pulls the smooth
-// side's tops up by the ridge's stretch. Columns fitted into a gap keep
-// their fitted thickness, and a thickness cap is kept with the stretch
-// counted. The first layer is not levelled (its height is the requested
-// first height), nor the last (no layer stands on its top: levelling it
-// would only reshape the volume tets on it).
+// kLevelMaxLeanDeg of the step, one column per top (no merged top) and not a
+// fan column (it has no face). A multi-normal sub-column counts over its own
+// sector's faces. Next to a ridge the offsets differ by the ridge's turn,
+// not the curvature, and levelling there pulls the smooth side's tops up by
+// the ridge's stretch. Columns fitted into a gap keep their fitted
+// thickness, a thickness cap is kept with the stretch counted, and a step
+// retried thinner (insert_thinning) is not lengthened. The first layer is
+// not levelled (its height is the requested first height), nor the last (no
+// layer stands on its top: levelling it would only reshape the volume tets
+// on it).
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -45,11 +47,13 @@ constexpr double kLevelMinChange = 1e-3;   // smaller changes of the step are no
 }  // namespace
 
 bool LayerBuilder::levels(Index c, const Vec3& step) const {
-  if (new_top_[c] == kInvalid || !mates_[c].empty() || is_fan_column(c) || shares_bottom(c)) return false;
+  if (new_top_[c] == kInvalid || !mates_[c].empty() || is_fan_column(c)) return false;
   if (std::isfinite(col_cap_[c])) return false;
   if (column_below(c, layer_ + 1) * kLevelMaxStretch > opt_.max_thickness) return false;
   const TopCol& tc = top_col_[new_top_[c]];
   if (tc.gen != top_col_stamp_ || tc.col != c) return false;
+  // A step retried thinner (insert_thinning) stays as it went in.
+  if (!keeps_height(c, step, column_height(c, layer_))) return false;
   const double lean_cos = std::cos(kLevelMaxLeanDeg * M_PI / 180) * norm(step);
   for (Index k = wall2faces_start_[c]; k < wall2faces_start_[c + 1]; ++k)
     if (dot(face_up_[wall2faces_[k]], step) < lean_cos) return false;
