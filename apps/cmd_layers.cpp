@@ -230,6 +230,7 @@ void replace_old_layers(Mesh& m, const std::vector<int>& tet2layer, const LayerO
   if (r.prisms + r.pyramids + r.hexes > 0)
     std::cout << ", " << r.prisms << " prisms, " << r.pyramids << " pyramids, " << r.hexes << " hexahedra";
   std::cout << ")";
+  if (r.sideways > 0) std::cout << "; " << r.sideways << " of them into a neighbour not lower down";
   if (r.kept.total() > 0) std::cout << "; left in the volume: " << r.kept.total() << " (" << r.kept.summary() << ")";
   std::cout << "\n";
 }

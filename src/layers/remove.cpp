@@ -106,6 +106,23 @@ void collapse_targets(const Mesh& m, const Lateral& lat, const std::vector<int>&
   std::sort(out.begin() + static_cast<std::ptrdiff_t>(own), out.end(), by_distance);
 }
 
+// All the other vertices of v's ball: those of v's depth first, nearest
+// first in each group.
+void any_targets(const Mesh& m, const std::vector<int>& depth, Index v, std::vector<Index>& out) {
+  out.clear();
+  for (Index t : m.ball(v))
+    for (int i = 0; i < 4; ++i) {
+      const Index u = m.tet(t)[i];
+      if (u != v && std::find(out.begin(), out.end(), u) == out.end()) out.push_back(u);
+    }
+  const Vec3 p = m.point(v);
+  std::sort(out.begin(), out.end(), [&](Index a, Index b) {
+    const bool sa = depth[a] == depth[v], sb = depth[b] == depth[v];
+    if (sa != sb) return sa;
+    return dist(m.point(a), p) < dist(m.point(b), p);
+  });
+}
+
 // Depths from the layer index, for the layers standing on these walls only.
 // A vertex of layer tets lies at level 1 + the lowest of their layers, or 0
 // on a wall (a boundary that is not a sliding plane). Going up from the
@@ -224,6 +241,29 @@ LayerRemoval remove_layers(Mesh& m, const std::vector<Index>& wall_tags, const s
         if ((s = collapse_vertex(m, v, u)) == Status::Applied) break;
       if (s == Status::Applied) {
         ++r.removed;
+        depth[v] = -1;
+      } else {
+        last[v] = s;
+        left.push_back(v);
+      }
+    }
+    if (left.size() == points.size()) break;
+    points.swap(left);
+  }
+  // Points that no lower neighbour can take (each such collapse would
+  // invert a tet, as next to a vertex the volume improvement put just above
+  // the layers) go into any neighbour: one of their own layer first, then
+  // the others, nearest first.
+  for (int sweep = 0; sweep < 8 && !points.empty(); ++sweep) {
+    left.clear();
+    for (Index v : points) {
+      any_targets(m, depth, v, targets);
+      Status s = last[v];
+      for (Index u : targets)
+        if ((s = collapse_vertex(m, v, u)) == Status::Applied) break;
+      if (s == Status::Applied) {
+        ++r.removed;
+        ++r.sideways;
         depth[v] = -1;
       } else {
         last[v] = s;

@@ -12,8 +12,9 @@
 // not found then. Each layer point is collapsed into a neighbour one
 // layer lower (operators/collapse.hpp), the top layer first, so the volume
 // above comes down onto the wall and every step keeps the mesh valid. A point
-// no collapse can take (every choice would invert a tet) stays in the mesh as
-// a volume vertex and is counted.
+// no lower neighbour can take is then tried into any neighbour (its own
+// layer's first). A point no collapse can take (every choice would invert a
+// tet) stays in the mesh as a volume vertex and is counted.
 #pragma once
 
 #include <array>
@@ -31,6 +32,7 @@ struct LayerRemoval {
   Index hexes = 0;
   Index points = 0;    // their vertices off the wall
   Index removed = 0;   // collapsed away
+  Index sideways = 0;  // ... of them into a neighbour not lower down (no lower one could take them)
   int depth = 0;       // the deepest layer found
   StatusCounts kept;   // per point left: the last reason its collapse was declined
 };

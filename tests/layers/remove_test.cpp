@@ -120,6 +120,40 @@ TEST(RemoveLayers, StepWithTheLayerIndexGoesWhole) {
   EXPECT_EQ(again.report.coverage.at(1).full_fraction, run.report.coverage.at(1).full_fraction);
 }
 
+// Issue 5's cube (N = 20, growth 1.2, multi-normals) from the layer index:
+// 3 of its 3,660 layer points could go into no lower neighbour (each such
+// collapse inverts a tet); they go into a neighbour of their own layer or
+// the volume, so every point goes, and layers built again are as complete.
+TEST(RemoveLayers, CubePointsNoLowerNeighbourTakesGoSideways) {
+  Mesh layered = test::gmsh_case("bl_cube");
+  LayerOptions o;
+  o.wall_tags = {1};
+  o.layers = 20;
+  o.first_height = 5e-4;
+  o.growth = 1.2;
+  const Index before = layered.num_verts();
+  const LayerRun run = build_layers(layered, o, false);
+  const std::string path = std::string(LAMINA_BINARY_DIR) + "/remove_cube_index.msh";
+  io::MshWriteOptions wo;
+  wo.tet2layer = &run.tet2layer;
+  io::write_msh(layered, path, wo);
+  std::vector<int> tet2layer;
+  Mesh m = io::read_mesh(path, &tet2layer);
+  std::remove(path.c_str());
+  const LayerRemoval r = remove_layers(m, {1}, {}, &tet2layer);
+  test::expect_valid(m);
+  EXPECT_EQ(r.depth, 20);
+  EXPECT_EQ(r.points, layered.num_verts() - before - run.report.volume_improvement.insertions);
+  EXPECT_EQ(r.kept.total(), 0) << r.kept.summary();
+  EXPECT_EQ(r.removed, r.points);
+  EXPECT_GT(r.sideways, 0);
+  EXPECT_LT(r.sideways * 100, r.points);
+  m.compact();
+  const LayerRun again = build_layers(m, o, false);
+  EXPECT_TRUE(again.report.valid);
+  EXPECT_EQ(again.report.coverage.at(1).full_fraction, run.report.coverage.at(1).full_fraction);
+}
+
 // Across a reinsertion move (what `lamina project` does): the tets the move
 // did not create keep their index, the cavity's new tets lose theirs unless
 // they are an old tet again, and the carried index still removes the layers.
