@@ -22,6 +22,18 @@ Index live_verts(const Mesh& m) {
   return n;
 }
 
+// The layered mesh written as the .msh output writes it (the layer index
+// of run) and read back, the index in tet2layer.
+Mesh with_layer_index(const Mesh& layered, const LayerRun& run, const std::string& name, std::vector<int>& tet2layer) {
+  const std::string path = std::string(LAMINA_BINARY_DIR) + "/" + name + ".msh";
+  io::MshWriteOptions wo;
+  wo.tet2layer = &run.tet2layer;
+  io::write_msh(layered, path, wo);
+  Mesh m = io::read_mesh(path, &tet2layer);
+  std::remove(path.c_str());
+  return m;
+}
+
 // The step of tests/data with its sliding side, 5 thin layers.
 LayerOptions step_options() {
   LayerOptions o;
@@ -96,13 +108,8 @@ TEST(RemoveLayers, StepWithTheLayerIndexGoesWhole) {
   const LayerOptions o = step_options();
   const Index before = layered.num_verts();
   const LayerRun run = build_layers(layered, o, false);
-  const std::string path = std::string(LAMINA_BINARY_DIR) + "/remove_step_index.msh";
-  io::MshWriteOptions wo;
-  wo.tet2layer = &run.tet2layer;
-  io::write_msh(layered, path, wo);
   std::vector<int> tet2layer;
-  Mesh m = io::read_mesh(path, &tet2layer);
-  std::remove(path.c_str());
+  Mesh m = with_layer_index(layered, run, "remove_step_index", tet2layer);
   ASSERT_EQ(tet2layer.size(), static_cast<std::size_t>(m.num_tet_slots()));
   EXPECT_TRUE(m.hybrids.empty());  // tets only: the index alone finds them
   const LayerRemoval r = remove_layers(m, {1}, {3}, &tet2layer);
@@ -133,13 +140,8 @@ TEST(RemoveLayers, CubePointsNoLowerNeighbourTakesGoSideways) {
   o.growth = 1.2;
   const Index before = layered.num_verts();
   const LayerRun run = build_layers(layered, o, false);
-  const std::string path = std::string(LAMINA_BINARY_DIR) + "/remove_cube_index.msh";
-  io::MshWriteOptions wo;
-  wo.tet2layer = &run.tet2layer;
-  io::write_msh(layered, path, wo);
   std::vector<int> tet2layer;
-  Mesh m = io::read_mesh(path, &tet2layer);
-  std::remove(path.c_str());
+  Mesh m = with_layer_index(layered, run, "remove_cube_index", tet2layer);
   const LayerRemoval r = remove_layers(m, {1}, {}, &tet2layer);
   test::expect_valid(m);
   EXPECT_EQ(r.depth, 20);
