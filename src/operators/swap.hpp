@@ -47,13 +47,15 @@ Status swap_face(Mesh& m, Index t, int face, const FrozenSet* frozen = nullptr);
 // Replaces tet t and its neighbours across its faces between tets (those
 // unfrozen and of t's region) by the star of a new vertex, for a tet no
 // swap or vertex move can mend: a flat tet whose four vertices are all
-// frozen, as on the top of boundary layers. The vertex goes to the best of
-// three points (the mean of the points making each face's tet regular, the
-// region's vertex centroid, half way between) from which every face of the
-// region is seen, if the star's worst mean ratio is better than the
-// region's. Declines with Frozen or ConstrainedFace (t itself), NoGain (no
-// neighbour to take in, or no point that sees every face and gains); the
-// mesh is then bit-identical. new_vertex (if not null) gets the vertex.
+// frozen, as on the top of boundary layers. Three points are tried (the
+// mean of the points making each face's tet regular, the region's vertex
+// centroid, half way between); for each, the region grows across the faces
+// the point does not see (unfrozen tets of t's region, at most 16 tets,
+// staying a ball). The best point whose star's worst mean ratio beats the
+// region's is taken. Declines with Frozen or ConstrainedFace (t itself),
+// NoGain (no neighbour to take in, or no point that sees every face and
+// gains); the mesh is then bit-identical. new_vertex (if not null) gets the
+// vertex.
 Status split_tet_region(Mesh& m, Index t, const FrozenSet* frozen = nullptr, Index* new_vertex = nullptr);
 
 }  // namespace lamina
