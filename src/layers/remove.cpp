@@ -232,47 +232,32 @@ LayerRemoval remove_layers(Mesh& m, const std::vector<Index>& wall_tags, const s
   std::stable_sort(points.begin(), points.end(), [&](Index a, Index b) { return depth[a] > depth[b]; });
   std::vector<Status> last(m.num_verts(), Status::Applied);
   std::vector<Index> targets, left;
-  for (int sweep = 0; sweep < 8 && !points.empty(); ++sweep) {
-    left.clear();
-    for (Index v : points) {
-      collapse_targets(m, lat, depth, v, targets);
-      Status s = Status::Topology;  // no neighbour lower down
-      for (Index u : targets)
-        if ((s = collapse_vertex(m, v, u)) == Status::Applied) break;
-      if (s == Status::Applied) {
-        ++r.removed;
-        depth[v] = -1;
-      } else {
-        last[v] = s;
-        left.push_back(v);
+  // Sweeps of collapses into lower neighbours; then the points that no
+  // lower neighbour can take (each such collapse would invert a tet, as next
+  // to a vertex the volume improvement put just above the layers) go into
+  // any neighbour: one of their own layer first, then the others, nearest
+  // first.
+  for (const bool sideways : {false, true})
+    for (int sweep = 0; sweep < 8 && !points.empty(); ++sweep) {
+      left.clear();
+      for (Index v : points) {
+        if (sideways) any_targets(m, depth, v, targets);
+        else collapse_targets(m, lat, depth, v, targets);
+        Status s = Status::Topology;  // no neighbour to go into
+        for (Index u : targets)
+          if ((s = collapse_vertex(m, v, u)) == Status::Applied) break;
+        if (s == Status::Applied) {
+          ++r.removed;
+          r.sideways += sideways;
+          depth[v] = -1;
+        } else {
+          last[v] = s;
+          left.push_back(v);
+        }
       }
+      if (left.size() == points.size()) break;
+      points.swap(left);
     }
-    if (left.size() == points.size()) break;
-    points.swap(left);
-  }
-  // Points that no lower neighbour can take (each such collapse would
-  // invert a tet, as next to a vertex the volume improvement put just above
-  // the layers) go into any neighbour: one of their own layer first, then
-  // the others, nearest first.
-  for (int sweep = 0; sweep < 8 && !points.empty(); ++sweep) {
-    left.clear();
-    for (Index v : points) {
-      any_targets(m, depth, v, targets);
-      Status s = last[v];
-      for (Index u : targets)
-        if ((s = collapse_vertex(m, v, u)) == Status::Applied) break;
-      if (s == Status::Applied) {
-        ++r.removed;
-        ++r.sideways;
-        depth[v] = -1;
-      } else {
-        last[v] = s;
-        left.push_back(v);
-      }
-    }
-    if (left.size() == points.size()) break;
-    points.swap(left);
-  }
   for (Index v : points) r.kept.add(last[v]);  // those still there
   return r;
 }

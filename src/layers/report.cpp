@@ -225,7 +225,8 @@ void write_layer_report_json(const LayerReport& r, std::ostream& os) {
     j.key("prisms").value(s.prisms).key("pyramids").value(s.pyramids).key("tets").value(s.tets);
     j.key("edge_elements").value(s.edge_elements).key("point_elements").value(s.point_elements);
     j.key("multi").value(s.multi).key("merged").value(s.merged).key("cleared").value(s.cleared);
-    j.key("sweeps").value(s.sweeps).key("smoothed").value(s.smoothed).key("levelled").value(s.levelled).key("swaps").value(s.swaps);
+    j.key("sweeps").value(s.sweeps).key("smoothed").value(s.smoothed).key("levelled").value(s.levelled);
+    j.key("swaps").value(s.swaps);
     j.key("seconds").value(s.seconds);
     j.key("prisms_per_second").value(s.seconds > 0 ? s.prisms / s.seconds : 0.0);
     j.end_object();
@@ -253,7 +254,8 @@ void write_layer_report_json(const LayerReport& r, std::ostream& os) {
   j.key("volume_improvement").begin_object();
   j.key("below_before").value(vi.below_before).key("below_after").value(vi.below_after);
   j.key("worst_mean_ratio_before").value(vi.worst_before).key("worst_mean_ratio_after").value(vi.worst_after);
-  j.key("edge_removals").value(vi.edge_removals).key("face_swaps").value(vi.face_swaps).key("moves").value(vi.moves).key("insertions").value(vi.insertions);
+  j.key("edge_removals").value(vi.edge_removals).key("face_swaps").value(vi.face_swaps).key("moves").value(vi.moves);
+  j.key("insertions").value(vi.insertions);
   j.key("passes").value(vi.passes);
   j.end_object();
   j.key("column_stops").begin_object();

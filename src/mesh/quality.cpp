@@ -54,6 +54,15 @@ double tet_mean_ratio(const Mesh& m, Index t) {
   return tet_mean_ratio(m.point(v[0]), m.point(v[1]), m.point(v[2]), m.point(v[3]));
 }
 
+bool regular_apex(const Vec3& a, const Vec3& b, const Vec3& c, Vec3* apex) {
+  const Vec3 n = cross(sub(b, a), sub(c, a));
+  const double len = norm(n);
+  if (!(len > 0)) return false;
+  const double h = (norm(sub(b, a)) + norm(sub(c, b)) + norm(sub(a, c))) / 3 * std::sqrt(2.0 / 3.0);
+  for (int k = 0; k < 3; ++k) (*apex)[k] = (a[k] + b[k] + c[k]) / 3 - n[k] / len * h;
+  return true;
+}
+
 double tet_mean_ratio(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   const Vec3 p[4] = {a, b, c, d};
   double sum_l2 = 0;

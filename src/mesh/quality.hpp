@@ -26,6 +26,10 @@ TetQuality tet_quality(const Mesh& m, Index t);
 double tet_mean_ratio(const Mesh& m, Index t);
 // The mean ratio of the tet (a, b, c, d), for tets not in a mesh yet.
 double tet_mean_ratio(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+// The apex over triangle (a, b, c), on the side its normal (b - a) x (c - a)
+// points away from, at the height of a regular tet of its mean edge: where
+// the improvement moves a vertex towards. False for a triangle of no area.
+bool regular_apex(const Vec3& a, const Vec3& b, const Vec3& c, Vec3* apex);
 
 struct Histogram {
   double lo = 0, hi = 1;                // range of the bins; values outside go to the end bins

@@ -48,19 +48,18 @@ class Improver {
         ++st.face_swaps;
         return true;
       }
-    for (Index v : tv)
-      if (move_free_vertex(v)) {
+    bool any_free = false;
+    for (Index v : tv) {
+      bool free = false;
+      if (move_free_vertex(v, &free)) {
         ++st.moves;
         return true;
       }
+      any_free = any_free || free;
+    }
     // No vertex of t may move (all on frozen tets, as four column tops on
     // the layers): a new vertex in t and its neighbours.
-    for (Index v : tv) {
-      m_.ball(v, ball_);
-      Vec3 plane{0, 0, 0};
-      if (free_vertex(v, &plane)) return false;
-    }
-    if (split_tet_region(m_, t, frozen_) == Status::Applied) {
+    if (!any_free && split_tet_region(m_, t, frozen_) == Status::Applied) {
       ++st.insertions;
       return true;
     }
@@ -82,23 +81,21 @@ class Improver {
 
   // A free vertex moves towards the mean of the points that would make each
   // tet of its ball regular over its opposite face (in its plane if on a
-  // sliding one; half way if the whole step does not pay).
-  bool move_free_vertex(Index v) {
+  // sliding one; half way if the whole step does not pay). *free says
+  // whether v was free.
+  bool move_free_vertex(Index v, bool* free) {
     m_.ball(v, ball_);
     Vec3 plane{0, 0, 0};
-    if (ball_.empty() || !free_vertex(v, &plane)) return false;
+    *free = !ball_.empty() && free_vertex(v, &plane);
+    if (!*free) return false;
     Vec3 sum{0, 0, 0};
     for (Index t : ball_) {
       const Index* tv = m_.tet(t);
       const int i = static_cast<int>(std::find(tv, tv + 4, v) - tv);
       const auto f = m_.face_verts(t, i);  // its normal points away from v
-      const Vec3 a = m_.point(f[0]), b = m_.point(f[1]), c = m_.point(f[2]);
-      const Vec3 n = cross(sub(b, a), sub(c, a));
-      const double len = norm(n);
-      if (!(len > 0)) return false;
-      const double edge = (norm(sub(b, a)) + norm(sub(c, b)) + norm(sub(a, c))) / 3;
-      const double h = edge * std::sqrt(2.0 / 3.0);
-      for (int k = 0; k < 3; ++k) sum[k] += (a[k] + b[k] + c[k]) / 3 - n[k] / len * h;
+      Vec3 apex;
+      if (!regular_apex(m_.point(f[0]), m_.point(f[1]), m_.point(f[2]), &apex)) return false;
+      sum = add(sum, apex);
     }
     const double inv = 1.0 / static_cast<double>(ball_.size());
     const Vec3 p = m_.point(v);

@@ -299,12 +299,9 @@ Status split_tet_region(Mesh& m, Index t, const FrozenSet* frozen, Index* new_ve
   Vec3 regular{0, 0, 0}, centroid{0, 0, 0};
   for (FaceLink fl : faces) {
     const Triple f = m.face_verts(link_tet(fl), link_face(fl));
-    const Vec3 &a = m.point(f[0]), &b = m.point(f[1]), &c = m.point(f[2]);
-    const Vec3 n = cross(sub(b, a), sub(c, a));
-    const double len = norm(n);
-    if (!(len > 0)) return Status::NoGain;
-    const double h = (norm(sub(b, a)) + norm(sub(c, b)) + norm(sub(a, c))) / 3 * std::sqrt(2.0 / 3.0);
-    for (int k = 0; k < 3; ++k) regular[k] += (a[k] + b[k] + c[k]) / 3 - n[k] / len * h;
+    Vec3 apex;
+    if (!regular_apex(m.point(f[0]), m.point(f[1]), m.point(f[2]), &apex)) return Status::NoGain;
+    regular = add(regular, apex);
   }
   for (Index v : verts)
     for (int k = 0; k < 3; ++k) centroid[k] += m.point(v)[k];

@@ -29,10 +29,7 @@ namespace {
 // tets.
 TEST(HybridOutput, CubeLayersAreWrittenAsPrismsAndHexahedra) {
   Mesh m = test::gmsh_case("bl_cube");
-  LayerOptions o;
-  o.wall_tags = {1};
-  o.layers = 6;
-  o.first_height = 5e-4;
+  const LayerOptions o = test::cube_options(6);
   LayerBuilder b(m, o);
   b.run();
   // The worst tet outside the layers: the flips that let a ridge's top hex

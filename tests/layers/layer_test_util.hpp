@@ -80,6 +80,17 @@ inline LayerOptions cylinder_options() {
   return o;
 }
 
+// Layers on the cube body of tests/data/bl_cube.geo (wall 1) from issue 5's
+// first height 5e-4, growth 1.2.
+inline LayerOptions cube_options(int layers) {
+  LayerOptions o;
+  o.wall_tags = {1};
+  o.layers = layers;
+  o.first_height = 5e-4;
+  o.growth = 1.2;
+  return o;
+}
+
 // Layers on the sphere of generate_sphere_in_box (tag 7).
 inline LayerOptions sphere_wall_options(int layers = 6, double first_height = 2e-3) {
   LayerOptions o;

@@ -133,11 +133,7 @@ TEST(RemoveLayers, StepWithTheLayerIndexGoesWhole) {
 // the volume, so every point goes, and layers built again are as complete.
 TEST(RemoveLayers, CubePointsNoLowerNeighbourTakesGoSideways) {
   Mesh layered = test::gmsh_case("bl_cube");
-  LayerOptions o;
-  o.wall_tags = {1};
-  o.layers = 20;
-  o.first_height = 5e-4;
-  o.growth = 1.2;
+  const LayerOptions o = test::cube_options(20);
   const Index before = layered.num_verts();
   const LayerRun run = build_layers(layered, o, false);
   std::vector<int> tet2layer;
