@@ -16,6 +16,8 @@
 
 #include <petscdmplex.h>
 
+#include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -86,6 +88,33 @@ PetscErrorCode repartition(DM dm, DM* moved);
 // alternate the direction between rounds to keep the load balanced. On one
 // rank, *moved is dm with a new reference.
 PetscErrorCode repartition_shift(DM dm, PetscBool towards_higher, DM* moved);
+
+// A local operator on one rank's partition interior: it may change
+// part.mesh (and part.tet2layer) except the tets with tet2frozen set, and
+// returns how many changes it made (0: nothing left to do here). `round`
+// counts from 0. It may throw; the rounds then fail on every rank.
+using LocalPass = std::function<std::int64_t(PartitionInterior& part, int round)>;
+
+struct PartitionRounds {
+  std::vector<std::int64_t> changes;  // per round, summed over the ranks
+  std::vector<std::int64_t> frozen;   // per round: frozen tets, summed over the ranks
+  std::string failure;                // this rank's message when its pass threw
+};
+
+// Collective. Runs a local operator over a distributed (overlap 0) dm the
+// way the brief's cycle does: each rank hands its partition interior (the
+// interface frozen) to `pass`, the ranks rebuild one DM, the interface moves
+// (kInterfaceShifts repartition_shift calls, towards higher ranks after even
+// rounds and lower after odd ones) and the rest is processed in the next
+// round. A vertex can move only when none of its tets is frozen, i.e. when
+// it is two edges from the interface, so one move of the interface shifts
+// it by three layers of cells: every vertex frozen in round r is free in
+// round r + 1. Stops after a round in which no rank changed anything, once
+// min_rounds (>= 1) have run, or after max_rounds (>= min_rounds). *out gets
+// the DM rebuilt after the last round (a new DM; dm is not changed).
+inline constexpr int kInterfaceShifts = 3;
+PetscErrorCode run_partition_rounds(DM dm, const LocalPass& pass, int min_rounds, int max_rounds, DM* out,
+                                    PartitionRounds* report);
 
 // Collective. HDF5 through PETSc's DMPlex viewer plus an XDMF file beside it
 // (path with .h5 replaced by .xmf, or .xmf appended) for ParaView, written by

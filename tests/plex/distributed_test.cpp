@@ -15,22 +15,10 @@
 namespace lamina::plex {
 namespace {
 
-int comm_rank() {
-  int rank;
-  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-  return rank;
-}
+using test::comm_rank;
 
 // generate_box(n) read on rank 0 and distributed with overlap 0.
-DM distributed_box(const Mesh& box) {
-  DM serial = nullptr, dist = nullptr;
-  const Mesh empty;
-  EXPECT_EQ(mesh_to_dmplex(PETSC_COMM_WORLD, comm_rank() == 0 ? box : empty, &serial), 0);
-  EXPECT_EQ(DMPlexDistribute(serial, 0, nullptr, &dist), 0);
-  EXPECT_NE(dist, nullptr);
-  DMDestroy(&serial);
-  return dist;
-}
+DM distributed_box(const Mesh& box) { return test::distributed_from_root(box); }
 
 int sum_over_ranks(int local) {
   int total = 0;

@@ -2,6 +2,7 @@
 // (independent of vertex, tet and triangle order) and label counting.
 #pragma once
 
+#include <gtest/gtest.h>
 #include <petscdmplex.h>
 
 #include <algorithm>
@@ -15,6 +16,7 @@
 
 #include "mesh/generate.hpp"
 #include "mesh/mesh.hpp"
+#include "plex/plex.hpp"
 
 namespace lamina::plex::test {
 
@@ -169,6 +171,23 @@ inline std::map<PetscInt, PetscInt> global_stratum_sizes(DM dm, const char* name
     out[value] = total;
   }
   return out;
+}
+
+inline int comm_rank() {
+  int rank;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  return rank;
+}
+
+// m read on rank 0 (the others pass nothing) and distributed with overlap 0.
+inline DM distributed_from_root(const Mesh& m) {
+  DM serial = nullptr, dist = nullptr;
+  const Mesh empty;
+  EXPECT_EQ(mesh_to_dmplex(PETSC_COMM_WORLD, comm_rank() == 0 ? m : empty, &serial), 0);
+  EXPECT_EQ(DMPlexDistribute(serial, 0, nullptr, &dist), 0);
+  EXPECT_NE(dist, nullptr);
+  DMDestroy(&serial);
+  return dist;
 }
 
 // All of PETSc's consistency checks on dm; 0 when every one passes.
