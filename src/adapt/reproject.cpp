@@ -122,12 +122,29 @@ class Projector {
   Reinserter reinserter_, relaxed_;
 };
 
+// 1 for the vertices of frozen tets (none without a frozen set).
+std::vector<char> frozen_vertices(const Mesh& m, const FrozenSet* frozen) {
+  std::vector<char> vert2frozen(m.num_verts(), 0);
+  if (!frozen) return vert2frozen;
+  for (Index t = 0; t < m.num_tet_slots(); ++t)
+    if (m.tet_alive(t) && frozen->contains(t))
+      for (int k = 0; k < 4; ++k) vert2frozen[m.tet(t)[k]] = 1;
+  return vert2frozen;
+}
+
 std::vector<Candidate> candidates(const Mesh& m, const geom::Geometry& g, const ReprojectOptions& o,
                                   ReprojectReport& r) {
   const std::vector<MoveConstraint> vert2constraint = vertex_constraints(m);
   const std::vector<Index> vert2curve = vertex_curves(m);
   const VertexTags vt = vertex_tags(m);
+  const std::vector<char> vert2frozen = frozen_vertices(m, o.frozen);
   std::vector<Candidate> out;
+  auto take = [&](const Candidate& c) {
+    if (vert2frozen[c.v])
+      ++r.frozen;
+    else
+      out.push_back(c);
+  };
   for (Index v = 0; v < m.num_verts(); ++v) {
     const MoveConstraint& c = vert2constraint[v];
     const bool in_tag_feature = o.smooth_within_tag && vt.count(v) == 1 && vert2curve[v] == kInvalid &&
@@ -136,21 +153,21 @@ std::vector<Candidate> candidates(const Mesh& m, const geom::Geometry& g, const 
       ++r.candidates;
       if (g.has_surface(vt.begin(v)[0])) {
         ++r.within_tag;
-        out.push_back({v, MoveConstraint::surface(vt.begin(v)[0]), kInvalid});
+        take({v, MoveConstraint::surface(vt.begin(v)[0]), kInvalid});
       } else {
         ++r.no_entity;
       }
     } else if (c.motion == Motion::Surface) {
       ++r.candidates;
       if (g.has_surface(c.tag))
-        out.push_back({v, c, kInvalid});
+        take({v, c, kInvalid});
       else
         ++r.no_entity;
     } else if (c.motion == Motion::Ridge) {
       ++r.candidates;
       const Index curve = o.move_ridges ? ridge_curve(g, o, c, vert2curve[v]) : kInvalid;
       if (curve != kInvalid)
-        out.push_back({v, c, curve});
+        take({v, c, curve});
       else
         ++r.ridges_left;
     }
@@ -219,7 +236,9 @@ std::string ReprojectReport::summary() const {
      << " with the relaxed angle bound), "
      << already_on << " already on, " << no_entity << " without entity, " << ridges_left
      << " ridge vertices without curve, " << within_tag << " in-tag creases put on their surface, " << swallowed
-     << " swallowed\n";
+     << " swallowed";
+  if (frozen > 0) os << ", " << frozen << " in frozen tets";
+  os << "\n";
   os << "final status per vertex: " << final_status.summary() << "\n";
   os << "declined per vertex: " << final_status.declined() << "; calls: " << calls.summary() << "\n";
   os << "removed vertices " << removed_vertices << ", Steiner points " << steiner_points << ", passes " << passes

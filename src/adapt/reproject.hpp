@@ -50,6 +50,8 @@ struct ReprojectOptions {
   // Curve of the ridge between surface tags (a, b), a <= b, when the mesh
   // has no feature edge there (a DiscreteGeometry is asked by itself).
   std::map<std::pair<Index, Index>, Index> ridge_curves;
+  // Tets no move may take (a partition interface, boundary-layer tets). A
+  // candidate in a frozen tet is not tried: its cavity would start with it.
   const FrozenSet* frozen = nullptr;
 };
 
@@ -62,6 +64,7 @@ struct ReprojectReport {
   Index ridges_left = 0;       // ridge vertices with no curve to project on
   Index within_tag = 0;        // in-tag feature-angle ridges/corners projected onto their surface
   Index swallowed = 0;         // candidates that disappeared in another vertex's cavity
+  Index frozen = 0;            // candidates in a frozen tet: not tried (another pass may free them)
   Index by_substeps = 0;       // moves that needed sub-steps
   Index by_relaxed_angle = 0;  // moves that needed the relaxed angle bound
   StatusCounts final_status;   // per candidate: Applied or the last reason it was declined
