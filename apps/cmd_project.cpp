@@ -3,7 +3,11 @@
 #include <iostream>
 #include <memory>
 
+#include <mpi.h>
+
 #include "adapt/reproject.hpp"
+#include "coupling/reproject.hpp"
+#include "distributed.hpp"
 #include "base/log.hpp"
 #include "cli.hpp"
 #include "layers/remove.hpp"
@@ -14,6 +18,7 @@
 #include "io/file.hpp"
 #include "io/mesh_io.hpp"
 #include "mesh/check.hpp"
+#include "plex/plex.hpp"
 
 namespace lamina::cli {
 
@@ -22,7 +27,7 @@ int cmd_project(const Context& ctx, const std::vector<std::string>& argv);
 namespace {
 
 const CommandRegistration kProject{"project", "MESH --cad MODEL [-o OUT]  move boundary vertices onto the CAD model",
-                                   cmd_project};
+                                   cmd_project, true};
 
 const char* kProjectUsage =
     "usage: lamina project MESH --cad MODEL [-o OUT] [--map gmsh|nearest]\n"
@@ -34,6 +39,12 @@ const char* kProjectUsage =
     "Prints the largest distance to the model before and after and how many\n"
     "moves were declined and why. Exit 1 if the result is invalid (never\n"
     "expected: declined moves leave the mesh untouched).\n"
+    "\n"
+    "Under mpiexec -n P the mesh is read on rank 0 and distributed (DMPlex);\n"
+    "each rank moves the vertices of its partition interior, the interface\n"
+    "frozen, then the interface moves and the rest is moved, in rounds until\n"
+    "one moves nothing. Rank 0 gathers and writes the result (tets only:\n"
+    "prism and pyramid records of the input are not carried).\n"
     "\n"
     "MODEL: .stp/.step, .igs/.iges, .brep/.brp (OpenCASCADE), or a mesh\n"
     "(.msh, .mesh, .meshb) whose boundary triangles are the piecewise-linear\n"
@@ -58,6 +69,19 @@ bool is_mesh_file(const std::string& path) {
   return ext == ".msh" || ext == ".mesh" || ext == ".meshb";
 }
 
+// Rank 0's tag-to-face map on every rank (the others cannot map: they have
+// no mesh).
+void bcast_tag2face(geom::TagMapping& mapping) {
+  std::vector<Index> pairs;
+  for (const auto& kv : mapping.tag2face) pairs.insert(pairs.end(), {kv.first, kv.second});
+  int n = static_cast<int>(pairs.size());
+  MPI_Bcast(&n, 1, MPI_INT, 0, PETSC_COMM_WORLD);
+  pairs.resize(n);
+  if (n > 0) MPI_Bcast(pairs.data(), n * static_cast<int>(sizeof(Index)), MPI_BYTE, 0, PETSC_COMM_WORLD);
+  mapping.tag2face.clear();
+  for (int k = 0; k + 1 < n; k += 2) mapping.tag2face[pairs[k]] = pairs[k + 1];
+}
+
 // The model as seen through mesh tags; `owned` keeps what it refers to.
 struct Model {
   std::unique_ptr<geom::Geometry> cad;
@@ -65,23 +89,39 @@ struct Model {
   const geom::Geometry* view = nullptr;
 };
 
-Model load_model(const Mesh& m, const std::string& path, const std::string& map_mode, double map_tolerance) {
+// Every rank loads the model (agreed: all load it or all throw); rank 0 maps
+// the mesh's tags to CAD faces and sends the map to the others.
+Model load_model(const Context& ctx, const Mesh& m, const std::string& path, const std::string& map_mode,
+                 double map_tolerance) {
   Model model;
-  if (is_mesh_file(path)) {
-    log::info("reading the discrete model ", path);
-    model.cad = std::make_unique<geom::DiscreteGeometry>(read_any(path));
-    model.view = model.cad.get();
-    return model;
+  std::unique_ptr<geom::OccGeometry> occ;
+  std::string message;
+  try {
+    if (is_mesh_file(path)) {
+      log::info("reading the discrete model ", path);
+      model.cad = std::make_unique<geom::DiscreteGeometry>(read_any(path));
+      model.view = model.cad.get();
+    } else {
+      log::info("reading the CAD model ", path);
+      occ = std::make_unique<geom::OccGeometry>(path);
+      log::info("model: ", occ->num_faces(), " faces, ", occ->num_edges(), " edges, size ", occ->size());
+    }
+  } catch (const Error& e) {
+    message = e.what();
   }
-  log::info("reading the CAD model ", path);
-  auto occ = std::make_unique<geom::OccGeometry>(path);
-  log::info("model: ", occ->num_faces(), " faces, ", occ->num_edges(), " edges, size ", occ->size());
+  agree_or_throw(message);
+  if (!occ) return model;
   const geom::MapMode mode = map_mode == "gmsh" ? geom::MapMode::GmshEntityTags : geom::MapMode::NearestFace;
   geom::MapOptions map_options;
   map_options.tolerance = map_tolerance;
-  geom::TagMapping mapping = geom::map_tags_to_faces(m, *occ, mode, map_options);
-  std::cout << mapping.report();
-  if (!mapping.complete()) log::warning("some tags are not mapped to a face: their vertices are left");
+  geom::TagMapping mapping;
+  mapping.mode = mode;  // the curve map of MappedGeometry follows it
+  on_root(ctx, [&] {
+    mapping = geom::map_tags_to_faces(m, *occ, mode, map_options);
+    std::cout << mapping.report();
+    if (!mapping.complete()) log::warning("some tags are not mapped to a face: their vertices are left");
+  });
+  if (ctx.size > 1) bcast_tag2face(mapping);
   model.mapped = std::make_unique<geom::MappedGeometry>(*occ, std::move(mapping));
   model.cad = std::move(occ);
   model.view = model.mapped.get();
@@ -100,6 +140,37 @@ ReprojectOptions project_options(const Args& args) {
   return o;
 }
 
+// Under mpiexec: distribute, reproject in rounds, gather on rank 0, check
+// and write there. Every rank returns rank 0's status.
+int project_distributed(const Context& ctx, const Args& args, const ReprojectOptions& options,
+                        const geom::Geometry& model, const Mesh& whole, const std::vector<int>& tet2layer) {
+  if (ctx.rank == 0 && !whole.hybrids.empty())
+    log::warning(whole.hybrids.size(), " prism/pyramid records of the input are not carried under mpiexec: the output is tets");
+  DM dm = distribute_mesh(whole, tet2layer), out = nullptr;
+  coupling::DistributedReprojectReport r;
+  const PetscErrorCode ierr = coupling::reproject_distributed(dm, model, options, &out, &r);
+  DMDestroy(&dm);
+  petsc_check(ierr, "the distributed reprojection");
+  Mesh m;
+  std::vector<int> layers;
+  const PetscErrorCode gathered = plex::dmplex_to_mesh(out, &m, &layers);
+  DMDestroy(&out);
+  petsc_check(gathered, "dmplex_to_mesh");
+  int status = kExitOk;
+  on_root(ctx, [&] {
+    m.region_names = whole.region_names;
+    m.surface_names = whole.surface_names;
+    m.curve_names = whole.curve_names;
+    std::cout << "distributed over " << ctx.size << " ranks\n" << r.summary();
+    const ValidityReport v = check_mesh(m);
+    if (!v.ok()) std::cout << "the projected mesh is INVALID:\n" << v.summary();
+    status = v.ok() ? kExitOk : kExitInvalid;
+    if (args.has("--output")) write_any(m, args.get("--output"), args.has("--binary"), {}, layers.empty() ? nullptr : &layers);
+  });
+  MPI_Bcast(&status, 1, MPI_INT, 0, PETSC_COMM_WORLD);
+  return status;
+}
+
 }  // namespace
 
 int cmd_project(const Context& ctx, const std::vector<std::string>& argv) {
@@ -112,7 +183,7 @@ int cmd_project(const Context& ctx, const std::vector<std::string>& argv) {
                                       {"--feature-angle", true, ""},
                                       {"--binary", false, ""}});
   if (args.help) {
-    std::cout << kProjectUsage;
+    if (ctx.rank == 0) std::cout << kProjectUsage;
     return kExitOk;
   }
   expect_positional(args, 1, "MESH");
@@ -120,16 +191,20 @@ int cmd_project(const Context& ctx, const std::vector<std::string>& argv) {
   const std::string map_mode = args.has("--map") ? args.get("--map") : "gmsh";
   if (map_mode != "gmsh" && map_mode != "nearest") throw UsageError("--map must be gmsh or nearest");
   const ReprojectOptions options = project_options(args);
-  if (args.has("--output")) io::check_writable(args.get("--output"));
-  std::vector<int> tet2layer;
-  Mesh m = read_any(args.positional[0], &tet2layer);
-  const LayerIndexByVertices old_layers(m, tet2layer);
   double map_tolerance = 1e-2;
   if (args.has("--map-tolerance")) {
     map_tolerance = parse_double(args.get("--map-tolerance"), "--map-tolerance");
     if (!(map_tolerance > 0)) throw UsageError("--map-tolerance must be positive");
   }
-  const Model model = load_model(m, args.get("--cad"), map_mode, map_tolerance);
+  std::vector<int> tet2layer;
+  Mesh m;
+  on_root(ctx, [&] {
+    if (args.has("--output")) io::check_writable(args.get("--output"));
+    m = read_any(args.positional[0], &tet2layer);
+  });
+  const Model model = load_model(ctx, m, args.get("--cad"), map_mode, map_tolerance);
+  if (ctx.size > 1) return project_distributed(ctx, args, options, *model.view, m, tet2layer);
+  const LayerIndexByVertices old_layers(m, tet2layer);
   const ReprojectReport r = reproject_surface(m, *model.view, options);
   std::cout << "largest distance to the model: before " << r.before.max << ", after " << r.after.max << "\n";
   std::cout << "declined moves: " << r.final_status.declined();

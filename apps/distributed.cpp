@@ -18,12 +18,6 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 MPI_Comm world() { return PETSC_COMM_WORLD; }
 
-void petsc_check(PetscErrorCode ierr, const char* what) {
-  int failed = ierr != 0, any = 0;
-  MPI_Allreduce(&failed, &any, 1, MPI_INT, MPI_MAX, world());
-  if (any) throw_error("PETSc failed in ", what);
-}
-
 void bcast_string(std::string& s, int root) {
   long long n = static_cast<long long>(s.size());
   MPI_Bcast(&n, 1, MPI_LONG_LONG, root, world());
@@ -44,16 +38,7 @@ std::vector<Index> bcast_tags(const std::vector<TagCount>& tags) {
 // Rank 0 reads; every rank throws the same message when that failed.
 Mesh read_on_root(const Context& ctx, const std::string& path) {
   Mesh m;
-  std::string message;
-  if (ctx.rank == 0) {
-    try {
-      m = read_any(path);
-    } catch (const Error& e) {
-      message = e.what();
-    }
-  }
-  bcast_string(message, 0);
-  if (!message.empty()) throw Error(message);
+  on_root(ctx, [&] { m = read_any(path); });
   return m;
 }
 
@@ -207,13 +192,7 @@ std::string check_on_root(const Mesh& m, std::int64_t* problems) {
 }
 
 plex::PartitionInterior distribute(const Mesh& m) {
-  DM dm = nullptr, dist = nullptr;
-  petsc_check(plex::mesh_to_dmplex(world(), m, &dm), "mesh_to_dmplex");
-  petsc_check(DMPlexDistribute(dm, 0, nullptr, &dist), "DMPlexDistribute");
-  if (dist) {
-    DMDestroy(&dm);
-    dm = dist;
-  }
+  DM dm = distribute_mesh(m, {});
   plex::PartitionInterior part;
   petsc_check(plex::extract_partition_interior(dm, &part), "extract_partition_interior");
   DMDestroy(&dm);
@@ -221,6 +200,49 @@ plex::PartitionInterior distribute(const Mesh& m) {
 }
 
 }  // namespace
+
+void petsc_check(PetscErrorCode ierr, const char* what) {
+  int failed = ierr != 0, any = 0;
+  MPI_Allreduce(&failed, &any, 1, MPI_INT, MPI_MAX, world());
+  if (any) throw_error("PETSc failed in ", what);
+}
+
+void agree_or_throw(const std::string& message) {
+  int rank = 0, size = 1;
+  MPI_Comm_rank(world(), &rank);
+  MPI_Comm_size(world(), &size);
+  int first = message.empty() ? size : rank, failed = size;
+  MPI_Allreduce(&first, &failed, 1, MPI_INT, MPI_MIN, world());
+  if (failed == size) return;
+  std::string text = message;
+  bcast_string(text, failed);
+  throw Error(text);
+}
+
+void on_root(const Context& ctx, const std::function<void()>& fn) {
+  std::string message;
+  if (ctx.rank == 0) {
+    try {
+      fn();
+    } catch (const Error& e) {
+      message = e.what();
+    }
+  }
+  agree_or_throw(message);
+}
+
+DM distribute_mesh(const Mesh& m, const std::vector<int>& tet2layer) {
+  DM dm = nullptr, dist = nullptr;
+  petsc_check(plex::mesh_to_dmplex(world(), m, &dm, tet2layer.empty() ? nullptr : &tet2layer), "mesh_to_dmplex");
+  const PetscErrorCode ierr = DMPlexDistribute(dm, 0, nullptr, &dist);
+  if (!ierr && dist) {
+    DMDestroy(&dm);
+    dm = dist;
+  }
+  if (ierr) DMDestroy(&dm);
+  petsc_check(ierr, "DMPlexDistribute");
+  return dm;
+}
 
 MeshInfo distributed_info(const Context& ctx, const std::string& path, bool want_quality) {
   const Mesh whole = read_on_root(ctx, path);

@@ -4,7 +4,11 @@
 // reduced onto rank 0.
 #pragma once
 
+#include <petscdmplex.h>
+
+#include <functional>
 #include <string>
+#include <vector>
 
 #include "cli.hpp"
 #include "report.hpp"
@@ -16,5 +20,18 @@ namespace lamina::cli {
 // want_quality=false skips the quality summary. Throws Error on every rank
 // (the same message on rank 0) when the file cannot be read or PETSc fails.
 MeshInfo distributed_info(const Context& ctx, const std::string& path, bool want_quality);
+
+// Collective. Every rank learns whether `message` (this rank's error, empty
+// when none) is empty everywhere; if not, every rank throws Error with the
+// message of the lowest rank that failed.
+void agree_or_throw(const std::string& message);
+// Collective. Runs fn on rank 0; an Error it throws is thrown on every rank.
+void on_root(const Context& ctx, const std::function<void()>& fn);
+// Collective. Throws Error on every rank when ierr is non-zero on any.
+void petsc_check(PetscErrorCode ierr, const char* what);
+// Collective. m (rank 0; the others pass an empty mesh) as a DMPlex
+// distributed with overlap 0; tet2layer (rank 0, may be empty) becomes the
+// layer label.
+DM distribute_mesh(const Mesh& m, const std::vector<int>& tet2layer);
 
 }  // namespace lamina::cli

@@ -11,7 +11,8 @@ endforeach()
 if(TARGET lamina_cli AND EXISTS ${LAMINA_M6_STEP})
   add_test(NAME adapt_project_m6_cli
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/proj_cli_test.sh $<TARGET_FILE:lamina_cli> ${LAMINA_GMSH_EXE}
-            ${LAMINA_M6_STEP} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/project_m6)
-  set_tests_properties(adapt_project_m6_cli PROPERTIES LABELS "cad" TIMEOUT 300
+            ${LAMINA_M6_STEP} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/project_m6 ${MPIEXEC_EXECUTABLE})
+  set_tests_properties(adapt_project_m6_cli PROPERTIES LABELS "cad" TIMEOUT 300 PROCESSORS 2
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1"
     PASS_REGULAR_EXPRESSION "project_m6: ok" FAIL_REGULAR_EXPRESSION "FAIL:")
 endif()

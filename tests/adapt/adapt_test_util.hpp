@@ -11,7 +11,9 @@
 
 #include "geometry/analytic.hpp"
 #include "io/mesh_io.hpp"
+#include "mesh/classify.hpp"
 #include "mesh/mesh.hpp"
+#include "operators/reinsert.hpp"
 
 namespace lamina::test {
 
@@ -74,5 +76,22 @@ inline geom::AnalyticGeometry sphere_box_model(std::map<std::pair<Index, Index>,
 }
 
 inline double radius(const Vec3& p) { return std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]); }
+
+// Inserts a point at r_v + h radially above every sphere vertex (a thin
+// layer of cells on the wall); returns how many insertions applied.
+inline Index add_wall_layer(Mesh& m, double h, StatusCounts& counts) {
+  classify_vertices(m);
+  Reinserter ins(m);
+  Index applied = 0;
+  for (Index v : surface_vertices(m, kSphereTag)) {
+    const Vec3 p = m.point(v);
+    const double r = radius(p);
+    const Vec3 q{p[0] * (r + h) / r, p[1] * (r + h) / r, p[2] * (r + h) / r};
+    const Status s = ins.insert(q, m.vert2tet[v]);
+    counts.add(s);
+    applied += s == Status::Applied;
+  }
+  return applied;
+}
 
 }  // namespace lamina::test

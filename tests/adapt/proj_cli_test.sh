@@ -1,14 +1,15 @@
 #!/bin/bash
 # CLI test of `lamina project` on a CAD model (LABELS cad):
-#   proj_cli_test.sh LAMINA GMSH STEP SOURCE_DIR WORK_DIR
+#   proj_cli_test.sh LAMINA GMSH STEP SOURCE_DIR WORK_DIR MPIEXEC
 # Meshes the model with gmsh (tests/data/proj_m6.geo), refines the mesh
 # linearly without the geometry (new wall vertices off the CAD), projects it
-# back and checks the distances, the declined count and validity.
+# back and checks the distances, the declined count and validity; then the
+# same on 2 ranks (mpiexec -n 2), which must reach the same distance.
 set -u
-lamina=$1 gmsh=$2 step=$3 src=$4 work=$5
+lamina=$1 gmsh=$2 step=$3 src=$4 work=$5 mpiexec=$6
 fail() { echo "FAIL: $*"; exit 1; }
 mkdir -p "$work" && cd "$work" || fail "cannot use $work"
-rm -f coarse.msh fine.msh projected.msh out.txt
+rm -f coarse.msh fine.msh projected.msh projected2.msh out.txt out2.txt
 "$gmsh" -3 "$src/tests/data/proj_m6.geo" -setstring cad "$step" -setnumber h 0.1 -o coarse.msh -format msh41 \
   > gmsh.log 2>&1 || fail "gmsh meshing (see $work/gmsh.log)"
 "$gmsh" coarse.msh -refine -o fine.msh -format msh41 >> gmsh.log 2>&1 || fail "gmsh -refine"
@@ -33,4 +34,16 @@ awk -v b="$before" -v a="$after" 'BEGIN { exit !(b > 1e-3 && a < 1e-4 && a < b /
 awk -v d="$declined" -v c="$candidates" 'BEGIN { exit !(c > 1000 && d <= c / 100) }' \
   || fail "declined $declined of $candidates"
 "$lamina" check projected.msh > check.txt 2>&1 || fail "projected mesh invalid: $(cat check.txt)"
+
+# Distributed: rank 0 reads, every rank projects its partition interior.
+"$mpiexec" -n 2 "$lamina" project fine.msh --cad "$step" -o projected2.msh > out2.txt 2>&1 \
+  || fail "project on 2 ranks failed: $(tail -5 out2.txt)"
+cat out2.txt
+grep -q "^distributed over 2 ranks" out2.txt || fail "no 'distributed over 2 ranks' line"
+after2=$(grep "largest distance to the model" out2.txt | sed -E 's/.*after ([^ ]+)$/\1/')
+echo "2 ranks: after $after2 (1 rank: $after)"
+awk -v a="$after2" -v s="$after" 'BEGIN { exit !(a < 1e-4 && a <= 1.01 * s) }' \
+  || fail "distance after on 2 ranks $after2 against $after on one"
+grep -q "declined 0 " out2.txt || fail "moves declined on 2 ranks: $(grep 'last round' out2.txt)"
+"$lamina" check projected2.msh > check2.txt 2>&1 || fail "mesh projected on 2 ranks invalid: $(cat check2.txt)"
 echo "project_m6: ok"

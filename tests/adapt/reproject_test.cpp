@@ -71,30 +71,13 @@ TEST(Reproject, RefinedSphereGoesBackOntoTheSphere) {
   expect_valid(m);
 }
 
-// Inserts a point at r_v + h radially above every sphere vertex; returns
-// how many insertions applied.
-Index add_wall_layer(Mesh& m, double h, StatusCounts& counts) {
-  classify_vertices(m);
-  Reinserter ins(m);
-  Index applied = 0;
-  for (Index v : surface_vertices(m, test::kSphereTag)) {
-    const Vec3 p = m.point(v);
-    const double r = test::radius(p);
-    const Vec3 q{p[0] * (r + h) / r, p[1] * (r + h) / r, p[2] * (r + h) / r};
-    const Status s = ins.insert(q, m.vert2tet[v]);
-    counts.add(s);
-    applied += s == Status::Applied;
-  }
-  return applied;
-}
-
 TEST(Reproject, ThroughAThinLayerOfAspectRatio1e4) {
   const auto files = test::sphere_case(0.25, "layer");
   Mesh m = io::read_mesh(files.fine);
   const Index wall = static_cast<Index>(surface_vertices(m, test::kSphereTag).size());
   const double h = 1e-4 * mean_edge_length(m, test::kSphereTag);
   StatusCounts inserted;
-  const Index applied = add_wall_layer(m, h, inserted);
+  const Index applied = test::add_wall_layer(m, h, inserted);
   std::cout << "layer insertion (h = " << h << "): " << inserted.summary() << "\n";
   EXPECT_GE(applied, wall * 9 / 10) << inserted.summary();
   expect_valid(m);

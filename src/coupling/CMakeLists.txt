@@ -1,0 +1,1 @@
+lamina_folder_library(lamina_coupling DEPS lamina_adapt lamina_layers lamina_plex)

@@ -1,0 +1,5 @@
+# Operators over a distributed DMPlex, on 2 ranks (through tests/plex/mpi_main.cpp).
+find_program(LAMINA_GMSH_EXE gmsh REQUIRED)
+lamina_add_test(NAME coupling_reproject SOURCES reproject_test.cpp ${PROJECT_SOURCE_DIR}/tests/plex/mpi_main.cpp
+  LIBS lamina_coupling NPROCS 2)
+target_compile_definitions(coupling_reproject PRIVATE LAMINA_GMSH="${LAMINA_GMSH_EXE}")
