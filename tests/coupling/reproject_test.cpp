@@ -27,21 +27,26 @@ double sphere_error(const Mesh& m) {
   return worst;
 }
 
-// Projects `whole` (read on rank 0) on 2 ranks; rank 0 gets the result back.
+// Projects `whole` (read on rank 0, with its layer index when given) on 2
+// ranks; rank 0 gets the result back.
 struct Projected {
   PetscErrorCode ierr = 0;
   DistributedReprojectReport report;
-  Mesh gathered;  // rank 0
+  Mesh gathered;                // rank 0
+  std::vector<int> tet2layer;   // rank 0, per tet of gathered (empty without a layer index)
 };
-Projected project_on_two_ranks(const Mesh& whole) {
+Projected project_on_two_ranks(const Mesh& whole, const std::vector<int>* tet2layer = nullptr) {
   Projected p;
-  DM dm = plex::test::distributed_from_root(whole), out = nullptr;
+  DM serial = nullptr, dm = nullptr, out = nullptr;
+  EXPECT_EQ(plex::mesh_to_dmplex(PETSC_COMM_WORLD, whole, &serial, tet2layer), 0);
+  EXPECT_EQ(DMPlexDistribute(serial, 0, nullptr, &dm), 0);
+  DMDestroy(&serial);
   ReprojectOptions o;
   const geom::AnalyticGeometry g = test::sphere_box_model(&o.ridge_curves);
   p.ierr = reproject_distributed(dm, g, o, &out, &p.report);
   if (!p.ierr) {
     EXPECT_EQ(plex::test::check_dm(out), 0);
-    EXPECT_EQ(plex::dmplex_to_mesh(out, &p.gathered), 0);
+    EXPECT_EQ(plex::dmplex_to_mesh(out, &p.gathered, &p.tet2layer), 0);
   }
   if (comm_rank() == 0) std::cout << p.report.summary();
   DMDestroy(&out);
@@ -101,6 +106,56 @@ TEST(DistributedReproject, ThroughAThinLayerOfAspectRatio1e4) {
   EXPECT_EQ(p.report.totals.final_status.declined(), 0);
   if (comm_rank() == 0) {
     EXPECT_LE(sphere_error(p.gathered), 1e-12);
+  }
+  expect_valid_on_root(p.gathered);
+}
+
+// A made-up layer index from the tet's centroid (every tet has one).
+int layer_at(const Mesh& m, Index t) {
+  double x = 0;
+  for (int k = 0; k < 4; ++k) x += m.point(m.tet(t)[k])[0] / 4;
+  return static_cast<int>(std::floor(4 * (x + 1))) % 3;
+}
+
+// Tets with every vertex this far from the centre are out of the moves' way.
+bool far_from_the_sphere(const Mesh& m, Index t) {
+  for (int k = 0; k < 4; ++k)
+    if (test::radius(m.point(m.tet(t)[k])) < 0.75) return false;
+  return true;
+}
+
+TEST(DistributedReproject, KeptTetsKeepTheirLayerIndexAndRemeshedOnesLoseIt) {
+  Mesh whole;
+  std::vector<int> layers;
+  Index far_before = 0;
+  if (comm_rank() == 0) {
+    // With a thin layer on the wall, so the moves swallow its points and
+    // re-mesh their cavities.
+    whole = io::read_mesh(test::sphere_case(0.25, "coupling_labels").fine);
+    StatusCounts inserted;
+    EXPECT_GT(test::add_wall_layer(whole, 1e-5, inserted), 0);
+    for (Index t = 0; t < whole.num_tet_slots(); ++t) {
+      layers.push_back(layer_at(whole, t));
+      far_before += far_from_the_sphere(whole, t);
+    }
+  }
+  const Projected p = project_on_two_ranks(whole, comm_rank() == 0 ? &layers : nullptr);
+  ASSERT_EQ(p.ierr, 0);
+  if (comm_rank() == 0) {
+    ASSERT_EQ(p.tet2layer.size(), static_cast<std::size_t>(p.gathered.num_tet_slots()));
+    Index far_after = 0, far_wrong = 0, lost = 0;
+    for (Index t = 0; t < p.gathered.num_tet_slots(); ++t) {
+      if (far_from_the_sphere(p.gathered, t)) {
+        ++far_after;
+        far_wrong += p.tet2layer[t] != layer_at(p.gathered, t);
+      }
+      lost += p.tet2layer[t] < 0;
+    }
+    EXPECT_GT(far_before, 100);
+    EXPECT_EQ(far_after, far_before);
+    EXPECT_EQ(far_wrong, 0);
+    EXPECT_GT(lost, 0);  // the cavities' new tets have none
+    EXPECT_LT(lost, p.gathered.num_live_tets() / 4);
   }
   expect_valid_on_root(p.gathered);
 }
