@@ -92,6 +92,8 @@ int dispatch(const Context& ctx, const std::vector<std::string>& words) {
   }
   if (registered) {
     if (!registered->all_ranks && ctx.rank != 0) return kExitOk;
+    if (!registered->all_ranks && ctx.size > 1)
+      log::warning("lamina ", registered->name, " runs on rank 0 only (of ", ctx.size, " ranks)");
     return registered->run(ctx, std::vector<std::string>(words.begin() + used, words.end()));
   }
   const std::vector<std::string> argv(words.begin() + 1, words.end());
@@ -104,6 +106,8 @@ int dispatch(const Context& ctx, const std::vector<std::string>& words) {
   // The other commands are serial: rank 0 works, the others wait for its status.
   const bool serial_command = command == "convert" || command == "generate" || command == "demo";
   if (serial_command && ctx.rank != 0) return kExitOk;
+  if (serial_command && ctx.size > 1)
+    log::warning("lamina ", command, " runs on rank 0 only (of ", ctx.size, " ranks)");
   if (command == "convert") return cmd_convert(ctx, argv);
   if (command == "generate") return cmd_generate(ctx, argv);
   if (command == "demo") return cmd_demo(ctx, argv);

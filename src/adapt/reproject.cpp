@@ -51,6 +51,11 @@ struct Candidate {
   Index curve;  // Ridge: the curve to project on
 };
 
+// The candidate's target: on its curve (Ridge) or its surface.
+geom::Projection project(const geom::Geometry& g, const Candidate& c, const Vec3& p) {
+  return c.constraint.motion == Motion::Ridge ? g.project_curve(c.curve, p) : g.project_surface(c.constraint.tag, p);
+}
+
 enum class Outcome { Moved, AlreadyOn, NoEntity, Declined, Swallowed };
 
 class Projector {
@@ -62,8 +67,7 @@ class Projector {
   Outcome run(const Candidate& c, Status& last) {
     if (!m_.vert_alive(c.v) || m_.vert2tet[c.v] == kInvalid) return Outcome::Swallowed;
     const Vec3 p = m_.point(c.v);
-    const geom::Projection proj = c.constraint.motion == Motion::Ridge ? g_.project_curve(c.curve, p)
-                                                                        : g_.project_surface(c.constraint.tag, p);
+    const geom::Projection proj = project(g_, c, p);
     if (!proj.ok) return Outcome::NoEntity;
     if (distance(p, proj.point) <= skip_) return Outcome::AlreadyOn;
     last = call(reinserter_, c, proj.point);
@@ -139,11 +143,18 @@ std::vector<Candidate> candidates(const Mesh& m, const geom::Geometry& g, const 
   const VertexTags vt = vertex_tags(m);
   const std::vector<char> vert2frozen = frozen_vertices(m, o.frozen);
   std::vector<Candidate> out;
+  const double skip = o.skip_distance < 0 ? g.tolerance() : o.skip_distance;
   auto take = [&](const Candidate& c) {
-    if (vert2frozen[c.v])
-      ++r.frozen;
-    else
+    if (!vert2frozen[c.v]) {
       out.push_back(c);
+      return;
+    }
+    const Vec3 p = m.point(c.v);
+    const geom::Projection proj = project(g, c, p);
+    if (proj.ok && distance(p, proj.point) <= skip)
+      ++r.already_on;
+    else
+      ++r.frozen;
   };
   for (Index v = 0; v < m.num_verts(); ++v) {
     const MoveConstraint& c = vert2constraint[v];

@@ -64,7 +64,7 @@ struct ReprojectReport {
   Index ridges_left = 0;       // ridge vertices with no curve to project on
   Index within_tag = 0;        // in-tag feature-angle ridges/corners projected onto their surface
   Index swallowed = 0;         // candidates that disappeared in another vertex's cavity
-  Index frozen = 0;            // candidates in a frozen tet: not tried (another pass may free them)
+  Index frozen = 0;            // candidates off the model in a frozen tet: not tried (a later pass may free them)
   Index by_substeps = 0;       // moves that needed sub-steps
   Index by_relaxed_angle = 0;  // moves that needed the relaxed angle bound
   StatusCounts final_status;   // per candidate: Applied or the last reason it was declined

@@ -67,7 +67,7 @@ PetscErrorCode reproject_distributed(DM dm, const geom::Geometry& g, const Repro
   *report = DistributedReprojectReport();
   ReprojectReport& totals = report->totals;
   double before = 0, after = 0;
-  auto pass = [&](plex::PartitionInterior& part, int round) -> std::int64_t {
+  auto pass = [&](plex::PartitionInterior& part, int round) {
     const FrozenSet frozen(part.tet2frozen);
     ReprojectOptions local = options;
     local.frozen = &frozen;
@@ -77,9 +77,9 @@ PetscErrorCode reproject_distributed(DM dm, const geom::Geometry& g, const Repro
     if (round == 0) before = r.before.max;
     after = r.after.max;
     accumulate(r, totals);
-    return r.moved;
+    return plex::PassResult{r.moved, r.frozen + r.final_status.declined()};
   };
-  PetscCall(plex::run_partition_rounds(dm, pass, 2, options.max_passes + 1, out, &report->rounds));
+  PetscCall(plex::run_partition_rounds(dm, pass, 1, options.max_passes + 1, out, &report->rounds));
   PetscCall(sum_over_ranks(comm, totals));
   PetscCallMPI(MPI_Allreduce(&before, &report->before_max, 1, MPI_DOUBLE, MPI_MAX, comm));
   PetscCallMPI(MPI_Allreduce(&after, &report->after_max, 1, MPI_DOUBLE, MPI_MAX, comm));
@@ -90,6 +90,11 @@ std::string DistributedReprojectReport::summary() const {
   std::ostringstream os;
   os << "rounds: " << rounds.changes.size() << ", vertices moved per round:";
   for (std::int64_t c : rounds.changes) os << " " << c;
+  os << "; left for a later round (frozen or declined):";
+  for (std::int64_t c : rounds.left) os << " " << c;
+  os << "\nseconds per round, projection / DMPlex (extract, rebuild, move the interface):";
+  for (std::size_t r = 0; r < rounds.pass_seconds.size(); ++r)
+    os << " " << rounds.pass_seconds[r] << " / " << rounds.dm_seconds[r];
   os << "\nlargest distance to the model: before " << before_max << ", after " << after_max << "\n";
   os << "vertices moved " << totals.moved << " (" << totals.by_substeps << " in sub-steps, " << totals.by_relaxed_angle
      << " with the relaxed angle bound), swallowed " << totals.swallowed << ", removed vertices "

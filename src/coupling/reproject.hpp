@@ -31,7 +31,8 @@ struct DistributedReprojectReport {
 // Collective. dm: a distributed (overlap 0) tet DMPlex with "Face Sets"
 // (and "Edge Sets" for ridge curves); every rank passes the same geometry
 // and options (options.frozen must be null: the interface is the frozen
-// set). At least 2 rounds, at most options.max_passes + 1. The layer label
+// set). Rounds go on while vertices off the model are left in frozen tets
+// or declined (at most options.max_passes + 1 rounds). The layer label
 // goes on for the tets the moves keep. *out: the projected DM (new).
 PetscErrorCode reproject_distributed(DM dm, const geom::Geometry& g, const ReprojectOptions& options, DM* out,
                                      DistributedReprojectReport* report);

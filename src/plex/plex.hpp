@@ -85,33 +85,44 @@ PetscErrorCode repartition(DM dm, DM* moved);
 // vertex also held by a higher rank (towards_higher) or a lower rank moves to
 // the highest (lowest) such rank, so the cells that were frozen on one side
 // become interior on the other. repartition uses towards_higher = true;
-// alternate the direction between rounds to keep the load balanced. On one
-// rank, *moved is dm with a new reference.
-PetscErrorCode repartition_shift(DM dm, PetscBool towards_higher, DM* moved);
+// alternate the direction between rounds to keep the load balanced. With
+// layers > 1 the cells touching the moving ones go too, `layers` times over:
+// the same as that many shifts, in one DMPlexDistribute. On one rank,
+// *moved is dm with a new reference.
+PetscErrorCode repartition_shift(DM dm, PetscBool towards_higher, DM* moved, PetscInt layers = 1);
 
 // A local operator on one rank's partition interior: it may change
-// part.mesh (and part.tet2layer) except the tets with tet2frozen set, and
-// returns how many changes it made (0: nothing left to do here). `round`
-// counts from 0. It may throw; the rounds then fail on every rank.
-using LocalPass = std::function<std::int64_t(PartitionInterior& part, int round)>;
+// part.mesh (and part.tet2layer) except the tets with tet2frozen set.
+// `round` counts from 0. It may throw; the rounds then fail on every rank.
+struct PassResult {
+  std::int64_t changes = 0;  // changes made
+  std::int64_t left = 0;     // work seen but not done (frozen, or declined): a later round may do it
+};
+using LocalPass = std::function<PassResult(PartitionInterior& part, int round)>;
 
 struct PartitionRounds {
-  std::vector<std::int64_t> changes;  // per round, summed over the ranks
-  std::vector<std::int64_t> frozen;   // per round: frozen tets, summed over the ranks
-  std::string failure;                // this rank's message when its pass threw
+  // Per round, summed over the ranks.
+  std::vector<std::int64_t> changes, left;
+  std::vector<std::int64_t> frozen;  // frozen tets
+  // Per round, wall seconds, the largest over the ranks: the pass; and the
+  // DM work around it (extraction, rebuild, interface move).
+  std::vector<double> pass_seconds, dm_seconds;
+  std::string failure;               // this rank's message when its pass threw
 };
 
 // Collective. Runs a local operator over a distributed (overlap 0) dm the
 // way the brief's cycle does: each rank hands its partition interior (the
 // interface frozen) to `pass`, the ranks rebuild one DM, the interface moves
-// (kInterfaceShifts repartition_shift calls, towards higher ranks after even
-// rounds and lower after odd ones) and the rest is processed in the next
+// (repartition_shift by kInterfaceShifts layers, towards higher ranks after
+// even rounds and lower after odd ones) and the rest is processed in the next
 // round. A vertex can move only when none of its tets is frozen, i.e. when
 // it is two edges from the interface, so one move of the interface shifts
 // it by three layers of cells: every vertex frozen in round r is free in
-// round r + 1. Stops after a round in which no rank changed anything, once
-// min_rounds (>= 1) have run, or after max_rounds (>= min_rounds). *out gets
-// the DM rebuilt after the last round (a new DM; dm is not changed).
+// round r + 1. Stops, once min_rounds (>= 1) have run, after a round that
+// left nothing on any rank or after two rounds in a row that changed
+// nothing; or after max_rounds (>= min_rounds). A round that changes
+// nothing is not rebuilt. *out gets the final DM (a new reference; dm is
+// not changed).
 inline constexpr int kInterfaceShifts = 3;
 PetscErrorCode run_partition_rounds(DM dm, const LocalPass& pass, int min_rounds, int max_rounds, DM* out,
                                     PartitionRounds* report);

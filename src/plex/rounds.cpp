@@ -2,6 +2,8 @@
 // interiors, run the pass, rebuild, move the interface, repeat.
 #include <mpi.h>
 
+#include <chrono>
+#include <chrono>
 #include <exception>
 #include <string>
 
@@ -15,12 +17,12 @@ namespace {
 
 // The pass on this rank's interior; an exception becomes an error code and
 // its message goes to report->failure (and the log, naming the rank).
-PetscErrorCode run_pass(const LocalPass& pass, PartitionInterior& part, int round, std::int64_t* changes,
+PetscErrorCode run_pass(const LocalPass& pass, PartitionInterior& part, int round, PassResult* result,
                         PartitionRounds* report) {
   PetscFunctionBeginUser;
-  *changes = 0;
+  *result = PassResult();
   try {
-    *changes = pass(part, round);
+    *result = pass(part, round);
   } catch (const std::exception& e) {
     int rank = 0;
     MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
@@ -28,22 +30,6 @@ PetscErrorCode run_pass(const LocalPass& pass, PartitionInterior& part, int roun
     log::error("rank ", rank, ", round ", round, ": ", e.what());
     SETERRQ(PETSC_COMM_SELF, PETSC_ERR_LIB, "the local pass failed");
   }
-  PetscFunctionReturn(0);
-}
-
-// kInterfaceShifts interface shifts of dm into *moved (a new reference).
-PetscErrorCode move_interface(DM dm, PetscBool towards_higher, DM* moved) {
-  PetscFunctionBeginUser;
-  PetscCall(PetscObjectReference((PetscObject)dm));
-  DM cur = dm;
-  for (int k = 0; k < kInterfaceShifts; ++k) {
-    DM next = nullptr;
-    const PetscErrorCode ierr = repartition_shift(cur, towards_higher, &next);
-    PetscCall(DMDestroy(&cur));
-    PetscCall(ierr);
-    cur = next;
-  }
-  *moved = cur;
   PetscFunctionReturn(0);
 }
 
@@ -62,35 +48,49 @@ PetscErrorCode run_partition_rounds(DM dm, const LocalPass& pass, int min_rounds
   *out = nullptr;
   PetscCheck(min_rounds >= 1 && max_rounds >= min_rounds, comm, PETSC_ERR_ARG_OUTOFRANGE,
              "rounds: need 1 <= min_rounds <= max_rounds, got %d and %d", min_rounds, max_rounds);
-  report->changes.clear();
-  report->frozen.clear();
-  report->failure.clear();
+  *report = PartitionRounds();
   PetscCall(PetscObjectReference((PetscObject)dm));
   DM cur = dm;
+  using Clock = std::chrono::steady_clock;
+  auto since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
   for (int round = 0; round < max_rounds; ++round) {
+    const Clock::time_point start = Clock::now();
     PartitionInterior part;
     PetscErrorCode ierr = extract_partition_interior(cur, &part);
-    std::int64_t counts[2] = {0, 0};
-    if (!ierr) {
-      counts[1] = count_frozen(part);
-      ierr = run_pass(pass, part, round, &counts[0], report);
-    }
+    PassResult result;
+    double seconds[2] = {0, 0};  // pass, DM work
+    const Clock::time_point pass_start = Clock::now();
+    if (!ierr) ierr = run_pass(pass, part, round, &result, report);
+    seconds[0] = since(pass_start);
     ierr = detail::agree(comm, ierr);
-    DM rebuilt = nullptr;
-    if (!ierr) ierr = rebuild_distributed(comm, part, &rebuilt);
-    PetscCall(DMDestroy(&cur));
+    if (ierr) PetscCall(DMDestroy(&cur));
     PetscCall(ierr);
-    cur = rebuilt;
-    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, counts, 2, MPI_INT64_T, MPI_SUM, comm));
+    std::int64_t counts[3] = {result.changes, result.left, count_frozen(part)};
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, counts, 3, MPI_INT64_T, MPI_SUM, comm));
     PetscCallCXX(report->changes.push_back(counts[0]));
-    PetscCallCXX(report->frozen.push_back(counts[1]));
-    if (round + 1 >= min_rounds && counts[0] == 0) break;
-    if (round + 1 == max_rounds) break;
-    DM moved = nullptr;
-    ierr = move_interface(cur, round % 2 == 0 ? PETSC_TRUE : PETSC_FALSE, &moved);
-    PetscCall(DMDestroy(&cur));
-    PetscCall(ierr);
-    cur = moved;
+    PetscCallCXX(report->left.push_back(counts[1]));
+    PetscCallCXX(report->frozen.push_back(counts[2]));
+    if (counts[0] > 0) {  // the mesh changed: rebuild it
+      DM rebuilt = nullptr;
+      ierr = rebuild_distributed(comm, part, &rebuilt);
+      PetscCall(DMDestroy(&cur));
+      PetscCall(ierr);
+      cur = rebuilt;
+    }
+    const bool stalled = round > 0 && counts[0] == 0 && report->changes[round - 1] == 0;
+    const bool last = round + 1 == max_rounds || (round + 1 >= min_rounds && (counts[1] == 0 || stalled));
+    if (!last) {
+      DM moved = nullptr;
+      ierr = repartition_shift(cur, round % 2 == 0 ? PETSC_TRUE : PETSC_FALSE, &moved, kInterfaceShifts);
+      PetscCall(DMDestroy(&cur));
+      PetscCall(ierr);
+      cur = moved;
+    }
+    seconds[1] = since(start) - seconds[0];
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, seconds, 2, MPI_DOUBLE, MPI_MAX, comm));
+    PetscCallCXX(report->pass_seconds.push_back(seconds[0]));
+    PetscCallCXX(report->dm_seconds.push_back(seconds[1]));
+    if (last) break;
   }
   *out = cur;
   PetscFunctionReturn(0);

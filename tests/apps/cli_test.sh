@@ -252,6 +252,20 @@ mpi)
   expect_grep 'missing\.msh' missing.out
   n_err=$(grep -c 'error:' missing.out)
   [ "$n_err" -eq 1 ] || fail "expected one error line from rank 0, got $n_err"
+  # A serial command under mpiexec says it runs on rank 0 only.
+  expect_exit 0 gen3.out mpirun2 "$lamina" generate box --n 2 -o box2.mesh
+  expect_grep 'runs on rank 0 only \(of 2 ranks\)' gen3.out
+  # project runs distributed: onto its own surface (a discrete model), no
+  # vertex is off it; a missing model is one error from rank 0.
+  expect_exit 0 proj.out mpirun2 "$lamina" project s.msh --cad s.msh -o proj.msh
+  expect_grep '^distributed over 2 ranks' proj.out
+  expect_grep 'after 0$' proj.out
+  expect_grep 'declined 0 ' proj.out
+  expect_exit 0 proj-check.out "$lamina" check proj.msh
+  expect_exit 2 proj-missing.out mpirun2 "$lamina" project s.msh --cad missing.stp
+  expect_grep 'missing\.stp' proj-missing.out
+  n_err=$(grep -c 'error:' proj-missing.out)
+  [ "$n_err" -eq 1 ] || fail "project: expected one error line from rank 0, got $n_err"
   ;;
 demo)
   expect_exit 0 demo.out "$lamina" demo -o out --n 8

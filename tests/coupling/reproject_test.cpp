@@ -71,11 +71,12 @@ TEST(DistributedReproject, RefinedSphereGoesBackOntoTheSphere) {
   EXPECT_GT(p.report.before_max, 1e-3);
   EXPECT_LT(p.report.after_max, 1e-12);
   // Round 0 moves the partition interiors; the vertices at the interface
-  // wait (frozen) and move in round 1; round 2 finds nothing to move.
-  ASSERT_GE(p.report.rounds.changes.size(), 2u);
+  // wait (frozen, off the model) and move in round 1, which leaves nothing.
+  ASSERT_EQ(p.report.rounds.changes.size(), 2u);
   EXPECT_GT(p.report.rounds.changes[0], 0);
+  EXPECT_GT(p.report.rounds.left[0], 0);
   EXPECT_GT(p.report.rounds.changes[1], 0);
-  EXPECT_EQ(p.report.rounds.changes.back(), 0);
+  EXPECT_EQ(p.report.rounds.left[1], 0);
   EXPECT_EQ(p.report.totals.final_status.declined(), 0);
   EXPECT_EQ(p.report.totals.ridges_left, 0);
   if (comm_rank() == 0) {

@@ -16,21 +16,26 @@ using test::comm_rank;
 
 constexpr Index kMark = 1000;  // added to the "Vertex Sets" value of a visited vertex
 
-// Marks the vertices of no frozen tet (the ones an operator may move).
-std::int64_t mark_free_vertices(PartitionInterior& part, int /*round*/) {
+// Marks the vertices of no frozen tet (the ones an operator may move);
+// left: the unmarked vertices of frozen tets.
+PassResult mark_free_vertices(PartitionInterior& part, int /*round*/) {
   Mesh& m = part.mesh;
   std::vector<char> in_frozen(m.num_verts(), 0);
   for (Index t = 0; t < m.num_tet_slots(); ++t)
     if (m.tet_alive(t) && part.tet2frozen[t])
       for (int k = 0; k < 4; ++k) in_frozen[m.tet(t)[k]] = 1;
   EXPECT_GT(m.num_live_tets(), 0) << "rank " << comm_rank() << " was emptied";
-  std::int64_t marked = 0;
-  for (Index v = 0; v < m.num_verts(); ++v)
-    if (!in_frozen[v] && m.vert2ref[v] < kMark) {
+  PassResult result;
+  for (Index v = 0; v < m.num_verts(); ++v) {
+    if (m.vert2ref[v] >= kMark) continue;
+    if (in_frozen[v]) {
+      ++result.left;
+    } else {
       m.vert2ref[v] += kMark;
-      ++marked;
+      ++result.changes;
     }
-  return marked;
+  }
+  return result;
 }
 
 TEST(PartitionRounds, EveryVertexIsFreeInSomeRoundAndTheMeshComesBackWhole) {
@@ -39,13 +44,15 @@ TEST(PartitionRounds, EveryVertexIsFreeInSomeRoundAndTheMeshComesBackWhole) {
   DM out = nullptr;
   PartitionRounds report;
   ASSERT_EQ(run_partition_rounds(dm, mark_free_vertices, 2, 6, &out, &report), 0);
-  // Round 0 marks the interiors, round 1 (the interface moved) the rest,
-  // round 2 finds nothing left and ends the rounds.
-  ASSERT_EQ(report.changes.size(), 3u);
+  // Round 0 marks the interiors and leaves the interface zone; round 1 (the
+  // interface moved) marks the rest and leaves nothing, which ends the rounds.
+  ASSERT_EQ(report.changes.size(), 2u);
   EXPECT_GT(report.frozen[0], 0);
+  EXPECT_GT(report.frozen[1], 0);
   EXPECT_GT(report.changes[0], 0);
+  EXPECT_GT(report.left[0], 0);
   EXPECT_GT(report.changes[1], 0);
-  EXPECT_EQ(report.changes[2], 0);
+  EXPECT_EQ(report.left[1], 0);
   EXPECT_EQ(report.changes[0] + report.changes[1], box.num_verts());
   EXPECT_EQ(test::check_dm(out), 0);
   Mesh gathered;
@@ -68,7 +75,7 @@ TEST(PartitionRounds, MinRoundsRunEvenWithNothingToDo) {
   DM dm = test::distributed_from_root(box);
   DM out = nullptr;
   PartitionRounds report;
-  auto idle = [](PartitionInterior&, int) -> std::int64_t { return 0; };
+  auto idle = [](PartitionInterior&, int) { return PassResult(); };
   ASSERT_EQ(run_partition_rounds(dm, idle, 2, 6, &out, &report), 0);
   EXPECT_EQ(report.changes, (std::vector<std::int64_t>{0, 0}));
   Mesh gathered;
@@ -80,14 +87,29 @@ TEST(PartitionRounds, MinRoundsRunEvenWithNothingToDo) {
   DMDestroy(&dm);
 }
 
+// A pass that always finds work it cannot do and does nothing stalls: two
+// rounds without a change end the rounds before max_rounds.
+TEST(PartitionRounds, TwoRoundsWithoutAChangeEndTheRounds) {
+  const Mesh box = test::decorated_box(10);
+  DM dm = test::distributed_from_root(box);
+  DM out = nullptr;
+  PartitionRounds report;
+  auto stuck = [](PartitionInterior&, int round) { return PassResult{round == 0 ? 5 : 0, 1}; };
+  ASSERT_EQ(run_partition_rounds(dm, stuck, 1, 6, &out, &report), 0);
+  EXPECT_EQ(report.changes, (std::vector<std::int64_t>{10, 0, 0}));
+  EXPECT_EQ(report.left, (std::vector<std::int64_t>{2, 2, 2}));
+  DMDestroy(&out);
+  DMDestroy(&dm);
+}
+
 TEST(PartitionRounds, AFailingPassFailsEveryRank) {
   const Mesh box = test::decorated_box(10);
   DM dm = test::distributed_from_root(box);
   DM out = nullptr;
   PartitionRounds report;
-  auto fails_on_rank_1 = [](PartitionInterior& part, int round) -> std::int64_t {
+  auto fails_on_rank_1 = [](PartitionInterior&, int round) {
     if (round == 1 && comm_rank() == 1) throw Error("no projection for vertex 17");
-    return round == 0 ? part.mesh.num_verts() : 1;
+    return PassResult{0, 1};
   };
   PetscPushErrorHandler(PetscReturnErrorHandler, nullptr);
   const PetscErrorCode ierr = run_partition_rounds(dm, fails_on_rank_1, 2, 6, &out, &report);
@@ -103,7 +125,7 @@ TEST(PartitionRounds, RoundsOutOfRangeAreRefused) {
   DM dm = test::distributed_from_root(box);
   DM out = nullptr;
   PartitionRounds report;
-  auto idle = [](PartitionInterior&, int) -> std::int64_t { return 0; };
+  auto idle = [](PartitionInterior&, int) { return PassResult(); };
   PetscPushErrorHandler(PetscReturnErrorHandler, nullptr);
   EXPECT_NE(run_partition_rounds(dm, idle, 0, 4, &out, &report), 0);
   EXPECT_NE(run_partition_rounds(dm, idle, 3, 2, &out, &report), 0);
