@@ -70,6 +70,33 @@ TEST(PartitionRounds, EveryVertexIsFreeInSomeRoundAndTheMeshComesBackWhole) {
   DMDestroy(&dm);
 }
 
+// On a mesh a few cells across, moving the interface by three layers can
+// take every cell of a rank; the rounds still end with the whole mesh.
+TEST(PartitionRounds, ARankEmptiedByTheInterfaceMoveIsFine) {
+  const Mesh box = test::decorated_box(2);
+  DM dm = test::distributed_from_root(box);
+  DM out = nullptr;
+  PartitionRounds report;
+  Index empty_rounds = 0;
+  auto mark = [&](PartitionInterior& part, int round) {
+    empty_rounds += part.mesh.num_live_tets() == 0;
+    return PassResult{round == 0 ? 1 : 0, round == 0 ? 1 : 0};
+  };
+  ASSERT_EQ(run_partition_rounds(dm, mark, 1, 4, &out, &report), 0);
+  EXPECT_EQ(report.changes.size(), 2u);
+  EXPECT_EQ(test::check_dm(out), 0);
+  Mesh gathered;
+  ASSERT_EQ(dmplex_to_mesh(out, &gathered), 0);
+  if (comm_rank() == 0) {
+    EXPECT_EQ(test::canonical_difference(gathered, box), "");
+  }
+  Index empty_anywhere = 0;
+  MPI_Allreduce(&empty_rounds, &empty_anywhere, 1, MPI_INT32_T, MPI_SUM, PETSC_COMM_WORLD);
+  EXPECT_GT(empty_anywhere, 0) << "no rank was emptied: the case does not test what it says";
+  DMDestroy(&out);
+  DMDestroy(&dm);
+}
+
 TEST(PartitionRounds, MinRoundsRunEvenWithNothingToDo) {
   const Mesh box = test::decorated_box(10);
   DM dm = test::distributed_from_root(box);
