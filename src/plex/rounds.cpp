@@ -3,7 +3,6 @@
 #include <mpi.h>
 
 #include <chrono>
-#include <chrono>
 #include <exception>
 #include <string>
 

@@ -38,14 +38,49 @@ PassResult mark_free_vertices(PartitionInterior& part, int /*round*/) {
   return result;
 }
 
-TEST(PartitionRounds, EveryVertexIsFreeInSomeRoundAndTheMeshComesBackWhole) {
-  const Mesh box = test::decorated_box(10);
-  DM dm = test::distributed_from_root(box);
-  DM out = nullptr;
+// decorated_box(n) distributed, the rounds run on it, the result gathered
+// on rank 0.
+struct Rounds {
+  PetscErrorCode ierr = 0;
   PartitionRounds report;
-  ASSERT_EQ(run_partition_rounds(dm, mark_free_vertices, 2, 6, &out, &report), 0);
+  Mesh box, gathered;  // gathered: rank 0, when the rounds ran
+};
+Rounds run_on_box(int n, const LocalPass& pass, int min_rounds, int max_rounds) {
+  Rounds r;
+  r.box = test::decorated_box(n);
+  DM dm = test::distributed_from_root(r.box), out = nullptr;
+  r.ierr = run_partition_rounds(dm, pass, min_rounds, max_rounds, &out, &r.report);
+  if (!r.ierr) {
+    EXPECT_EQ(test::check_dm(out), 0);
+    EXPECT_EQ(dmplex_to_mesh(out, &r.gathered), 0);
+  } else {
+    EXPECT_EQ(out, nullptr);
+  }
+  DMDestroy(&out);
+  DMDestroy(&dm);
+  return r;
+}
+
+// The same as run_on_box with PETSc's errors returned, not printed.
+Rounds run_on_box_quietly(int n, const LocalPass& pass, int min_rounds, int max_rounds) {
+  PetscPushErrorHandler(PetscReturnErrorHandler, nullptr);
+  Rounds r = run_on_box(n, pass, min_rounds, max_rounds);
+  PetscPopErrorHandler();
+  return r;
+}
+
+void expect_whole_on_root(const Rounds& r) {
+  if (comm_rank() == 0) {
+    EXPECT_EQ(test::canonical_difference(r.gathered, r.box), "");
+  }
+}
+
+TEST(PartitionRounds, EveryVertexIsFreeInSomeRoundAndTheMeshComesBackWhole) {
+  Rounds r = run_on_box(10, mark_free_vertices, 2, 6);
+  ASSERT_EQ(r.ierr, 0);
   // Round 0 marks the interiors and leaves the interface zone; round 1 (the
   // interface moved) marks the rest and leaves nothing, which ends the rounds.
+  const PartitionRounds& report = r.report;
   ASSERT_EQ(report.changes.size(), 2u);
   EXPECT_GT(report.frozen[0], 0);
   EXPECT_GT(report.frozen[1], 0);
@@ -53,112 +88,66 @@ TEST(PartitionRounds, EveryVertexIsFreeInSomeRoundAndTheMeshComesBackWhole) {
   EXPECT_GT(report.left[0], 0);
   EXPECT_GT(report.changes[1], 0);
   EXPECT_EQ(report.left[1], 0);
-  EXPECT_EQ(report.changes[0] + report.changes[1], box.num_verts());
-  EXPECT_EQ(test::check_dm(out), 0);
-  Mesh gathered;
-  ASSERT_EQ(dmplex_to_mesh(out, &gathered), 0);
+  EXPECT_EQ(report.changes[0] + report.changes[1], r.box.num_verts());
   if (comm_rank() == 0) {
     Index never_free = 0;  // no ASSERT on one rank: the other would wait in a collective call
-    for (Index v = 0; v < gathered.num_verts(); ++v) {
-      never_free += gathered.vert2ref[v] < kMark;
-      gathered.vert2ref[v] -= gathered.vert2ref[v] < kMark ? 0 : kMark;
+    for (Index v = 0; v < r.gathered.num_verts(); ++v) {
+      never_free += r.gathered.vert2ref[v] < kMark;
+      r.gathered.vert2ref[v] -= r.gathered.vert2ref[v] < kMark ? 0 : kMark;
     }
     EXPECT_EQ(never_free, 0);
-    EXPECT_EQ(test::canonical_difference(gathered, box), "");
   }
-  DMDestroy(&out);
-  DMDestroy(&dm);
+  expect_whole_on_root(r);
 }
 
 // On a mesh a few cells across, moving the interface by three layers can
 // take every cell of a rank; the rounds still end with the whole mesh.
 TEST(PartitionRounds, ARankEmptiedByTheInterfaceMoveIsFine) {
-  const Mesh box = test::decorated_box(2);
-  DM dm = test::distributed_from_root(box);
-  DM out = nullptr;
-  PartitionRounds report;
   Index empty_rounds = 0;
   auto mark = [&](PartitionInterior& part, int round) {
     empty_rounds += part.mesh.num_live_tets() == 0;
     return PassResult{round == 0 ? 1 : 0, round == 0 ? 1 : 0};
   };
-  ASSERT_EQ(run_partition_rounds(dm, mark, 1, 4, &out, &report), 0);
-  EXPECT_EQ(report.changes.size(), 2u);
-  EXPECT_EQ(test::check_dm(out), 0);
-  Mesh gathered;
-  ASSERT_EQ(dmplex_to_mesh(out, &gathered), 0);
-  if (comm_rank() == 0) {
-    EXPECT_EQ(test::canonical_difference(gathered, box), "");
-  }
+  const Rounds r = run_on_box(2, mark, 1, 4);
+  ASSERT_EQ(r.ierr, 0);
+  EXPECT_EQ(r.report.changes.size(), 2u);
+  expect_whole_on_root(r);
   Index empty_anywhere = 0;
   MPI_Allreduce(&empty_rounds, &empty_anywhere, 1, MPI_INT32_T, MPI_SUM, PETSC_COMM_WORLD);
   EXPECT_GT(empty_anywhere, 0) << "no rank was emptied: the case does not test what it says";
-  DMDestroy(&out);
-  DMDestroy(&dm);
 }
 
 TEST(PartitionRounds, MinRoundsRunEvenWithNothingToDo) {
-  const Mesh box = test::decorated_box(10);
-  DM dm = test::distributed_from_root(box);
-  DM out = nullptr;
-  PartitionRounds report;
-  auto idle = [](PartitionInterior&, int) { return PassResult(); };
-  ASSERT_EQ(run_partition_rounds(dm, idle, 2, 6, &out, &report), 0);
-  EXPECT_EQ(report.changes, (std::vector<std::int64_t>{0, 0}));
-  Mesh gathered;
-  ASSERT_EQ(dmplex_to_mesh(out, &gathered), 0);
-  if (comm_rank() == 0) {
-    EXPECT_EQ(test::canonical_difference(gathered, box), "");
-  }
-  DMDestroy(&out);
-  DMDestroy(&dm);
+  const Rounds r = run_on_box(10, [](PartitionInterior&, int) { return PassResult(); }, 2, 6);
+  ASSERT_EQ(r.ierr, 0);
+  EXPECT_EQ(r.report.changes, (std::vector<std::int64_t>{0, 0}));
+  expect_whole_on_root(r);
 }
 
 // A pass that always finds work it cannot do and does nothing stalls: two
 // rounds without a change end the rounds before max_rounds.
 TEST(PartitionRounds, TwoRoundsWithoutAChangeEndTheRounds) {
-  const Mesh box = test::decorated_box(10);
-  DM dm = test::distributed_from_root(box);
-  DM out = nullptr;
-  PartitionRounds report;
   auto stuck = [](PartitionInterior&, int round) { return PassResult{round == 0 ? 5 : 0, 1}; };
-  ASSERT_EQ(run_partition_rounds(dm, stuck, 1, 6, &out, &report), 0);
-  EXPECT_EQ(report.changes, (std::vector<std::int64_t>{10, 0, 0}));
-  EXPECT_EQ(report.left, (std::vector<std::int64_t>{2, 2, 2}));
-  DMDestroy(&out);
-  DMDestroy(&dm);
+  const Rounds r = run_on_box(10, stuck, 1, 6);
+  ASSERT_EQ(r.ierr, 0);
+  EXPECT_EQ(r.report.changes, (std::vector<std::int64_t>{10, 0, 0}));
+  EXPECT_EQ(r.report.left, (std::vector<std::int64_t>{2, 2, 2}));
 }
 
 TEST(PartitionRounds, AFailingPassFailsEveryRank) {
-  const Mesh box = test::decorated_box(10);
-  DM dm = test::distributed_from_root(box);
-  DM out = nullptr;
-  PartitionRounds report;
   auto fails_on_rank_1 = [](PartitionInterior&, int round) {
     if (round == 1 && comm_rank() == 1) throw Error("no projection for vertex 17");
     return PassResult{0, 1};
   };
-  PetscPushErrorHandler(PetscReturnErrorHandler, nullptr);
-  const PetscErrorCode ierr = run_partition_rounds(dm, fails_on_rank_1, 2, 6, &out, &report);
-  PetscPopErrorHandler();
-  EXPECT_NE(ierr, 0);
-  EXPECT_EQ(out, nullptr);
-  EXPECT_EQ(report.failure, comm_rank() == 1 ? "no projection for vertex 17" : "");
-  DMDestroy(&dm);
+  const Rounds r = run_on_box_quietly(10, fails_on_rank_1, 2, 6);
+  EXPECT_NE(r.ierr, 0);
+  EXPECT_EQ(r.report.failure, comm_rank() == 1 ? "no projection for vertex 17" : "");
 }
 
 TEST(PartitionRounds, RoundsOutOfRangeAreRefused) {
-  const Mesh box = test::decorated_box(4);
-  DM dm = test::distributed_from_root(box);
-  DM out = nullptr;
-  PartitionRounds report;
   auto idle = [](PartitionInterior&, int) { return PassResult(); };
-  PetscPushErrorHandler(PetscReturnErrorHandler, nullptr);
-  EXPECT_NE(run_partition_rounds(dm, idle, 0, 4, &out, &report), 0);
-  EXPECT_NE(run_partition_rounds(dm, idle, 3, 2, &out, &report), 0);
-  PetscPopErrorHandler();
-  EXPECT_EQ(out, nullptr);
-  DMDestroy(&dm);
+  EXPECT_NE(run_on_box_quietly(4, idle, 0, 4).ierr, 0);
+  EXPECT_NE(run_on_box_quietly(4, idle, 3, 2).ierr, 0);
 }
 
 }  // namespace
