@@ -92,6 +92,8 @@ std::string DistributedReprojectReport::summary() const {
   for (std::int64_t c : rounds.changes) os << " " << c;
   os << "; left for a later round (frozen or declined):";
   for (std::int64_t c : rounds.left) os << " " << c;
+  os << "; DM rebuilt:";
+  for (char c : rounds.rebuilt) os << (c ? " yes" : " no (vertices moved)");
   os << "\nseconds per round, projection / DMPlex (extract, rebuild, move the interface):";
   for (std::size_t r = 0; r < rounds.pass_seconds.size(); ++r)
     os << " " << rounds.pass_seconds[r] << " / " << rounds.dm_seconds[r];

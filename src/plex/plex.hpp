@@ -104,6 +104,10 @@ struct PartitionRounds {
   // Per round, summed over the ranks.
   std::vector<std::int64_t> changes, left;
   std::vector<std::int64_t> frozen;  // frozen tets
+  // Per round: 1 when the DM was rebuilt. A round whose passes only moved
+  // vertices (no rank changed a tet, triangle, edge, tag, layer or vertex
+  // reference) keeps the DM's topology and gets the new coordinates.
+  std::vector<char> rebuilt;
   // Per round, wall seconds, the largest over the ranks: the pass; and the
   // DM work around it (extraction, rebuild, interface move).
   std::vector<double> pass_seconds, dm_seconds;
@@ -121,8 +125,8 @@ struct PartitionRounds {
 // round r + 1. Stops, once min_rounds (>= 1) have run, after a round that
 // left nothing on any rank or after two rounds in a row that changed
 // nothing; or after max_rounds (>= min_rounds). A round that changes
-// nothing is not rebuilt. *out gets the final DM (a new reference; dm is
-// not changed).
+// nothing is not rebuilt, nor one that only moves vertices (PartitionRounds::
+// rebuilt). *out gets the final DM (a new reference; dm is not changed).
 inline constexpr int kInterfaceShifts = 3;
 PetscErrorCode run_partition_rounds(DM dm, const LocalPass& pass, int min_rounds, int max_rounds, DM* out,
                                     PartitionRounds* report);

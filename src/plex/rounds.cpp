@@ -2,9 +2,12 @@
 // interiors, run the pass, rebuild, move the interface, repeat.
 #include <mpi.h>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <exception>
 #include <string>
+#include <vector>
 
 #include "base/log.hpp"
 #include "plex/local.hpp"
@@ -32,6 +35,80 @@ PetscErrorCode run_pass(const LocalPass& pass, PartitionInterior& part, int roun
   PetscFunctionReturn(0);
 }
 
+// What a pass must leave for the DM's topology and labels to stay right:
+// the live tets (sorted vertices, tag, layer), the triangles and feature
+// edges (sorted vertices, tag), and the vertices (live, reference).
+struct Topology {
+  std::vector<std::array<Index, 6>> tets;
+  std::vector<std::array<Index, 4>> tris;
+  std::vector<std::array<Index, 3>> edges;
+  std::vector<Index> verts;  // per vertex: reference, or kInvalid when dead
+  bool operator==(const Topology& o) const {
+    return tets == o.tets && tris == o.tris && edges == o.edges && verts == o.verts;
+  }
+};
+
+template <std::size_t N>
+void sort_first(std::array<Index, N>& a, std::size_t n) {
+  std::sort(a.begin(), a.begin() + n);
+}
+
+Topology topology_of(const PartitionInterior& part) {
+  const Mesh& m = part.mesh;
+  Topology t;
+  for (Index k = 0; k < m.num_tet_slots(); ++k) {
+    if (!m.tet_alive(k)) continue;
+    const Index* v = m.tet(k);
+    const Index layer = part.tet2layer.empty() ? -1 : part.tet2layer[k];
+    std::array<Index, 6> e{v[0], v[1], v[2], v[3], m.tet2tag.empty() ? 0 : m.tet2tag[k], layer};
+    sort_first(e, 4);
+    t.tets.push_back(e);
+  }
+  for (Index k = 0; k < m.num_tris(); ++k) {
+    std::array<Index, 4> e{m.tri(k)[0], m.tri(k)[1], m.tri(k)[2], m.tri2tag[k]};
+    sort_first(e, 3);
+    t.tris.push_back(e);
+  }
+  for (Index k = 0; k < m.num_edges(); ++k) {
+    std::array<Index, 3> e{m.edge2verts[2 * k], m.edge2verts[2 * k + 1], m.edge2tag[k]};
+    sort_first(e, 2);
+    t.edges.push_back(e);
+  }
+  std::sort(t.tets.begin(), t.tets.end());
+  std::sort(t.tris.begin(), t.tris.end());
+  std::sort(t.edges.begin(), t.edges.end());
+  for (Index v = 0; v < m.num_verts(); ++v)
+    t.verts.push_back(m.vert_alive(v) ? (m.vert2ref.empty() ? 0 : m.vert2ref[v]) : kInvalid);
+  return t;
+}
+
+// A clone of dm (the same topology and labels) whose local vertex i sits at
+// m's vertex i: for a pass that only moved vertices.
+PetscErrorCode with_coordinates(DM dm, const Mesh& m, DM* moved) {
+  Vec coords, copy;
+  PetscSection section;
+  PetscScalar* x;
+  PetscInt vStart, vEnd;
+  PetscFunctionBeginUser;
+  PetscCall(DMClone(dm, moved));
+  PetscCall(DMGetCoordinatesLocal(dm, &coords));
+  PetscCall(DMGetCoordinateSection(dm, &section));
+  PetscCall(VecDuplicate(coords, &copy));
+  PetscCall(VecCopy(coords, copy));
+  PetscCall(DMPlexGetDepthStratum(dm, 0, &vStart, &vEnd));
+  PetscCall(VecGetArray(copy, &x));
+  for (PetscInt v = vStart; v < vEnd; ++v) {
+    PetscInt off;
+    PetscCall(PetscSectionGetOffset(section, v, &off));
+    const Vec3 p = m.point(static_cast<Index>(v - vStart));
+    for (int d = 0; d < 3; ++d) x[off + d] = p[d];
+  }
+  PetscCall(VecRestoreArray(copy, &x));
+  PetscCall(DMSetCoordinatesLocal(*moved, copy));
+  PetscCall(VecDestroy(&copy));
+  PetscFunctionReturn(0);
+}
+
 std::int64_t count_frozen(const PartitionInterior& part) {
   std::int64_t n = 0;
   for (Index t = 0; t < part.mesh.num_tet_slots(); ++t) n += part.mesh.tet_alive(t) && part.tet2frozen[t];
@@ -56,6 +133,8 @@ PetscErrorCode run_partition_rounds(DM dm, const LocalPass& pass, int min_rounds
     const Clock::time_point start = Clock::now();
     PartitionInterior part;
     PetscErrorCode ierr = extract_partition_interior(cur, &part);
+    Topology before;
+    if (!ierr) PetscCallCXX(before = topology_of(part));
     PassResult result;
     double seconds[2] = {0, 0};  // pass, DM work
     const Clock::time_point pass_start = Clock::now();
@@ -64,17 +143,20 @@ PetscErrorCode run_partition_rounds(DM dm, const LocalPass& pass, int min_rounds
     ierr = detail::agree(comm, ierr);
     if (ierr) PetscCall(DMDestroy(&cur));
     PetscCall(ierr);
-    std::int64_t counts[3] = {result.changes, result.left, count_frozen(part)};
-    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, counts, 3, MPI_INT64_T, MPI_SUM, comm));
+    bool moved_only = false;
+    if (result.changes > 0) PetscCallCXX(moved_only = topology_of(part) == before);
+    std::int64_t counts[4] = {result.changes, result.left, count_frozen(part), moved_only || !result.changes ? 0 : 1};
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, counts, 4, MPI_INT64_T, MPI_SUM, comm));
     PetscCallCXX(report->changes.push_back(counts[0]));
     PetscCallCXX(report->left.push_back(counts[1]));
     PetscCallCXX(report->frozen.push_back(counts[2]));
-    if (counts[0] > 0) {  // the mesh changed: rebuild it
-      DM rebuilt = nullptr;
-      ierr = rebuild_distributed(comm, part, &rebuilt);
+    PetscCallCXX(report->rebuilt.push_back(counts[3] > 0 ? 1 : 0));
+    if (counts[0] > 0) {  // the mesh changed: rebuild it, or only move its vertices
+      DM next = nullptr;
+      ierr = counts[3] > 0 ? rebuild_distributed(comm, part, &next) : with_coordinates(cur, part.mesh, &next);
       PetscCall(DMDestroy(&cur));
       PetscCall(ierr);
-      cur = rebuilt;
+      cur = next;
     }
     const bool stalled = round > 0 && counts[0] == 0 && report->changes[round - 1] == 0;
     const bool last = round + 1 == max_rounds || (round + 1 >= min_rounds && (counts[1] == 0 || stalled));

@@ -77,6 +77,8 @@ TEST(DistributedReproject, RefinedSphereGoesBackOntoTheSphere) {
   EXPECT_GT(p.report.rounds.left[0], 0);
   EXPECT_GT(p.report.rounds.changes[1], 0);
   EXPECT_EQ(p.report.rounds.left[1], 0);
+  // Every move kept its ball's connectivity: the DM only got new coordinates.
+  EXPECT_EQ(p.report.rounds.rebuilt, (std::vector<char>{0, 0}));
   EXPECT_EQ(p.report.totals.final_status.declined(), 0);
   EXPECT_EQ(p.report.totals.ridges_left, 0);
   if (comm_rank() == 0) {
@@ -104,6 +106,7 @@ TEST(DistributedReproject, ThroughAThinLayerOfAspectRatio1e4) {
   EXPECT_LT(p.report.after_max, 1e-12);
   EXPECT_GT(p.report.totals.removed_vertices, 0);  // layer points in the way were swallowed
   EXPECT_GT(p.report.rounds.changes[1], 0);
+  EXPECT_EQ(p.report.rounds.rebuilt[0], 1);  // so the DM was rebuilt
   EXPECT_EQ(p.report.totals.final_status.declined(), 0);
   if (comm_rank() == 0) {
     EXPECT_LE(sphere_error(p.gathered), 1e-12);

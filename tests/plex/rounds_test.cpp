@@ -3,6 +3,7 @@
 // that fails on one rank fails the rounds on every rank.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <vector>
 
 #include "base/error.hpp"
@@ -56,6 +57,11 @@ Rounds run_on_box(int n, const LocalPass& pass, int min_rounds, int max_rounds) 
   } else {
     EXPECT_EQ(out, nullptr);
   }
+  Mesh input;  // the rounds leave their input DM as it was
+  EXPECT_EQ(dmplex_to_mesh(dm, &input), 0);
+  if (comm_rank() == 0) {
+    EXPECT_EQ(test::canonical_difference(input, r.box), "");
+  }
   DMDestroy(&out);
   DMDestroy(&dm);
   return r;
@@ -98,6 +104,51 @@ TEST(PartitionRounds, EveryVertexIsFreeInSomeRoundAndTheMeshComesBackWhole) {
     EXPECT_EQ(never_free, 0);
   }
   expect_whole_on_root(r);
+}
+
+// A pass that only moves vertices: every free vertex moves once by the same
+// small vector, so after the rounds the mesh is the box translated.
+constexpr double kShift = 1e-3;
+PassResult translate_free_vertices(PartitionInterior& part, int /*round*/) {
+  Mesh& m = part.mesh;
+  std::vector<char> in_frozen(m.num_verts(), 0);
+  for (Index t = 0; t < m.num_tet_slots(); ++t)
+    if (m.tet_alive(t) && part.tet2frozen[t])
+      for (int k = 0; k < 4; ++k) in_frozen[m.tet(t)[k]] = 1;
+  PassResult result;
+  for (Index v = 0; v < m.num_verts(); ++v) {
+    // Moved ones are off the lattice of spacing 0.1 in x.
+    const double x = m.vert2coords[3 * v];
+    if (std::abs(x * 10 - std::round(x * 10)) > 1e-9) continue;
+    if (in_frozen[v]) {
+      ++result.left;
+    } else {
+      m.vert2coords[3 * v] += kShift;
+      ++result.changes;
+    }
+  }
+  return result;
+}
+
+TEST(PartitionRounds, RoundsThatOnlyMoveVerticesKeepTheTopologyAndAreNotRebuilt) {
+  Mesh translated = test::decorated_box(10);
+  for (Index v = 0; v < translated.num_verts(); ++v) translated.vert2coords[3 * v] += kShift;
+  Rounds r = run_on_box(10, translate_free_vertices, 1, 6);
+  ASSERT_EQ(r.ierr, 0);
+  ASSERT_EQ(r.report.changes.size(), 2u);
+  EXPECT_EQ(r.report.rebuilt, (std::vector<char>{0, 0}));
+  EXPECT_EQ(r.report.left[1], 0);
+  EXPECT_EQ(r.report.changes[0] + r.report.changes[1], r.box.num_verts());
+  if (comm_rank() == 0) {
+    EXPECT_EQ(test::canonical_difference(r.gathered, translated), "");
+  }
+}
+
+// The mark pass changes vertex references: a topology change, so rebuilt.
+TEST(PartitionRounds, ARoundThatChangesALabelIsRebuilt) {
+  const Rounds r = run_on_box(10, mark_free_vertices, 1, 6);
+  ASSERT_EQ(r.ierr, 0);
+  EXPECT_EQ(r.report.rebuilt, (std::vector<char>{1, 1}));
 }
 
 // On a mesh a few cells across, moving the interface by three layers can
