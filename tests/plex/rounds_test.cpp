@@ -45,6 +45,7 @@ struct Rounds {
   PetscErrorCode ierr = 0;
   PartitionRounds report;
   Mesh box, gathered;  // gathered: rank 0, when the rounds ran
+  double max_x = 0;    // the largest x in the result's global coordinate vector
 };
 Rounds run_on_box(int n, const LocalPass& pass, int min_rounds, int max_rounds) {
   Rounds r;
@@ -54,6 +55,9 @@ Rounds run_on_box(int n, const LocalPass& pass, int min_rounds, int max_rounds) 
   if (!r.ierr) {
     EXPECT_EQ(test::check_dm(out), 0);
     EXPECT_EQ(dmplex_to_mesh(out, &r.gathered), 0);
+    Vec coords = nullptr;
+    EXPECT_EQ(DMGetCoordinates(out, &coords), 0);
+    EXPECT_EQ(VecStrideMax(coords, 0, nullptr, &r.max_x), 0);
   } else {
     EXPECT_EQ(out, nullptr);
   }
@@ -142,6 +146,7 @@ TEST(PartitionRounds, RoundsThatOnlyMoveVerticesKeepTheTopologyAndAreNotRebuilt)
   if (comm_rank() == 0) {
     EXPECT_EQ(test::canonical_difference(r.gathered, translated), "");
   }
+  EXPECT_EQ(r.max_x, 1 + kShift);  // the global coordinates moved too
 }
 
 // The mark pass changes vertex references: a topology change, so rebuilt.
