@@ -1,5 +1,6 @@
 // lamina project MESH --cad MODEL [-o OUT]: moves every surface vertex onto
 // its CAD entity with the reinsertion operator (adapt/reproject.hpp).
+#include <exception>
 #include <iostream>
 #include <memory>
 
@@ -109,6 +110,8 @@ Model load_model(const Context& ctx, const Mesh& m, const std::string& path, con
     }
   } catch (const Error& e) {
     message = e.what();
+  } catch (const std::exception& e) {  // every rank must reach agree_or_throw
+    message = std::string("internal error loading the model: ") + e.what();
   }
   agree_or_throw(message);
   if (!occ) return model;

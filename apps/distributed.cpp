@@ -5,6 +5,7 @@
 #include <petscdmplex.h>
 
 #include <cstdint>
+#include <exception>
 #include <limits>
 
 #include "base/error.hpp"
@@ -226,6 +227,8 @@ void on_root(const Context& ctx, const std::function<void()>& fn) {
       fn();
     } catch (const Error& e) {
       message = e.what();
+    } catch (const std::exception& e) {  // e.g. out of memory: the others must not wait for rank 0
+      message = std::string("internal error on rank 0: ") + e.what();
     }
   }
   agree_or_throw(message);

@@ -25,7 +25,8 @@ MeshInfo distributed_info(const Context& ctx, const std::string& path, bool want
 // when none) is empty everywhere; if not, every rank throws Error with the
 // message of the lowest rank that failed.
 void agree_or_throw(const std::string& message);
-// Collective. Runs fn on rank 0; an Error it throws is thrown on every rank.
+// Collective. Runs fn on rank 0; an Error it throws is thrown on every rank
+// (any other exception too, as an Error saying it is internal).
 void on_root(const Context& ctx, const std::function<void()>& fn);
 // Collective. Throws Error on every rank when ierr is non-zero on any.
 void petsc_check(PetscErrorCode ierr, const char* what);
