@@ -57,6 +57,13 @@ PetscErrorCode label_join(DM dm, const char* name, PetscInt n, const PetscInt pt
 // to a collective call alone.
 PetscErrorCode agree(MPI_Comm comm, PetscErrorCode ierr);
 
+// Not collective. Gives dm (a fresh DMPLEX of dimension 3) the interpolated
+// topology of nc tets on nv vertices: cells[4c..4c+3] are vertex numbers in
+// DMPlex orientation. Points: cells [0, nc), vertices [nc, nc + nv), then
+// faces, then edges, numbered, arranged and oriented as DMPlexInterpolate
+// does (interpolate.cpp). No coordinates.
+PetscErrorCode build_interpolated_tets(DM dm, PetscInt nc, PetscInt nv, const PetscInt cells[]);
+
 // The cell label of the boundary-layer index (values >= 0; -1: none).
 constexpr const char* kLayerLabel = "lamina_layer";
 

@@ -2,9 +2,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <string>
+#include <vector>
 
 #include "mesh/check.hpp"
 #include "mesh/generate.hpp"
+#include "plex/local.hpp"
 #include "plex/plex.hpp"
 #include "plex_test_util.hpp"
 
@@ -187,6 +190,59 @@ TEST(PlexConvert, TriangleOffTheMeshIsAnError) {
   PetscPopErrorHandler();
   EXPECT_NE(ierr, 0);
   DMDestroy(&dm);
+}
+
+// Our face and edge numbering (detail::build_interpolated_tets, which
+// mesh_to_dmplex uses) gives the very DM PETSc's interpolation gives: the
+// same points, cones, cone orientations and cell types.
+std::string interpolation_difference(const Mesh& m) {
+  std::vector<PetscInt> cells;
+  for (Index t = 0; t < m.num_tet_slots(); ++t) {
+    if (!m.tet_alive(t)) continue;
+    const Index* v = m.tet(t);
+    cells.insert(cells.end(), {v[1], v[0], v[2], v[3]});
+  }
+  const PetscInt nc = static_cast<PetscInt>(cells.size() / 4), nv = m.num_verts();
+  DM ref = nullptr, ours = nullptr;
+  EXPECT_EQ(DMPlexCreateFromCellListPetsc(PETSC_COMM_SELF, 3, nc, nv, 4, PETSC_TRUE, cells.data(), 3,
+                                          m.vert2coords.data(), &ref), 0);
+  EXPECT_EQ(DMCreate(PETSC_COMM_SELF, &ours), 0);
+  EXPECT_EQ(DMSetType(ours, DMPLEX), 0);
+  EXPECT_EQ(DMSetDimension(ours, 3), 0);
+  EXPECT_EQ(detail::build_interpolated_tets(ours, nc, nv, cells.data()), 0);
+  EXPECT_EQ(DMPlexBuildCoordinatesFromCellList(ours, 3, m.vert2coords.data()), 0);
+  EXPECT_EQ(test::check_dm(ours), 0);
+  PetscInt a0, a1, b0, b1;
+  DMPlexGetChart(ref, &a0, &a1);
+  DMPlexGetChart(ours, &b0, &b1);
+  std::string diff;
+  if (a0 != b0 || a1 != b1) diff = "charts differ";
+  for (PetscInt p = a0; diff.empty() && p < a1; ++p) {
+    PetscInt na, nb;
+    const PetscInt *ca, *cb, *oa, *ob;
+    DMPolytopeType ta, tb;
+    DMPlexGetConeSize(ref, p, &na);
+    DMPlexGetConeSize(ours, p, &nb);
+    DMPlexGetCone(ref, p, &ca);
+    DMPlexGetCone(ours, p, &cb);
+    DMPlexGetConeOrientation(ref, p, &oa);
+    DMPlexGetConeOrientation(ours, p, &ob);
+    DMPlexGetCellType(ref, p, &ta);
+    DMPlexGetCellType(ours, p, &tb);
+    bool same = na == nb && ta == tb;
+    for (PetscInt i = 0; same && i < na; ++i) same = ca[i] == cb[i] && oa[i] == ob[i];
+    if (!same) diff = "point " + std::to_string(p) + " differs";
+  }
+  DMDestroy(&ref);
+  DMDestroy(&ours);
+  return diff;
+}
+
+TEST(PlexConvert, OwnInterpolationIsPetscInterpolation) {
+  EXPECT_EQ(interpolation_difference(generate_box(3)), "");
+  SphereCaseOptions o;
+  o.n = 6;
+  EXPECT_EQ(interpolation_difference(generate_sphere_in_box(o)), "");  // curved, mixed tet orientations
 }
 
 }  // namespace
