@@ -262,6 +262,19 @@ mpi)
   expect_grep 'after 0$' proj.out
   expect_grep 'declined 0 ' proj.out
   expect_exit 0 proj-check.out "$lamina" check proj.msh
+  # A layered hybrid mesh on 2 ranks: the prisms are not carried (said so),
+  # the layer index is, and the result is valid.
+  expect_exit 0 layers.out "$lamina" layers s.msh --wall sphere --layers 2 --first-height 1e-3 --hybrid -o l.msh
+  expect_exit 0 proj-l.out mpirun2 "$lamina" project l.msh --cad s.msh -o proj-l.msh
+  expect_grep 'prism/pyramid records of the input are not carried under mpiexec' proj-l.out
+  expect_exit 0 proj-l-check.out "$lamina" check proj-l.msh
+  expect_exit 0 proj-l-info.out "$lamina" info --json proj-l.msh
+  expect_grep '"prisms": 0' proj-l-info.out
+  # The layer index came through: new layers are refused without --replace-layers.
+  expect_exit 2 proj-l-again.out "$lamina" layers proj-l.msh --wall sphere --layers 2 --first-height 1e-3 -o again.msh
+  expect_grep 'already has boundary layers \([1-9][0-9]* layer points' proj-l-again.out
+  expect_exit 0 proj-l-replace.out "$lamina" layers proj-l.msh --wall sphere --layers 2 --first-height 1e-3 \
+    --replace-layers -o again.msh
   expect_exit 2 proj-missing.out mpirun2 "$lamina" project s.msh --cad missing.stp
   expect_grep 'missing\.stp' proj-missing.out
   n_err=$(grep -c 'error:' proj-missing.out)
