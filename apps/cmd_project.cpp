@@ -76,12 +76,9 @@ bool is_mesh_file(const std::string& path) {
 void bcast_tag2face(geom::TagMapping& mapping) {
   std::vector<Index> pairs;
   for (const auto& kv : mapping.tag2face) pairs.insert(pairs.end(), {kv.first, kv.second});
-  int n = static_cast<int>(pairs.size());
-  MPI_Bcast(&n, 1, MPI_INT, 0, PETSC_COMM_WORLD);
-  pairs.resize(n);
-  if (n > 0) MPI_Bcast(pairs.data(), n * static_cast<int>(sizeof(Index)), MPI_BYTE, 0, PETSC_COMM_WORLD);
+  bcast_indices(pairs);
   mapping.tag2face.clear();
-  for (int k = 0; k + 1 < n; k += 2) mapping.tag2face[pairs[k]] = pairs[k + 1];
+  for (std::size_t k = 0; k + 1 < pairs.size(); k += 2) mapping.tag2face[pairs[k]] = pairs[k + 1];
 }
 
 // The model as seen through mesh tags; `owned` keeps what it refers to.

@@ -29,10 +29,7 @@ void bcast_string(std::string& s, int root) {
 std::vector<Index> bcast_tags(const std::vector<TagCount>& tags) {
   std::vector<Index> out;
   for (const auto& t : tags) out.push_back(t.tag);
-  int n = static_cast<int>(out.size());
-  MPI_Bcast(&n, 1, MPI_INT, 0, world());
-  out.resize(n);
-  if (n > 0) MPI_Bcast(out.data(), n, MPI_INT, 0, world());
+  bcast_indices(out);
   return out;
 }
 
@@ -206,6 +203,14 @@ void petsc_check(PetscErrorCode ierr, const char* what) {
   int failed = ierr != 0, any = 0;
   MPI_Allreduce(&failed, &any, 1, MPI_INT, MPI_MAX, world());
   if (any) throw_error("PETSc failed in ", what);
+}
+
+void bcast_indices(std::vector<Index>& v) {
+  static_assert(sizeof(Index) == sizeof(std::int32_t), "Index is sent as MPI_INT32_T");
+  int n = static_cast<int>(v.size());
+  MPI_Bcast(&n, 1, MPI_INT, 0, world());
+  v.resize(n);
+  if (n > 0) MPI_Bcast(v.data(), n, MPI_INT32_T, 0, world());
 }
 
 void agree_or_throw(const std::string& message) {

@@ -21,6 +21,8 @@ namespace lamina::cli {
 // (the same message on rank 0) when the file cannot be read or PETSc fails.
 MeshInfo distributed_info(const Context& ctx, const std::string& path, bool want_quality);
 
+// Collective. Rank 0's v on every rank.
+void bcast_indices(std::vector<Index>& v);
 // Collective. Every rank learns whether `message` (this rank's error, empty
 // when none) is empty everywhere; if not, every rank throws Error with the
 // message of the lowest rank that failed.

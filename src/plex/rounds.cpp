@@ -109,6 +109,15 @@ PetscErrorCode with_coordinates(DM dm, const Mesh& m, DM* moved) {
   PetscFunctionReturn(0);
 }
 
+// *cur is replaced by next (made with error ierr): destroyed either way.
+PetscErrorCode replace(DM* cur, PetscErrorCode ierr, DM next) {
+  PetscFunctionBeginUser;
+  PetscCall(DMDestroy(cur));
+  PetscCall(ierr);
+  *cur = next;
+  PetscFunctionReturn(0);
+}
+
 std::int64_t count_frozen(const PartitionInterior& part) {
   std::int64_t n = 0;
   for (Index t = 0; t < part.mesh.num_tet_slots(); ++t) n += part.mesh.tet_alive(t) && part.tet2frozen[t];
@@ -154,18 +163,14 @@ PetscErrorCode run_partition_rounds(DM dm, const LocalPass& pass, int min_rounds
     if (counts[0] > 0) {  // the mesh changed: rebuild it, or only move its vertices
       DM next = nullptr;
       ierr = counts[3] > 0 ? rebuild_distributed(comm, part, &next) : with_coordinates(cur, part.mesh, &next);
-      PetscCall(DMDestroy(&cur));
-      PetscCall(ierr);
-      cur = next;
+      PetscCall(replace(&cur, ierr, next));
     }
     const bool stalled = round > 0 && counts[0] == 0 && report->changes[round - 1] == 0;
     const bool last = round + 1 == max_rounds || (round + 1 >= min_rounds && (counts[1] == 0 || stalled));
     if (!last) {
       DM moved = nullptr;
       ierr = repartition_shift(cur, round % 2 == 0 ? PETSC_TRUE : PETSC_FALSE, &moved, kInterfaceShifts);
-      PetscCall(DMDestroy(&cur));
-      PetscCall(ierr);
-      cur = moved;
+      PetscCall(replace(&cur, ierr, moved));
     }
     seconds[1] = since(start) - seconds[0];
     PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, seconds, 2, MPI_DOUBLE, MPI_MAX, comm));

@@ -17,14 +17,21 @@ using test::comm_rank;
 
 constexpr Index kMark = 1000;  // added to the "Vertex Sets" value of a visited vertex
 
-// Marks the vertices of no frozen tet (the ones an operator may move);
-// left: the unmarked vertices of frozen tets.
-PassResult mark_free_vertices(PartitionInterior& part, int /*round*/) {
-  Mesh& m = part.mesh;
+// 1 for each vertex of a frozen tet (the vertices no operator may move).
+std::vector<char> vertices_of_frozen_tets(const PartitionInterior& part) {
+  const Mesh& m = part.mesh;
   std::vector<char> in_frozen(m.num_verts(), 0);
   for (Index t = 0; t < m.num_tet_slots(); ++t)
     if (m.tet_alive(t) && part.tet2frozen[t])
       for (int k = 0; k < 4; ++k) in_frozen[m.tet(t)[k]] = 1;
+  return in_frozen;
+}
+
+// Marks the vertices of no frozen tet (the ones an operator may move);
+// left: the unmarked vertices of frozen tets.
+PassResult mark_free_vertices(PartitionInterior& part, int /*round*/) {
+  Mesh& m = part.mesh;
+  const std::vector<char> in_frozen = vertices_of_frozen_tets(part);
   EXPECT_GT(m.num_live_tets(), 0) << "rank " << comm_rank() << " was emptied";
   PassResult result;
   for (Index v = 0; v < m.num_verts(); ++v) {
@@ -115,10 +122,7 @@ TEST(PartitionRounds, EveryVertexIsFreeInSomeRoundAndTheMeshComesBackWhole) {
 constexpr double kShift = 1e-3;
 PassResult translate_free_vertices(PartitionInterior& part, int /*round*/) {
   Mesh& m = part.mesh;
-  std::vector<char> in_frozen(m.num_verts(), 0);
-  for (Index t = 0; t < m.num_tet_slots(); ++t)
-    if (m.tet_alive(t) && part.tet2frozen[t])
-      for (int k = 0; k < 4; ++k) in_frozen[m.tet(t)[k]] = 1;
+  const std::vector<char> in_frozen = vertices_of_frozen_tets(part);
   PassResult result;
   for (Index v = 0; v < m.num_verts(); ++v) {
     // Moved ones are off the lattice of spacing 0.1 in x.
