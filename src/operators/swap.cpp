@@ -26,6 +26,16 @@ double mean_ratio(const Mesh& m, const Quad& t) {
   return tet_mean_ratio(m.point(t[0]), m.point(t[1]), m.point(t[2]), m.point(t[3]));
 }
 
+// The swaps' quality of a quad: `measure`, or the mean ratio.
+double quality(const Mesh& m, const Quad& t, const TetMeasure* measure) {
+  return measure ? (*measure)(m, t) : mean_ratio(m, t);
+}
+
+double quality(const Mesh& m, Index t, const TetMeasure* measure) {
+  const Index* v = m.tet(t);
+  return quality(m, Quad{v[0], v[1], v[2], v[3]}, measure);
+}
+
 bool usable(const Mesh& m, Index t, Index tag, const FrozenSet* frozen, Status* why) {
   if (frozen && frozen->contains(t)) {
     *why = Status::Frozen;
@@ -76,13 +86,13 @@ bool shell_ring(const Mesh& m, Index a, Index b, const std::vector<Index>& shell
 // worst mean ratio of the tets (a, r_i, r_j, r_k), (b, r_k, r_j, r_i) over
 // its triangles (i < j < k) is largest. Fills tris (ring indices).
 double best_ring_triangulation(const Mesh& m, Index a, Index b, const std::vector<Index>& ring,
-                               std::vector<std::array<int, 3>>& tris) {
+                               const TetMeasure* measure, std::vector<std::array<int, 3>>& tris) {
   const int n = static_cast<int>(ring.size());
   double best[kMaxEdgeRemovalShell][kMaxEdgeRemovalShell];
   int split[kMaxEdgeRemovalShell][kMaxEdgeRemovalShell];
   auto tri_quality = [&](int i, int j, int k) {
     const Index ri = ring[i], rj = ring[j], rk = ring[k];
-    return std::min(mean_ratio(m, {a, ri, rj, rk}), mean_ratio(m, {b, rk, rj, ri}));
+    return std::min(quality(m, {a, ri, rj, rk}, measure), quality(m, {b, rk, rj, ri}, measure));
   };
   for (int gap = 1; gap < n; ++gap)
     for (int i = 0; i + gap < n; ++i) {
@@ -156,7 +166,7 @@ void replace_tets(Mesh& m, const std::vector<Index>& old, const std::vector<std:
   }
 }
 
-Status remove_edge(Mesh& m, Index a, Index b, const FrozenSet* frozen) {
+Status remove_edge(Mesh& m, Index a, Index b, const FrozenSet* frozen, const TetMeasure* measure) {
   if (a < 0 || b < 0 || a >= m.num_verts() || b >= m.num_verts() || a == b) return Status::InvalidInput;
   thread_local std::vector<Index> shell, ring;
   m.shell(a, b, shell);
@@ -167,12 +177,12 @@ Status remove_edge(Mesh& m, Index a, Index b, const FrozenSet* frozen) {
     if (!usable(m, t, m.tet2tag[shell[0]], frozen, &why)) return why;
     for (int i = 0; i < 4; ++i)  // the faces around the edge (those with a and b) must be interior
       if (m.tet(t)[i] != a && m.tet(t)[i] != b && !link_is_tet(m.mirror(t, i))) return Status::ConstrainedFace;
-    worst_old = std::min(worst_old, tet_mean_ratio(m, t));
+    worst_old = std::min(worst_old, quality(m, t, measure));
   }
   if (shell.size() < 3 || shell.size() > static_cast<std::size_t>(kMaxEdgeRemovalShell)) return Status::NoGain;
   if (!shell_ring(m, a, b, shell, ring)) return Status::ConstrainedFace;
   thread_local std::vector<std::array<int, 3>> tris;
-  if (!(best_ring_triangulation(m, a, b, ring, tris) > worst_old)) return Status::NoGain;
+  if (!(best_ring_triangulation(m, a, b, ring, measure, tris) > worst_old)) return Status::NoGain;
   thread_local std::vector<Quad> fresh;
   fresh.clear();
   for (const auto& t : tris) {
@@ -186,7 +196,7 @@ Status remove_edge(Mesh& m, Index a, Index b, const FrozenSet* frozen) {
   return Status::Applied;
 }
 
-Status swap_face(Mesh& m, Index t, int face, const FrozenSet* frozen) {
+Status swap_face(Mesh& m, Index t, int face, const FrozenSet* frozen, const TetMeasure* measure) {
   if (t < 0 || t >= m.num_tet_slots() || !m.tet_alive(t) || face < 0 || face > 3) return Status::InvalidInput;
   const FaceLink l = m.mirror(t, face);
   if (!link_is_tet(l)) return Status::ConstrainedFace;
@@ -204,10 +214,10 @@ Status swap_face(Mesh& m, Index t, int face, const FrozenSet* frozen) {
     Quad q = tv;
     q[i] = e;
     if (!positive(m, q)) return Status::Inverted;
-    worst_new = std::min(worst_new, mean_ratio(m, q));
+    worst_new = std::min(worst_new, quality(m, q, measure));
     fresh.push_back(q);
   }
-  const double worst_old = std::min(tet_mean_ratio(m, t), tet_mean_ratio(m, u));
+  const double worst_old = std::min(quality(m, t, measure), quality(m, u, measure));
   if (!(worst_new > worst_old)) return Status::NoGain;
   replace_tets(m, {t, u}, fresh);
   return Status::Applied;

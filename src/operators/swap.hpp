@@ -18,6 +18,15 @@
 
 namespace lamina {
 
+// The quality a swap maximises, of a positive tet given by its vertices
+// (the swaps' default: the Euclidean mean ratio). A metric-based
+// adaptation passes the mean ratio in its metric.
+class TetMeasure {
+ public:
+  virtual ~TetMeasure() = default;
+  virtual double operator()(const Mesh& m, const std::array<Index, 4>& tet) const = 0;
+};
+
 // Replaces the live tets `old` by tets with the vertices `fresh` (each
 // positive) that fill the same region: each external face of `old` must be
 // a face of exactly one new tet and the new tets' other faces must pair up.
@@ -36,13 +45,16 @@ constexpr int kMaxEdgeRemovalShell = 7;
 // b. Declines with Frozen (a shell tet is frozen), ConstrainedFace (the edge
 // lies on a boundary or region interface), NoGain (no better
 // triangulation, or a shell larger than kMaxEdgeRemovalShell), Inverted.
-Status remove_edge(Mesh& m, Index a, Index b, const FrozenSet* frozen = nullptr);
+// `measure` (null: the mean ratio) is the quality compared.
+Status remove_edge(Mesh& m, Index a, Index b, const FrozenSet* frozen = nullptr,
+                   const TetMeasure* measure = nullptr);
 
 // Swaps face `face` of tet t with the tet across it (2 -> 3): the new edge
 // joins their opposite vertices. Declines with ConstrainedFace (a boundary
 // triangle or region interface), Frozen, Inverted (the pair is not convex
-// across the face), NoGain.
-Status swap_face(Mesh& m, Index t, int face, const FrozenSet* frozen = nullptr);
+// across the face), NoGain. `measure` as for remove_edge.
+Status swap_face(Mesh& m, Index t, int face, const FrozenSet* frozen = nullptr,
+                 const TetMeasure* measure = nullptr);
 
 // Replaces tet t and its neighbours across its faces between tets (those
 // unfrozen and of t's region) by the star of a new vertex, for a tet no

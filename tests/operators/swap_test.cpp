@@ -146,6 +146,47 @@ TEST(Swap, FaceSwapOfANonConvexPairIsDeclined) {
   EXPECT_EQ(swap_face(m, 0, face == 0 ? 1 : 0), Status::ConstrainedFace);  // a hull face
 }
 
+// The mean ratio after stretching z by `factor`: what a metric with a small
+// size along z sees.
+class StretchedZ final : public TetMeasure {
+ public:
+  explicit StretchedZ(double factor) : factor_(factor) {}
+  double operator()(const Mesh& m, const std::array<Index, 4>& t) const override {
+    Vec3 p[4];
+    for (int i = 0; i < 4; ++i) {
+      p[i] = m.point(t[i]);
+      p[i][2] *= factor_;
+    }
+    return tet_mean_ratio(p[0], p[1], p[2], p[3]);
+  }
+
+ private:
+  double factor_;
+};
+
+TEST(Swap, TheMeasureDecidesBothSwaps) {
+  // three_around(0.3) seen with z stretched 5 times is three_around(1.5):
+  // the edge removal the mean ratio declines is a gain in that measure.
+  const StretchedZ stretched(5);
+  Mesh m = three_around(0.3);
+  ASSERT_EQ(remove_edge(m, 0, 1), Status::NoGain);
+  ASSERT_EQ(remove_edge(m, 0, 1, nullptr, &stretched), Status::Applied);
+  EXPECT_EQ(m.num_live_tets(), 2);
+  expect_valid(m);
+  // And the 2 -> 3 swap of two flat tets, a gain in the mean ratio, is not
+  // one when they are tall in the measure.
+  const double s = std::sqrt(3.0) / 2;
+  Mesh flat = closed_mesh({{1, 0, 0}, {-0.5, s, 0}, {-0.5, -s, 0}, {0, 0, 0.3}, {0, 0, -0.3}},
+                          {{0, 1, 2, 3}, {0, 2, 1, 4}});
+  const Mesh before = flat;
+  int face = -1;
+  for (int i = 0; i < 4; ++i)
+    if (link_is_tet(flat.mirror(0, i))) face = i;
+  EXPECT_EQ(swap_face(flat, 0, face, nullptr, &stretched), Status::NoGain);
+  EXPECT_TRUE(flat.same_content(before));
+  EXPECT_EQ(swap_face(flat, 0, face), Status::Applied);
+}
+
 TEST(Swap, EdgeRemovalOnAPerturbedBoxStaysValidAndOnlyImproves) {
   Mesh m = perturbed_box(7, 0.1);
   expect_valid(m);
