@@ -10,6 +10,7 @@
 #include "adapt/constraints.hpp"
 #include "base/log.hpp"
 #include "geometry/discrete.hpp"
+#include "geometry/ridge.hpp"
 
 namespace lamina {
 namespace {
@@ -51,9 +52,17 @@ struct Candidate {
   Index curve;  // Ridge: the curve to project on
 };
 
-// The candidate's target: on its curve (Ridge) or its surface.
+// The candidate's target: on its curve (Ridge) or its surface. A curve
+// point that is not on the ridge of the vertex's two surfaces means the
+// curve is another ridge's (the model numbers its curves unlike the mesh's
+// feature edges): the target is then where the two surfaces meet.
 geom::Projection project(const geom::Geometry& g, const Candidate& c, const Vec3& p) {
-  return c.constraint.motion == Motion::Ridge ? g.project_curve(c.curve, p) : g.project_surface(c.constraint.tag, p);
+  if (c.constraint.motion != Motion::Ridge) return g.project_surface(c.constraint.tag, p);
+  const geom::Projection onto = g.project_curve(c.curve, p);
+  const Index s0 = c.constraint.tag, s1 = c.constraint.tag2;
+  if (!onto.ok || s0 == s1 || !g.has_surface(s0) || !g.has_surface(s1)) return onto;
+  if (geom::curve_point_on_ridge(g, s0, s1, onto, p)) return onto;
+  return geom::project_to_ridge(g, s0, s1, p);
 }
 
 enum class Outcome { Moved, AlreadyOn, NoEntity, Declined, Swallowed };

@@ -15,6 +15,7 @@
 #include "io/mesh_io.hpp"
 #include "mesh/check.hpp"
 #include "mesh/classify.hpp"
+#include "mesh/generate.hpp"
 #include "mesh/quality.hpp"
 
 namespace lamina {
@@ -123,6 +124,37 @@ TEST(Reproject, DiscreteGeometryPullsPerturbedVerticesBack) {
   EXPECT_LT(r.after.max, 1e-12);
   EXPECT_EQ(r.final_status.declined(), 0);
   expect_valid(m);
+}
+
+TEST(Reproject, AWrongCurveMapLeavesAMeshOnItsModelUntouched) {
+  // A box on its model, but every ridge mapped to the next box edge's line
+  // (as when a model numbers its curves unlike the mesh's feature edges):
+  // the curve points are not on the ridge, so the vertices go where their
+  // two planes meet, which is where they are.
+  Mesh m = generate_box(3, {-1, -1, -1}, {1, 1, 1});
+  const Mesh before = m;
+  ReprojectOptions o;
+  const geom::AnalyticGeometry g = test::sphere_box_model(&o.ridge_curves);
+  for (auto& kv : o.ridge_curves) kv.second = 101 + (kv.second - 101 + 1) % 12;
+  // The wrong curves are far from the ridge vertices (the test can fail).
+  classify_vertices(m);
+  const auto vert2constraint = vertex_constraints(m);
+  double farthest = 0;
+  for (Index v = 0; v < m.num_verts(); ++v) {
+    const MoveConstraint& c = vert2constraint[v];
+    if (c.motion != Motion::Ridge) continue;
+    const Index curve = o.ridge_curves.at({std::min(c.tag, c.tag2), std::max(c.tag, c.tag2)});
+    const geom::Projection q = g.project_curve(curve, m.point(v));
+    farthest = std::max(farthest, q.distance);
+  }
+  ASSERT_GT(farthest, 1);
+  const ReprojectReport r = reproject_surface(m, g, o);
+  std::cout << r.summary();
+  EXPECT_EQ(r.moved, 0);
+  EXPECT_EQ(r.removed_vertices, 0);
+  EXPECT_LT(r.after.max, 1e-12);
+  std::string why;
+  EXPECT_TRUE(m.same_content(before, &why)) << why;
 }
 
 TEST(Reproject, CornersNeverMoveAndMissingEntitiesAreCounted) {
