@@ -1,1 +1,2 @@
 lamina_folder_library(lamina_adapt DEPS lamina_operators lamina_geometry lamina_io)
+target_link_libraries(lamina_adapt PRIVATE Eigen3::Eigen)

@@ -1,0 +1,109 @@
+#include "adapt/metric.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+
+#include "base/error.hpp"
+#include "mesh/vec3.hpp"
+
+namespace lamina {
+namespace {
+
+Eigen::Matrix3d to_matrix(const Metric& m) {
+  Eigen::Matrix3d a;
+  a << m[0], m[1], m[3], m[1], m[2], m[4], m[3], m[4], m[5];
+  return a;
+}
+
+Metric from_matrix(const Eigen::Matrix3d& a) {
+  return {a(0, 0), 0.5 * (a(1, 0) + a(0, 1)), a(1, 1), 0.5 * (a(2, 0) + a(0, 2)), 0.5 * (a(2, 1) + a(1, 2)), a(2, 2)};
+}
+
+// f applied to the eigenvalues of a symmetric matrix.
+template <class F>
+Eigen::Matrix3d spectral(const Eigen::Matrix3d& a, F f) {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(a);
+  Eigen::Vector3d d = eig.eigenvalues();
+  for (int i = 0; i < 3; ++i) d[i] = f(d[i]);
+  return eig.eigenvectors() * d.asDiagonal() * eig.eigenvectors().transpose();
+}
+
+}  // namespace
+
+Metric metric_from_sizes(const std::array<Vec3, 3>& axes, const Vec3& h) {
+  Metric m{0, 0, 0, 0, 0, 0};
+  for (int k = 0; k < 3; ++k) {
+    const Vec3& e = axes[k];
+    const double s = 1.0 / (h[k] * h[k]);
+    m[0] += s * e[0] * e[0];
+    m[1] += s * e[1] * e[0];
+    m[2] += s * e[1] * e[1];
+    m[3] += s * e[2] * e[0];
+    m[4] += s * e[2] * e[1];
+    m[5] += s * e[2] * e[2];
+  }
+  return m;
+}
+
+Metric isotropic_metric(double h) { return {1 / (h * h), 0, 1 / (h * h), 0, 0, 1 / (h * h)}; }
+
+double metric_norm2(const Metric& m, const Vec3& v) {
+  return m[0] * v[0] * v[0] + m[2] * v[1] * v[1] + m[5] * v[2] * v[2] +
+         2 * (m[1] * v[0] * v[1] + m[3] * v[0] * v[2] + m[4] * v[1] * v[2]);
+}
+
+double metric_det(const Metric& m) {
+  return m[0] * (m[2] * m[5] - m[4] * m[4]) - m[1] * (m[1] * m[5] - m[4] * m[3]) + m[3] * (m[1] * m[4] - m[2] * m[3]);
+}
+
+bool metric_is_spd(const Metric& m) {
+  for (double x : m)
+    if (!std::isfinite(x)) return false;
+  return m[0] > 0 && m[0] * m[2] - m[1] * m[1] > 0 && metric_det(m) > 0;
+}
+
+double metric_edge_length(const Metric& a, const Metric& b, const Vec3& v) {
+  const double la = std::sqrt(metric_norm2(a, v)), lb = std::sqrt(metric_norm2(b, v));
+  if (std::abs(la - lb) > 1e-3) return (la - lb) / std::log(la / lb);
+  return 0.5 * (la + lb);
+}
+
+double metric_mean_ratio(const std::array<Vec3, 4>& p, const std::array<const Metric*, 4>& m) {
+  const Metric* best = m[0];
+  double best_det = metric_det(*m[0]);
+  for (int i = 1; i < 4; ++i) {
+    const double d = metric_det(*m[i]);
+    if (d > best_det) best_det = d, best = m[i];
+  }
+  const Vec3 e1 = sub(p[1], p[0]), e2 = sub(p[2], p[0]), e3 = sub(p[3], p[0]);
+  const double volume = dot(e1, cross(e2, e3)) / 6.0;
+  double lsq = 0;
+  for (const auto& e : kEdgeVerts) lsq += metric_norm2(*best, sub(p[e[1]], p[e[0]]));
+  lsq /= 6.0;
+  if (!(lsq > 0)) return 0;
+  const double v_eq = std::sqrt(2.0) / 12.0;
+  const double vm = std::abs(volume) * std::sqrt(best_det) / v_eq;
+  const double q = std::cbrt(vm * vm) / lsq;
+  return volume < 0 ? -q : q;
+}
+
+Metric interpolate_metric(const Metric* const* m, const double* w, int n) {
+  Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < n; ++i) sum += w[i] * spectral(to_matrix(*m[i]), [](double x) { return std::log(x); });
+  return from_matrix(spectral(sum, [](double x) { return std::exp(x); }));
+}
+
+void check_metric_field(const Mesh& m, const std::vector<double>& vert2metric, const std::string& source) {
+  if (vert2metric.size() != 6 * static_cast<std::size_t>(m.num_verts()))
+    throw_error(source, ": the metric has ", vert2metric.size() / 6.0, " values (6 per vertex) for a mesh of ",
+                m.num_verts(), " vertices");
+  for (Index v = 0; v < m.num_verts(); ++v) {
+    if (!m.vert_alive(v)) continue;
+    const Metric x = metric_at(vert2metric, v);
+    if (!metric_is_spd(x))
+      throw_error(source, ": vertex ", v + 1, ": the metric (", x[0], ' ', x[1], ' ', x[2], ' ', x[3], ' ', x[4], ' ',
+                  x[5], ") is not symmetric positive definite");
+  }
+}
+
+}  // namespace lamina
