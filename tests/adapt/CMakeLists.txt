@@ -1,10 +1,12 @@
 find_program(LAMINA_GMSH_EXE gmsh REQUIRED)
 set(LAMINA_M6_STEP ${PROJECT_SOURCE_DIR}/../shared/cases/onera-m6-sharp-te.stp CACHE FILEPATH "ONERA M6 STEP model for the cad tests")
+set(LAMINA_UGAWG_DIR ${PROJECT_SOURCE_DIR}/../shared/cases/ugawg CACHE PATH "UGAWG adaptation benchmark inputs")
 file(GLOB LAMINA_ADAPT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(src ${LAMINA_ADAPT_TESTS})
   get_filename_component(name ${src} NAME_WE)
   lamina_add_test(NAME adapt_${name} SOURCES ${src} LIBS lamina_adapt)
-  target_compile_definitions(adapt_${name} PRIVATE LAMINA_GMSH="${LAMINA_GMSH_EXE}" LAMINA_M6_STEP="${LAMINA_M6_STEP}")
+  target_compile_definitions(adapt_${name} PRIVATE LAMINA_GMSH="${LAMINA_GMSH_EXE}" LAMINA_M6_STEP="${LAMINA_M6_STEP}"
+    LAMINA_UGAWG_DIR="${LAMINA_UGAWG_DIR}")
 endforeach()
 
 # `lamina project` on the ONERA M6 STEP (meshed by gmsh at test time).

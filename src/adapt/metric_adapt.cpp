@@ -1,0 +1,492 @@
+#include "adapt/metric_adapt.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+#include "base/error.hpp"
+#include "base/json.hpp"
+#include "geometry/ridge.hpp"
+#include "mesh/classify.hpp"
+#include "mesh/predicates.hpp"
+#include "mesh/vec3.hpp"
+#include "operators/collapse.hpp"
+#include "operators/swap.hpp"
+
+namespace lamina {
+namespace {
+
+using Edge = std::array<Index, 2>;
+using Quad = std::array<Index, 4>;
+
+// The distinct edges of the live tets, as sorted pairs.
+std::vector<Edge> mesh_edges(const Mesh& m) {
+  std::vector<Edge> edges;
+  edges.reserve(7 * static_cast<std::size_t>(m.num_live_tets()));
+  for (Index t = 0; t < m.num_tet_slots(); ++t) {
+    if (!m.tet_alive(t)) continue;
+    const Index* v = m.tet(t);
+    for (const auto& e : kEdgeVerts) edges.push_back({std::min(v[e[0]], v[e[1]]), std::max(v[e[0]], v[e[1]])});
+  }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  return edges;
+}
+
+double length(const Mesh& m, const std::vector<double>& f, Index a, Index b) {
+  return metric_edge_length(metric_at(f, a), metric_at(f, b), sub(m.point(b), m.point(a)));
+}
+
+double quality(const Mesh& m, const std::vector<double>& f, const Quad& q) {
+  const Metric ma = metric_at(f, q[0]), mb = metric_at(f, q[1]), mc = metric_at(f, q[2]), md = metric_at(f, q[3]);
+  return metric_mean_ratio({m.point(q[0]), m.point(q[1]), m.point(q[2]), m.point(q[3])}, {&ma, &mb, &mc, &md});
+}
+
+Quad quad_of(const Mesh& m, Index t) {
+  const Index* v = m.tet(t);
+  return {v[0], v[1], v[2], v[3]};
+}
+
+class MetricQuality final : public TetMeasure {
+ public:
+  explicit MetricQuality(const std::vector<double>& f) : f_(f) {}
+  double operator()(const Mesh& m, const Quad& q) const override { return quality(m, f_, q); }
+
+ private:
+  const std::vector<double>& f_;
+};
+
+int class_rank(VertexClass k) {
+  switch (k) {
+    case VertexClass::Interior: return 0;
+    case VertexClass::Surface: return 1;
+    case VertexClass::Ridge: return 2;
+    default: return 3;
+  }
+}
+
+class Adapter {
+ public:
+  Adapter(Mesh& m, std::vector<double>& f, const MetricAdaptOptions& o)
+      : m_(m), f_(f), o_(o), inserter_(m, o.reinsert), measure_(f) {
+    for (Index e = 0; e < m.num_edges(); ++e)
+      features_[key(m.edge2verts[2 * e], m.edge2verts[2 * e + 1])] = e;
+  }
+
+  void pass(MetricAdaptPass& p) {
+    if (o_.metric_function)
+      for (Index v = 0; v < m_.num_verts(); ++v)
+        if (m_.vert_alive(v)) set_metric(f_, v, o_.metric_function(m_.point(v)));
+    split(p);
+    collapse(p);
+    swap(p);
+    smooth(p);
+  }
+
+ private:
+  static Edge key(Index a, Index b) { return {std::min(a, b), std::max(a, b)}; }
+
+  Metric metric_between(const Vec3& x, Index a, Index b) const {
+    if (o_.metric_function) return o_.metric_function(x);
+    const Metric ma = metric_at(f_, a), mb = metric_at(f_, b);
+    const Metric* ms[2] = {&ma, &mb};
+    const double w[2] = {0.5, 0.5};
+    return interpolate_metric(ms, w, 2);
+  }
+
+  // The boundary triangles on edge (a, b), from its shell.
+  void edge_tris(Index a, Index b, std::vector<Index>& tris) const {
+    tris.clear();
+    for (Index t : shell_) {
+      const Index* v = m_.tet(t);
+      for (int i = 0; i < 4; ++i) {
+        if (v[i] == a || v[i] == b) continue;  // face i contains a and b
+        const FaceLink l = m_.mirror(t, i);
+        if (link_is_tri(l) && std::find(tris.begin(), tris.end(), link_tri_index(l)) == tris.end())
+          tris.push_back(link_tri_index(l));
+      }
+    }
+  }
+
+  // How the new point of edge (a, b) is constrained, and where the model
+  // puts it (`onto`, the midpoint when there is no model entity); false for
+  // an edge the inserter cannot split (non-manifold boundary).
+  bool split_plan(Index a, Index b, MoveConstraint& c, Vec3& onto) {
+    edge_tris(a, b, tris_);
+    const Vec3 mid = scale(add(m_.point(a), m_.point(b)), 0.5);
+    onto = mid;
+    const auto feature = features_.find(key(a, b));
+    if (tris_.empty()) {
+      if (feature != features_.end()) return false;  // a feature edge inside the volume
+      c = MoveConstraint::interior();
+      return true;
+    }
+    if (tris_.size() != 2) return false;
+    const Index t0 = m_.tri2tag[tris_[0]], t1 = m_.tri2tag[tris_[1]];
+    const geom::Geometry* g = o_.geometry;
+    geom::Projection pr;
+    if (t0 == t1 && feature == features_.end()) {
+      c = MoveConstraint::surface(t0);
+      if (g && g->has_surface(t0)) pr = g->project_surface(t0, mid, nullptr);
+    } else {
+      c = MoveConstraint::ridge(std::min(t0, t1), std::max(t0, t1));
+      if (g && t0 != t1) pr = geom::project_to_ridge(*g, t0, t1, mid);
+      else if (g && feature != features_.end() && g->has_curve(m_.edge2tag[feature->second]))
+        pr = g->project_curve(m_.edge2tag[feature->second], mid, nullptr);
+    }
+    if (pr.ok && finite(pr.point)) onto = pr.point;
+    return true;
+  }
+
+  // Splits (a, b) at its midpoint, then moves the new point onto the model
+  // (Algorithm 1: the move's cavity takes what is in the way) when it is off.
+  Status split_edge(Index a, Index b, MetricAdaptPass& p) {
+    m_.shell(a, b, shell_);
+    if (shell_.empty()) return Status::InvalidInput;
+    MoveConstraint c;
+    Vec3 onto;
+    if (!split_plan(a, b, c, onto)) return Status::Topology;
+    Index nv = kInvalid;
+    const Vec3 mid = scale(add(m_.point(a), m_.point(b)), 0.5);
+    const Status s = inserter_.insert_seeded(shell_, mid, c, nullptr, &nv);
+    if (s != Status::Applied) return s;
+    f_.resize(6 * static_cast<std::size_t>(m_.num_verts()));
+    set_metric(f_, nv, metric_between(mid, a, b));
+    m_.vert2class[nv] = c.motion == Motion::Interior  ? VertexClass::Interior
+                        : c.motion == Motion::Surface ? VertexClass::Surface
+                                                      : VertexClass::Ridge;
+    const auto feature = features_.find(key(a, b));
+    if (feature != features_.end()) {
+      const Index e = feature->second, tag = m_.edge2tag[e];
+      m_.edge2verts[2 * e] = a;
+      m_.edge2verts[2 * e + 1] = nv;
+      features_.erase(feature);
+      features_[key(a, nv)] = e;
+      features_[key(nv, b)] = m_.add_edge(nv, b, tag);
+    }
+    if (dist(onto, mid) > (o_.geometry ? o_.geometry->tolerance() : 0)) {
+      const Status moved = inserter_.move(nv, onto, c, nullptr);
+      p.projection_status.add(moved);
+      if (moved == Status::Applied && o_.metric_function) set_metric(f_, nv, o_.metric_function(onto));
+    }
+    return Status::Applied;
+  }
+
+  void split(MetricAdaptPass& p) {
+    std::vector<std::pair<double, Edge>> todo;
+    for (const Edge& e : mesh_edges(m_)) {
+      const double l = length(m_, f_, e[0], e[1]);
+      if (l > o_.split_length) todo.push_back({l, e});
+    }
+    std::sort(todo.begin(), todo.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
+    for (const auto& [l, e] : todo) {
+      if (!m_.vert_alive(e[0]) || !m_.vert_alive(e[1])) continue;
+      const Status s = split_edge(e[0], e[1], p);
+      if (s == Status::InvalidInput) continue;  // the edge is gone (an earlier cavity took it)
+      p.split_status.add(s);
+      p.splits += s == Status::Applied;
+    }
+  }
+
+  // The metric checks of collapsing v into u: no new edge longer than the
+  // split length, the worst new tet not below min(collapse_quality, worst old).
+  bool collapse_ok(Index v, Index u) {
+    m_.ball(v, ball_);
+    double worst_old = INFINITY, worst_new = INFINITY;
+    for (Index t : ball_) {
+      Quad q = quad_of(m_, t);
+      worst_old = std::min(worst_old, quality(m_, f_, q));
+      if (std::find(q.begin(), q.end(), u) != q.end()) continue;
+      for (Index& x : q) {
+        if (x == v) x = u;
+        else if (length(m_, f_, u, x) > o_.split_length) return false;
+      }
+      worst_new = std::min(worst_new, quality(m_, f_, q));
+    }
+    return worst_new > 0 && worst_new >= std::min(o_.collapse_quality, worst_old);
+  }
+
+  void collapse(MetricAdaptPass& p) {
+    std::vector<std::pair<double, Edge>> todo;
+    for (const Edge& e : mesh_edges(m_)) {
+      const double l = length(m_, f_, e[0], e[1]);
+      if (l < o_.collapse_length) todo.push_back({l, e});
+    }
+    std::sort(todo.begin(), todo.end());
+    const CollapseOptions co{o_.collapse_turn_deg};
+    for (const auto& item : todo) {
+      Index a = item.second[0], b = item.second[1];
+      if (!m_.vert_alive(a) || !m_.vert_alive(b)) continue;
+      m_.shell(a, b, shell_);
+      if (shell_.empty() || !(length(m_, f_, a, b) < o_.collapse_length)) continue;
+      if (class_rank(m_.vert2class[b]) < class_rank(m_.vert2class[a])) std::swap(a, b);
+      Status s = Status::Corner;
+      for (const Edge& vu : {Edge{a, b}, Edge{b, a}}) {
+        if (m_.vert2class[vu[0]] == VertexClass::Corner) continue;
+        if (!collapse_ok(vu[0], vu[1])) {
+          s = Status::NoGain;
+          continue;
+        }
+        s = collapse_vertex(m_, vu[0], vu[1], nullptr, co);
+        if (s == Status::Applied) break;
+      }
+      p.collapse_status.add(s);
+      p.collapses += s == Status::Applied;
+    }
+  }
+
+  void swap(MetricAdaptPass& p) {
+    std::vector<std::pair<double, Index>> bad;
+    for (Index t = 0; t < m_.num_tet_slots(); ++t) {
+      if (!m_.tet_alive(t)) continue;
+      const double q = quality(m_, f_, quad_of(m_, t));
+      if (q < o_.swap_quality) bad.push_back({q, t});
+    }
+    std::sort(bad.begin(), bad.end());
+    for (const auto& [q, t] : bad) {
+      if (!m_.tet_alive(t) || quality(m_, f_, quad_of(m_, t)) != q) continue;  // replaced already
+      const Quad v = quad_of(m_, t);
+      bool done = false;
+      for (const auto& e : kEdgeVerts)
+        if (!done && remove_edge(m_, v[e[0]], v[e[1]], nullptr, &measure_) == Status::Applied) done = true;
+      for (int i = 0; i < 4 && !done; ++i)
+        if (swap_face(m_, t, i, nullptr, &measure_) == Status::Applied) done = true;
+      p.swaps += done;
+    }
+  }
+
+  // Moves interior vertex v to where its edges would be unit, or half way;
+  // true when the ball stays positive and its worst quality rises.
+  bool smooth_vertex(Index v) {
+    m_.ball(v, ball_);
+    const Vec3 x = m_.point(v);
+    double worst_old = INFINITY;
+    Vec3 target{0, 0, 0};
+    Index n = 0;
+    for (Index t : ball_) {
+      worst_old = std::min(worst_old, quality(m_, f_, quad_of(m_, t)));
+      for (int i = 0; i < 4; ++i) {
+        const Index w = m_.tet(t)[i];
+        if (w == v) continue;
+        const double l = length(m_, f_, v, w);
+        target = add(target, add(m_.point(w), scale(sub(x, m_.point(w)), 1.0 / l)));  // each neighbour once per tet
+        ++n;
+      }
+    }
+    if (worst_old >= o_.swap_quality || n == 0) return false;
+    target = scale(target, 1.0 / static_cast<double>(n));
+    const Metric keep = metric_at(f_, v);
+    for (const Vec3& y : {target, scale(add(target, x), 0.5)}) {
+      if (!finite(y)) continue;
+      m_.set_point(v, y);
+      if (o_.metric_function) set_metric(f_, v, o_.metric_function(y));
+      double worst_new = INFINITY;
+      for (Index t : ball_) {
+        const Index* tv = m_.tet(t);
+        if (orient3d_sign(m_.point(tv[0]), m_.point(tv[1]), m_.point(tv[2]), m_.point(tv[3])) <= 0) {
+          worst_new = -INFINITY;
+          break;
+        }
+        worst_new = std::min(worst_new, quality(m_, f_, quad_of(m_, t)));
+      }
+      if (worst_new > worst_old) return true;
+    }
+    m_.set_point(v, x);
+    set_metric(f_, v, keep);
+    return false;
+  }
+
+  void smooth(MetricAdaptPass& p) {
+    for (int sweep = 0; sweep < o_.smooth_sweeps; ++sweep)
+      for (Index v = 0; v < m_.num_verts(); ++v)
+        if (m_.vert2class[v] == VertexClass::Interior && smooth_vertex(v)) ++p.moves;
+  }
+
+  Mesh& m_;
+  std::vector<double>& f_;
+  const MetricAdaptOptions& o_;
+  Reinserter inserter_;
+  MetricQuality measure_;
+  std::map<Edge, Index> features_;  // feature edge (sorted ends) -> its index in edge2verts
+  std::vector<Index> shell_, ball_, tris_;
+};
+
+void check_options(const MetricAdaptOptions& o) {
+  if (o.max_passes < 0 || o.max_passes > 1000) throw_error("adapt: passes ", o.max_passes, " is not in [0, 1000]");
+  if (!(o.collapse_length > 0) || !(o.split_length >= 2 * o.collapse_length - 1e-12))
+    throw_error("adapt: split length ", o.split_length, " must be at least twice the collapse length ",
+                o.collapse_length, " (> 0), or the two would undo each other");
+  if (!(o.collapse_quality >= 0 && o.collapse_quality <= 1) || !(o.swap_quality >= 0 && o.swap_quality <= 1))
+    throw_error("adapt: the quality bounds must be in [0, 1]");
+  if (o.smooth_sweeps < 0 || !(o.settle_fraction >= 0) || !(o.collapse_turn_deg >= 0 && o.collapse_turn_deg <= 180))
+    throw_error("adapt: smoothing sweeps, settle fraction or collapse turn out of range");
+}
+
+// A pass changed few vertices, or it changed neither the vertex count nor
+// the measures (a few splits and collapses undoing each other).
+bool settled(const MetricAdaptPass& p, const MetricMeasures& before, double fraction) {
+  const double changes = fraction * p.after.verts;
+  if (p.splits + p.collapses <= changes) return true;
+  return std::abs(p.after.verts - before.verts) <= changes && std::abs(p.after.in_range - before.in_range) < 1e-3 &&
+         !(p.after.min_quality > before.min_quality);
+}
+
+}  // namespace
+
+MetricMeasures measure_in_metric(const Mesh& m, const std::vector<double>& f) {
+  MetricMeasures r;
+  r.length_histogram.assign(16, 0);
+  r.quality_histogram.assign(10, 0);
+  for (Index v = 0; v < m.num_verts(); ++v) r.verts += m.vert_alive(v);
+  const std::vector<Edge> edges = mesh_edges(m);
+  r.edges = static_cast<Index>(edges.size());
+  r.min_length = INFINITY;
+  r.max_length = 0;
+  Index in = 0;
+  double sum = 0;
+  for (const Edge& e : edges) {
+    const double l = length(m, f, e[0], e[1]);
+    r.min_length = std::min(r.min_length, l);
+    r.max_length = std::max(r.max_length, l);
+    sum += l;
+    in += l >= 0.7071067811865476 && l <= 1.4142135623730951;
+    const int bin = static_cast<int>(std::floor((std::log2(l) + 4) * 2));
+    ++r.length_histogram[std::clamp(bin, 0, 15)];
+  }
+  if (r.edges) {
+    r.in_range = static_cast<double>(in) / r.edges;
+    r.mean_length = sum / r.edges;
+  } else {
+    r.min_length = 0;
+  }
+  r.min_quality = INFINITY;
+  double qsum = 0;
+  for (Index t = 0; t < m.num_tet_slots(); ++t) {
+    if (!m.tet_alive(t)) continue;
+    const double q = quality(m, f, quad_of(m, t));
+    ++r.tets;
+    r.min_quality = std::min(r.min_quality, q);
+    qsum += q;
+    r.below_02 += q < 0.2;
+    ++r.quality_histogram[std::clamp(static_cast<int>(std::floor(q * 10)), 0, 9)];
+  }
+  if (r.tets) r.mean_quality = qsum / r.tets;
+  else r.min_quality = 0;
+  return r;
+}
+
+MetricAdaptReport adapt_to_metric(Mesh& m, std::vector<double>& vert2metric, const MetricAdaptOptions& options,
+                                  const std::string& source) {
+  check_options(options);
+  check_metric_field(m, vert2metric, source);
+  const auto start = std::chrono::steady_clock::now();
+  MetricAdaptReport report;
+  report.before = measure_in_metric(m, vert2metric);
+  ClassifyOptions co;
+  co.use_feature_edges = true;
+  classify_vertices(m, co);
+  Adapter adapter(m, vert2metric, options);
+  for (int k = 0; k < options.max_passes; ++k) {
+    const auto t0 = std::chrono::steady_clock::now();
+    MetricAdaptPass p;
+    adapter.pass(p);
+    p.after = measure_in_metric(m, vert2metric);
+    p.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    report.passes.push_back(p);
+    if (options.on_pass) options.on_pass(k, p.after);
+    if (settled(p, report.passes.size() > 1 ? report.passes[report.passes.size() - 2].after : report.before,
+                options.settle_fraction))
+      break;
+  }
+  std::vector<Index> old2new;
+  m.compact(&old2new);
+  std::vector<double> compacted(6 * static_cast<std::size_t>(m.num_verts()));
+  for (std::size_t v = 0; v < old2new.size(); ++v)
+    if (old2new[v] != kInvalid) set_metric(compacted, old2new[v], metric_at(vert2metric, static_cast<Index>(v)));
+  vert2metric.swap(compacted);
+  report.after = measure_in_metric(m, vert2metric);
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return report;
+}
+
+std::string MetricAdaptReport::summary() const {
+  std::ostringstream os;
+  auto line = [&](const char* what, const MetricMeasures& x) {
+    os << what << ": " << x.verts << " vertices, " << x.tets << " tets, " << 100 * x.in_range
+       << " % of edges in [1/sqrt2, sqrt2], length " << x.min_length << " .. " << x.max_length << ", quality min "
+       << x.min_quality << " mean " << x.mean_quality << ", " << x.below_02 << " below 0.2\n";
+  };
+  line("before", before);
+  for (std::size_t k = 0; k < passes.size(); ++k) {
+    const MetricAdaptPass& p = passes[k];
+    os << "pass " << k + 1 << ": " << p.splits << " splits, " << p.collapses << " collapses, " << p.swaps
+       << " swaps, " << p.moves << " moves (" << p.seconds << " s); declined splits: "
+       << p.split_status.declined() << ", collapses: " << p.collapse_status.declined();
+    if (p.projection_status.total())
+      os << "; new boundary points moved onto the model: " << p.projection_status[Status::Applied] << ", left at the midpoint: "
+         << p.projection_status.declined();
+    os << '\n';
+  }
+  line("after", after);
+  os << "adaptation took " << seconds << " s\n";
+  return os.str();
+}
+
+namespace {
+
+void write_measures(JsonWriter& j, const MetricMeasures& x) {
+  j.begin_object();
+  j.key("vertices").value(x.verts).key("tets").value(x.tets).key("edges").value(x.edges);
+  j.key("edges_in_range").value(x.in_range);
+  j.key("length_min").value(x.min_length).key("length_max").value(x.max_length).key("length_mean").value(x.mean_length);
+  j.key("quality_min").value(x.min_quality).key("quality_mean").value(x.mean_quality);
+  j.key("quality_below_0.2").value(x.below_02);
+  j.key("length_log2_histogram_from_-4_by_0.5").begin_array();
+  for (auto c : x.length_histogram) j.value(static_cast<long long>(c));
+  j.end_array();
+  j.key("quality_histogram_by_0.1").begin_array();
+  for (auto c : x.quality_histogram) j.value(static_cast<long long>(c));
+  j.end_array();
+  j.end_object();
+}
+
+void write_status(JsonWriter& j, const StatusCounts& c) {
+  j.begin_object();
+  for (int s = 0; s < kNumStatus; ++s)
+    if (c.counts[s]) j.key(to_string(static_cast<Status>(s))).value(static_cast<long long>(c.counts[s]));
+  j.end_object();
+}
+
+}  // namespace
+
+void write_metric_adapt_json(const MetricAdaptReport& report, std::ostream& os) {
+  JsonWriter j(os);
+  j.begin_object();
+  j.key("before");
+  write_measures(j, report.before);
+  j.key("after");
+  write_measures(j, report.after);
+  j.key("passes").begin_array();
+  for (const MetricAdaptPass& p : report.passes) {
+    j.begin_object();
+    j.key("splits").value(p.splits).key("collapses").value(p.collapses).key("swaps").value(p.swaps);
+    j.key("moves").value(p.moves).key("seconds").value(p.seconds);
+    j.key("split_calls");
+    write_status(j, p.split_status);
+    j.key("collapse_calls");
+    write_status(j, p.collapse_status);
+    j.key("projection_moves");
+    write_status(j, p.projection_status);
+    j.key("after");
+    write_measures(j, p.after);
+    j.end_object();
+  }
+  j.end_array();
+  j.key("seconds").value(report.seconds);
+  j.end_object();
+  os << '\n';
+}
+
+}  // namespace lamina

@@ -1,0 +1,103 @@
+// Metric-based mesh adaptation with the local operators: the mesh is made
+// unit in a metric field (every edge of metric length near 1, every tet near
+// regular in the metric), volume and surface alike.
+//
+// One pass:
+//  1. split: edges longer than split_length, longest first, get a vertex at
+//     their midpoint by Reinserter::insert_seeded with the edge's shell as
+//     the cavity (boundary triangles on the edge are re-fanned, feature
+//     edges are split too); with a geometry, a new boundary point then moves
+//     onto its surface or ridge curve by Reinserter::move (Algorithm 1);
+//  2. collapse: edges shorter than collapse_length, shortest first, lose one
+//     end (collapse_vertex) when no edge of the new ball gets longer than
+//     split_length and its worst metric quality stays above
+//     min(collapse_quality, the ball's worst before);
+//  3. swap: tets below swap_quality in the metric get edge removals and face
+//     swaps that raise the worst metric quality (swap.hpp, TetMeasure);
+//  4. smooth: interior vertices move towards the mean of their neighbours
+//     when every tet of the ball stays positive and its worst metric quality
+//     rises.
+// The metric of a new vertex is the analytic metric there when one is
+// given, else log-Euclidean interpolation along its edge. Passes stop when a
+// pass splits and collapses fewer than settle_fraction of the vertices, or
+// changes neither their number (by that much) nor the measures (edges in
+// range by 0.1 %, the worst quality), or at max_passes.
+//
+// Every operator leaves a valid mesh or declines with the mesh untouched;
+// boundary tags, feature edges and corner and ridge vertices are kept.
+#pragma once
+
+#include <functional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "adapt/metric.hpp"
+#include "geometry/geometry.hpp"
+#include "mesh/mesh.hpp"
+#include "operators/reinsert.hpp"
+#include "operators/status.hpp"
+
+namespace lamina {
+
+// The UGAWG benchmark's measures of a mesh in its metric.
+struct MetricMeasures {
+  Index verts = 0, tets = 0, edges = 0;
+  double in_range = 0;          // fraction of edges of metric length in [1/sqrt(2), sqrt(2)]
+  double min_length = 0, max_length = 0, mean_length = 0;
+  double min_quality = 0, mean_quality = 0;  // metric mean ratio
+  Index below_02 = 0;           // tets of metric mean ratio below 0.2
+  std::vector<std::int64_t> length_histogram;   // log2 of the length, bins [-4, 4) of width 0.5
+  std::vector<std::int64_t> quality_histogram;  // 10 bins over [0, 1]
+};
+MetricMeasures measure_in_metric(const Mesh& m, const std::vector<double>& vert2metric);
+
+struct MetricAdaptOptions {
+  int max_passes = 12;
+  double split_length = 1.4142135623730951;     // sqrt(2)
+  double collapse_length = 0.7071067811865476;  // 1 / sqrt(2)
+  double collapse_quality = 0.2;
+  double swap_quality = 0.4;
+  int smooth_sweeps = 2;
+  double settle_fraction = 0.002;  // a pass changing fewer vertices than this fraction ends the loop
+  double collapse_turn_deg = 20;   // a boundary triangle a collapse moves may turn this much
+  ReinsertOptions reinsert;
+  // New boundary vertices are projected onto it (may be null: midpoints).
+  const geom::Geometry* geometry = nullptr;
+  // The metric at a point (e.g. AnalyticMetricSpec::at): evaluated at new
+  // vertices and at every vertex before each pass. Empty: interpolated.
+  std::function<Metric(const Vec3&)> metric_function;
+  // Called after each pass (progress on long runs); may be empty.
+  std::function<void(int pass, const MetricMeasures&)> on_pass;
+};
+
+struct MetricAdaptPass {
+  Index splits = 0, collapses = 0, swaps = 0, moves = 0;
+  StatusCounts split_status, collapse_status;  // every call, applied or declined
+  // Moves of new boundary points from the midpoint onto the model (a
+  // declined one leaves the point at the midpoint).
+  StatusCounts projection_status;
+  double seconds = 0;
+  MetricMeasures after;
+};
+
+struct MetricAdaptReport {
+  MetricMeasures before, after;
+  std::vector<MetricAdaptPass> passes;
+  double seconds = 0;
+  std::string summary() const;  // a few lines for the CLI
+};
+
+// The report as JSON: the measures before and after (histograms included)
+// and each pass's counts.
+void write_metric_adapt_json(const MetricAdaptReport& report, std::ostream& os);
+
+// Adapts m to vert2metric (one metric per vertex, checked: Error naming
+// `source` and the vertex otherwise). Both grow together; on return the
+// mesh is compacted and vert2metric matches it. Throws Error for options
+// out of range (a split length below twice the collapse length would make
+// the two undo each other).
+MetricAdaptReport adapt_to_metric(Mesh& m, std::vector<double>& vert2metric, const MetricAdaptOptions& options = {},
+                                  const std::string& source = "metric");
+
+}  // namespace lamina
