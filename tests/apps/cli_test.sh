@@ -541,6 +541,42 @@ PY
   expect_grep 'missing.msh' bad5.out
   test -e x.msh && fail "x.msh written by a failed run"
   ;;
+adapt)
+  expect_exit 0 gen.out "$lamina" generate box --n 3 -o box.meshb
+  expect_exit 0 help.out "$lamina" adapt --help
+  expect_grep '^usage: lamina adapt' help.out
+  # The analytic linear metric, with the report and the metric on the result.
+  expect_exit 0 lin.out "$lamina" adapt box.meshb --metric linear --h0 0.04 -o lin.meshb --report lin.json \
+    --metric-out lin.solb
+  expect_grep '^after: [0-9]+ vertices, [0-9]+ tets, (8[5-9]|9[0-9])\.[0-9]* % of edges in' lin.out
+  expect_grep '"edges_in_range"' lin.json
+  expect_exit 0 check.out "$lamina" check lin.meshb
+  expect_grep '^lin.meshb: valid' check.out
+  # That metric, as a file on the adapted mesh, adapts it again: it is unit
+  # already, so little changes.
+  expect_exit 0 again.out "$lamina" adapt lin.meshb --metric lin.solb -o again.meshb
+  expect_grep '^before: [0-9]+ vertices, [0-9]+ tets, (8[5-9]|9[0-9])\.' again.out
+  # A scalar size field in a .sol file: an isotropic metric.
+  { printf 'MeshVersionFormatted 2\nDimension 3\nSolAtVertices\n64\n1 1\n'
+    for i in $(seq 64); do echo 0.25; done; echo End; } > size.sol
+  expect_exit 0 size.out "$lamina" adapt box.meshb --metric size.sol -o size.meshb
+  expect_grep '^after: .* (8[0-9]|9[0-9])\.[0-9]* % of edges in' size.out
+  # Bad input: the file and the vertex named, nothing written.
+  sed 's/^0.25$/-1/' size.sol > negative.sol
+  expect_exit 2 neg.out "$lamina" adapt box.meshb --metric negative.sol -o neg.meshb
+  expect_grep 'negative.sol: vertex 1: size -1 is not positive' neg.out
+  { printf 'MeshVersionFormatted 2\nDimension 3\nSolAtVertices\n63\n1 1\n'
+    for i in $(seq 63); do echo 0.25; done; echo End; } > short.sol
+  expect_exit 2 short.out "$lamina" adapt box.meshb --metric short.sol -o short.meshb
+  expect_grep 'short.sol: the size field has 63 vertices, the mesh 64' short.out
+  expect_exit 2 name.out "$lamina" adapt box.meshb --metric polar -o x.meshb
+  expect_grep 'must be uniform, linear, polar-1, polar-2 or a .sol/.solb file' name.out
+  expect_exit 2 h0.out "$lamina" adapt box.meshb --metric linear --h0 0 -o x.meshb
+  expect_grep 'h0 must be in \(0, 1\]' h0.out
+  expect_exit 2 noout.out "$lamina" adapt box.meshb --metric linear
+  expect_grep 'missing -o OUT' noout.out
+  for f in neg.meshb short.meshb x.meshb; do test -e "$f" && fail "$f written by a failed run"; done
+  ;;
 *)
   echo "unknown case $case_name"
   exit 2

@@ -1,0 +1,155 @@
+// lamina adapt MESH --metric M -o OUT: metric-based adaptation with the local
+// operators (adapt/metric_adapt.hpp).
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+#include "adapt/analytic_metric.hpp"
+#include "adapt/metric_adapt.hpp"
+#include "base/log.hpp"
+#include "cli.hpp"
+#include "io/file.hpp"
+#include "io/sol.hpp"
+#include "mesh/check.hpp"
+#include "model.hpp"
+
+namespace lamina::cli {
+
+int cmd_adapt(const Context& ctx, const std::vector<std::string>& argv);
+
+namespace {
+
+const CommandRegistration kAdapt{"adapt", "MESH --metric M -o OUT  adapt the mesh to a metric field", cmd_adapt};
+
+const char* kAdaptUsage =
+    "usage: lamina adapt MESH --metric M -o OUT [--cad MODEL] [--passes N]\n"
+    "                    [--h0 H] [--metric-out F.solb] [--report R.json]\n"
+    "\n"
+    "Adapts MESH so that its edges have unit length in the metric M, by edge\n"
+    "splits (the point inserter on the edge's shell, boundary edges re-fanned on\n"
+    "their surface or ridge), edge collapses, swaps and smoothing, each applied\n"
+    "only when the mesh stays valid. Boundary tags, feature edges, ridge and\n"
+    "corner vertices are kept. With --cad, new boundary points go onto the\n"
+    "model. Prints the UGAWG measures (edges of metric length in [1/sqrt2,\n"
+    "sqrt2], metric mean ratio) before, after each pass and at the end. Exit 1\n"
+    "if the result is invalid (never expected).\n"
+    "\n"
+    "M: uniform, linear, polar-1, polar-2 (the UGAWG benchmark's analytic\n"
+    "metrics, evaluated at every vertex each pass), or a .sol/.solb file on\n"
+    "MESH's vertices: a symmetric matrix field, or a scalar size field (an\n"
+    "isotropic metric); new vertices get log-Euclidean interpolation.\n"
+    "\n"
+    "options:\n"
+    "  --metric M            the metric (required)\n"
+    "  -o, --output OUT      the adapted mesh (.msh .mesh .meshb .vtu .h5)\n"
+    "  --h0 H                the analytic metrics' smallest size (default 0.001;\n"
+    "                        uniform: the size)\n"
+    "  --cad MODEL           project new boundary points (.step .iges .brep, or a\n"
+    "                        discrete model .msh .mesh .meshb)\n"
+    "  --map gmsh|nearest    mesh tags to CAD faces (default gmsh)\n"
+    "  --passes N            at most N passes (default 12); passes end earlier\n"
+    "                        when one changes fewer than 0.2 % of the vertices\n"
+    "  --metric-out F        write the metric on the adapted mesh (.sol .solb)\n"
+    "  --report R.json       write the measures and the passes as JSON\n"
+    "  --binary              write .msh as binary\n"
+    "  -h, --help            this help\n";
+
+// The metric field of a .sol/.solb file on m's vertices: its first
+// symmetric-matrix field, else its first scalar field as sizes.
+std::vector<double> read_metric_file(const std::string& path, const Mesh& m) {
+  const std::vector<io::SolField> fields = io::read_sol(path);
+  for (const auto& f : fields)
+    if (f.type == io::SolType::SymMatrix) {
+      if (f.num_verts() != m.num_verts())
+        throw_error(path, ": the metric has ", f.num_verts(), " vertices, the mesh ", m.num_verts());
+      return f.values;
+    }
+  for (const auto& f : fields)
+    if (f.type == io::SolType::Scalar) {
+      if (f.num_verts() != m.num_verts())
+        throw_error(path, ": the size field has ", f.num_verts(), " vertices, the mesh ", m.num_verts());
+      std::vector<double> out(6 * static_cast<std::size_t>(m.num_verts()));
+      for (Index v = 0; v < m.num_verts(); ++v) {
+        const double h = f.values[v];
+        if (!(h > 0 && std::isfinite(h))) throw_error(path, ": vertex ", v + 1, ": size ", h, " is not positive");
+        set_metric(out, v, isotropic_metric(h));
+      }
+      return out;
+    }
+  throw_error(path, ": no symmetric-matrix or scalar field on the vertices");
+}
+
+void write_report(const MetricAdaptReport& r, const std::string& path) {
+  std::ostringstream json;
+  write_metric_adapt_json(r, json);
+  io::AtomicFile f(path, false);
+  f.write(json.str());
+  f.commit();
+  log::info("wrote ", path);
+}
+
+}  // namespace
+
+int cmd_adapt(const Context& ctx, const std::vector<std::string>& argv) {
+  const Args args = parse_args(argv, {{"--metric", true, ""},
+                                      {"--output", true, "-o"},
+                                      {"--h0", true, ""},
+                                      {"--cad", true, ""},
+                                      {"--map", true, ""},
+                                      {"--passes", true, ""},
+                                      {"--metric-out", true, ""},
+                                      {"--report", true, ""},
+                                      {"--binary", false, ""}});
+  if (args.help) {
+    std::cout << kAdaptUsage;
+    return kExitOk;
+  }
+  expect_positional(args, 1, "MESH");
+  if (!args.has("--metric")) throw UsageError("missing --metric M");
+  if (!args.has("--output")) throw UsageError("missing -o OUT");
+  const std::string map_mode = args.has("--map") ? args.get("--map") : "gmsh";
+  if (map_mode != "gmsh" && map_mode != "nearest") throw UsageError("--map must be gmsh or nearest");
+  MetricAdaptOptions o;
+  if (args.has("--passes")) o.max_passes = parse_int(args.get("--passes"), "--passes", 1, 1000);
+  AnalyticMetricSpec spec;
+  const std::string metric = args.get("--metric");
+  const bool analytic = parse_analytic_metric(metric, &spec.kind);
+  if (args.has("--h0")) {
+    if (!analytic) throw UsageError("--h0 is for the analytic metrics, not a metric file");
+    spec.h0 = parse_double(args.get("--h0"), "--h0");
+    if (!(spec.h0 > 0 && spec.h0 <= 1)) throw UsageError("--h0 must be in (0, 1]");
+  }
+  const std::string ext = io::extension(metric);
+  if (!analytic && ext != ".sol" && ext != ".solb")
+    throw UsageError("--metric must be uniform, linear, polar-1, polar-2 or a .sol/.solb file, not '" + metric + "'");
+  for (const char* out : {"--output", "--metric-out", "--report"})
+    if (args.has(out)) io::check_writable(args.get(out));
+  std::vector<int> tet2layer;
+  Mesh m = read_any(args.positional[0], &tet2layer);
+  if (!tet2layer.empty() || !m.hybrids.empty()) {
+    log::warning("the adaptation re-meshes boundary layers: the layer index and prism records are dropped"
+                 " (rebuild the layers with lamina layers)");
+    m.hybrids.clear();
+  }
+  std::vector<double> field = analytic ? evaluate_metric(m, spec) : read_metric_file(metric, m);
+  if (analytic) o.metric_function = [spec](const Vec3& p) { return spec.at(p); };
+  Model model;
+  if (args.has("--cad")) {
+    model = load_model(ctx, m, args.get("--cad"), map_mode, 1e-2);
+    o.geometry = model.view;
+  }
+  o.on_pass = [](int pass, const MetricMeasures& x) {
+    log::info("pass ", pass + 1, ": ", x.verts, " vertices, ", x.tets, " tets, ", 100 * x.in_range,
+              " % of edges in range, quality min ", x.min_quality);
+  };
+  const MetricAdaptReport r = adapt_to_metric(m, field, o, analytic ? std::string(to_string(spec.kind)) : metric);
+  std::cout << r.summary();
+  const ValidityReport v = check_mesh(m);
+  if (!v.ok()) std::cout << "the adapted mesh is INVALID:\n" << v.summary();
+  write_any(m, args.get("--output"), args.has("--binary"));
+  if (args.has("--metric-out")) io::write_sol({io::SolField{io::SolType::SymMatrix, field}}, args.get("--metric-out"));
+  if (args.has("--report")) write_report(r, args.get("--report"));
+  return v.ok() ? kExitOk : kExitInvalid;
+}
+
+}  // namespace lamina::cli
