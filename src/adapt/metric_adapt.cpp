@@ -21,17 +21,30 @@ namespace {
 using Edge = std::array<Index, 2>;
 using Quad = std::array<Index, 4>;
 
-// The distinct edges of the live tets, as sorted pairs.
+// The distinct edges of the live tets, as sorted pairs, in order: bucketed
+// by their smaller end (a counting sort), each bucket sorted and made unique.
 std::vector<Edge> mesh_edges(const Mesh& m) {
-  std::vector<Edge> edges;
-  edges.reserve(7 * static_cast<std::size_t>(m.num_live_tets()));
+  std::vector<Index> offset(static_cast<std::size_t>(m.num_verts()) + 1, 0);
   for (Index t = 0; t < m.num_tet_slots(); ++t) {
     if (!m.tet_alive(t)) continue;
     const Index* v = m.tet(t);
-    for (const auto& e : kEdgeVerts) edges.push_back({std::min(v[e[0]], v[e[1]]), std::max(v[e[0]], v[e[1]])});
+    for (const auto& e : kEdgeVerts) ++offset[std::min(v[e[0]], v[e[1]]) + 1];
   }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  for (std::size_t i = 1; i < offset.size(); ++i) offset[i] += offset[i - 1];
+  std::vector<Index> other(offset.back()), next(offset.begin(), offset.end() - 1);
+  for (Index t = 0; t < m.num_tet_slots(); ++t) {
+    if (!m.tet_alive(t)) continue;
+    const Index* v = m.tet(t);
+    for (const auto& e : kEdgeVerts) other[next[std::min(v[e[0]], v[e[1]])]++] = std::max(v[e[0]], v[e[1]]);
+  }
+  std::vector<Edge> edges;
+  edges.reserve(other.size() / 4);
+  for (Index a = 0; a + 1 < static_cast<Index>(offset.size()); ++a) {
+    const auto first = other.begin() + offset[a], last = other.begin() + offset[a + 1];
+    std::sort(first, last);
+    for (auto it = first; it != last; ++it)
+      if (it == first || *it != *(it - 1)) edges.push_back({a, *it});
+  }
   return edges;
 }
 
@@ -79,10 +92,15 @@ class Adapter {
     if (o_.metric_function)
       for (Index v = 0; v < m_.num_verts(); ++v)
         if (m_.vert_alive(v)) set_metric(f_, v, o_.metric_function(m_.point(v)));
-    split(p);
-    collapse(p);
-    swap(p);
-    smooth(p);
+    auto timed = [&p](double& seconds, auto&& step) {
+      const auto t0 = std::chrono::steady_clock::now();
+      step();
+      seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    };
+    timed(p.split_seconds, [&] { split(p); });
+    timed(p.collapse_seconds, [&] { collapse(p); });
+    timed(p.swap_seconds, [&] { swap(p); });
+    timed(p.smooth_seconds, [&] { smooth(p); });
   }
 
  private:
@@ -258,15 +276,17 @@ class Adapter {
   }
 
   // Moves interior vertex v to where its edges would be unit, or half way;
-  // true when the ball stays positive and its worst quality rises.
+  // true when the ball stays positive and its worst quality rises. tetq_
+  // holds the quality of every tet and follows the move.
   bool smooth_vertex(Index v) {
     m_.ball(v, ball_);
-    const Vec3 x = m_.point(v);
     double worst_old = INFINITY;
+    for (Index t : ball_) worst_old = std::min(worst_old, tetq_[t]);
+    if (worst_old >= o_.swap_quality) return false;
+    const Vec3 x = m_.point(v);
     Vec3 target{0, 0, 0};
     Index n = 0;
     for (Index t : ball_) {
-      worst_old = std::min(worst_old, quality(m_, f_, quad_of(m_, t)));
       for (int i = 0; i < 4; ++i) {
         const Index w = m_.tet(t)[i];
         if (w == v) continue;
@@ -275,7 +295,7 @@ class Adapter {
         ++n;
       }
     }
-    if (worst_old >= o_.swap_quality || n == 0) return false;
+    if (n == 0) return false;
     target = scale(target, 1.0 / static_cast<double>(n));
     const Metric keep = metric_at(f_, v);
     for (const Vec3& y : {target, scale(add(target, x), 0.5)}) {
@@ -283,15 +303,20 @@ class Adapter {
       m_.set_point(v, y);
       if (o_.metric_function) set_metric(f_, v, o_.metric_function(y));
       double worst_new = INFINITY;
+      ballq_.clear();
       for (Index t : ball_) {
         const Index* tv = m_.tet(t);
         if (orient3d_sign(m_.point(tv[0]), m_.point(tv[1]), m_.point(tv[2]), m_.point(tv[3])) <= 0) {
           worst_new = -INFINITY;
           break;
         }
-        worst_new = std::min(worst_new, quality(m_, f_, quad_of(m_, t)));
+        ballq_.push_back(quality(m_, f_, quad_of(m_, t)));
+        worst_new = std::min(worst_new, ballq_.back());
       }
-      if (worst_new > worst_old) return true;
+      if (worst_new > worst_old) {
+        for (std::size_t k = 0; k < ball_.size(); ++k) tetq_[ball_[k]] = ballq_[k];
+        return true;
+      }
     }
     m_.set_point(v, x);
     set_metric(f_, v, keep);
@@ -299,9 +324,20 @@ class Adapter {
   }
 
   void smooth(MetricAdaptPass& p) {
-    for (int sweep = 0; sweep < o_.smooth_sweeps; ++sweep)
+    if (o_.smooth_sweeps == 0) return;
+    tetq_.assign(m_.num_tet_slots(), 0);
+    for (Index t = 0; t < m_.num_tet_slots(); ++t)
+      if (m_.tet_alive(t)) tetq_[t] = quality(m_, f_, quad_of(m_, t));
+    std::vector<double> vert2worst;
+    for (int sweep = 0; sweep < o_.smooth_sweeps; ++sweep) {
+      // Each vertex's worst tet, so that good balls are not even walked.
+      vert2worst.assign(m_.num_verts(), INFINITY);
+      for (Index t = 0; t < m_.num_tet_slots(); ++t)
+        if (m_.tet_alive(t))
+          for (int i = 0; i < 4; ++i) vert2worst[m_.tet(t)[i]] = std::min(vert2worst[m_.tet(t)[i]], tetq_[t]);
       for (Index v = 0; v < m_.num_verts(); ++v)
-        if (m_.vert2class[v] == VertexClass::Interior && smooth_vertex(v)) ++p.moves;
+        if (m_.vert2class[v] == VertexClass::Interior && vert2worst[v] < o_.swap_quality && smooth_vertex(v)) ++p.moves;
+    }
   }
 
   Mesh& m_;
@@ -311,6 +347,7 @@ class Adapter {
   MetricQuality measure_;
   std::map<Edge, Index> features_;  // feature edge (sorted ends) -> its index in edge2verts
   std::vector<Index> shell_, ball_, tris_;
+  std::vector<double> tetq_, ballq_;  // smooth: quality per tet slot; of a ball after a trial move
 };
 
 void check_options(const MetricAdaptOptions& o) {
@@ -473,6 +510,8 @@ void write_metric_adapt_json(const MetricAdaptReport& report, std::ostream& os) 
     j.begin_object();
     j.key("splits").value(p.splits).key("collapses").value(p.collapses).key("swaps").value(p.swaps);
     j.key("moves").value(p.moves).key("seconds").value(p.seconds);
+    j.key("split_seconds").value(p.split_seconds).key("collapse_seconds").value(p.collapse_seconds);
+    j.key("swap_seconds").value(p.swap_seconds).key("smooth_seconds").value(p.smooth_seconds);
     j.key("split_calls");
     write_status(j, p.split_status);
     j.key("collapse_calls");

@@ -77,7 +77,8 @@ struct MetricAdaptPass {
   // Moves of new boundary points from the midpoint onto the model (a
   // declined one leaves the point at the midpoint).
   StatusCounts projection_status;
-  double seconds = 0;
+  double seconds = 0;  // the whole pass, its measures included
+  double split_seconds = 0, collapse_seconds = 0, swap_seconds = 0, smooth_seconds = 0;
   MetricMeasures after;
 };
 
