@@ -1,0 +1,40 @@
+// Field transfer between meshes: vertex fields of a source mesh evaluated at
+// the vertices of a target mesh (after adaptation or layer regeneration the
+// solver's state moves to the new mesh).
+//
+// Each target vertex is located in the source by an exact orientation walk,
+// in Morton order so that each walk starts next to the last one's tet, and
+// interpolated with the tet's barycentric weights. A vertex the walk cannot
+// reach (outside the source, as a point reprojected onto the convex side of
+// a curved wall, or behind a non-convex part of it) starts a second walk
+// from the source's closest boundary triangle; if it is outside, it gets the
+// value at that closest boundary point. Metrics (6 components, medit order)
+// are interpolated log-Euclidean, everything else linearly.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "mesh/mesh.hpp"
+
+namespace lamina::coupling {
+
+struct TransferReport {
+  Index inside = 0;        // target vertices located in a source tet
+  Index outside = 0;       // target vertices given the closest boundary point's value
+  double max_outside = 0;  // the largest distance of those to the source
+  double seconds = 0;
+  std::string summary() const;
+};
+
+enum class FieldKind { Values, Metric };
+
+// `values` has `components` entries per source vertex slot; the result has
+// as many per target vertex slot (dead target slots get zeros). Throws Error
+// for a size mismatch, components < 1 (6 for a metric), or a source with no
+// live tet.
+std::vector<double> transfer_field(const Mesh& source, const std::vector<double>& values, int components,
+                                   const Mesh& target, FieldKind kind = FieldKind::Values,
+                                   TransferReport* report = nullptr);
+
+}  // namespace lamina::coupling
