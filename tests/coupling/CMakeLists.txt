@@ -5,3 +5,4 @@ lamina_add_test(NAME coupling_reproject SOURCES reproject_test.cpp ${PROJECT_SOU
 target_compile_definitions(coupling_reproject PRIVATE LAMINA_GMSH="${LAMINA_GMSH_EXE}")
 # Serial modules of the coupling.
 lamina_add_test(NAME coupling_transfer SOURCES transfer_test.cpp LIBS lamina_coupling)
+lamina_add_test(NAME coupling_cycle SOURCES cycle_test.cpp LIBS lamina_coupling)
