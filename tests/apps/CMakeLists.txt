@@ -7,7 +7,7 @@ find_program(LAMINA_GMSH gmsh)
 set(_cli_script ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh)
 set(_cli_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1"
              "MPIEXEC=${MPIEXEC_EXECUTABLE}")
-set(_cli_cases help check_box check_corrupt bad_options convert_roundtrip convert_h5 demo layers adapt)
+set(_cli_cases help check_box check_corrupt bad_options convert_roundtrip convert_h5 demo layers adapt cycle)
 if(LAMINA_GMSH)
   list(APPEND _cli_cases gmsh normals)
   list(APPEND _cli_env "GMSH=${LAMINA_GMSH}")

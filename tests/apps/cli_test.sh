@@ -577,6 +577,24 @@ adapt)
   expect_grep 'missing -o OUT' noout.out
   for f in neg.meshb short.meshb x.meshb; do test -e "$f" && fail "$f written by a failed run"; done
   ;;
+cycle)
+  expect_exit 0 help.out "$lamina" demo cycle --help
+  expect_grep '^usage: lamina demo cycle' help.out
+  expect_exit 0 run.out "$lamina" demo cycle -o out --cycles 2 --complexity 1500 --layers 3
+  for k in 1 2; do
+    test -s "out/cycle_$k.msh" || fail "out/cycle_$k.msh not written"
+    test -s "out/cycle_$k.solb" || fail "out/cycle_$k.solb not written"
+  done
+  expect_exit 0 check.out "$lamina" check out/cycle_2.msh
+  expect_grep '^out/cycle_2.msh: valid' check.out
+  expect_grep '^layers: 3 requested, valid yes, tag 7: (9[5-9]|100)(\.[0-9]*)? % full' run.out
+  # The second cycle's mesh follows the field better: the transferred field
+  # is closer to the next solve.
+  awk '/largest difference/ { d[++n] = $NF } END { exit !(n == 2 && d[2] < d[1]) }' run.out \
+    || fail "the transfer error did not drop: $(grep 'largest difference' run.out | tr '\n' ' ')"
+  expect_exit 2 bad.out "$lamina" demo cycle -o out --complexity 10
+  expect_grep 'complexity must be in' bad.out
+  ;;
 *)
   echo "unknown case $case_name"
   exit 2
