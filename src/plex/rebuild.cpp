@@ -82,7 +82,7 @@ PetscErrorCode number_owned(MPI_Comm comm, const PartitionInterior& part, Renumb
   const Index nv = part.mesh.num_verts();
   std::unordered_map<PetscInt, Index> old2local;
   for (Index v = 0; v < nv; ++v)
-    if (rn->owned[v] && part.vert2global[v] >= 0) old2local[part.vert2global[v]] = v;
+    if (rn->owned[v] && v < (Index)part.vert2global.size() && part.vert2global[v] >= 0) old2local[part.vert2global[v]] = v;
   std::vector<char> keep(rn->used);
   PetscInt missing = -1;
   for (std::size_t k = 0; k < rq->recv.size(); ++k) {

@@ -213,6 +213,48 @@ TEST(PlexDistributed, LocalChangesSurviveRebuild) {
   DMDestroy(&dm);
 }
 
+TEST(PlexDistributed, NewVerticesBeyondTheGlobalNumbersAreNew) {
+  // The contract: a vertex past the end of vert2global is new. Many of them
+  // (an adaptation's splits), vert2global left as extracted: the rebuild
+  // must not read past its end (it did, and answered another rank's
+  // request for an old vertex with a new one's number).
+  const Mesh box = generate_box(5);
+  DM dm = distributed_box(box);
+  PartitionInterior part;
+  ASSERT_EQ(extract_partition_interior(dm, &part), 0);
+  Mesh& m = part.mesh;
+  std::vector<Vec3> centroids;
+  const Index slots = m.num_tet_slots();
+  for (Index t = 0; t < slots && centroids.size() < 60; ++t) {
+    if (!m.tet_alive(t) || part.tet2frozen[t]) continue;
+    centroids.push_back(m.point(test::split_tet(m, t)));
+  }
+  ASSERT_GE(centroids.size(), 30u);
+  m.build_adjacency();
+  part.tet2frozen.resize(m.num_tet_slots(), 0);
+  part.face2interface.resize(4 * m.num_tet_slots(), 0);
+  DM rebuilt = nullptr;
+  ASSERT_EQ(rebuild_distributed(PETSC_COMM_WORLD, part, &rebuilt), 0);
+  EXPECT_EQ(test::check_dm(rebuilt), 0);
+  Mesh gathered;
+  ASSERT_EQ(dmplex_to_mesh(rebuilt, &gathered), 0);
+  int size;
+  MPI_Comm_size(PETSC_COMM_WORLD, &size);
+  long mine = static_cast<long>(centroids.size()), all = 0;
+  MPI_Reduce(&mine, &all, 1, MPI_LONG, MPI_SUM, 0, PETSC_COMM_WORLD);
+  if (comm_rank() == 0) {
+    EXPECT_EQ(gathered.num_verts(), box.num_verts() + all);
+    const ValidityReport report = check_mesh(gathered);
+    EXPECT_TRUE(report.ok()) << report.summary();
+    std::set<Vec3> points;
+    for (Index w = 0; w < gathered.num_verts(); ++w) points.insert(gathered.point(w));
+    for (Index w = 0; w < box.num_verts(); ++w) EXPECT_TRUE(points.count(box.point(w))) << "box vertex " << w;
+    for (const Vec3& c : centroids) EXPECT_TRUE(points.count(c));
+  }
+  DMDestroy(&rebuilt);
+  DMDestroy(&dm);
+}
+
 TEST(PlexDistributed, RebuiltMeshCanBeExtractedAndRebuiltAgain) {
   const Mesh box = generate_box(4);
   DM dm = distributed_box(box);
