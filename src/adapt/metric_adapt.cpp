@@ -106,6 +106,13 @@ class Adapter {
  private:
   static Edge key(Index a, Index b) { return {std::min(a, b), std::max(a, b)}; }
 
+  bool frozen_in(const std::vector<Index>& tets) const {
+    if (!o_.frozen) return false;
+    for (Index t : tets)
+      if (o_.frozen->contains(t)) return true;
+    return false;
+  }
+
   Metric metric_between(const Vec3& x, Index a, Index b) const {
     if (o_.metric_function) return o_.metric_function(x);
     const Metric ma = metric_at(f_, a), mb = metric_at(f_, b);
@@ -163,12 +170,13 @@ class Adapter {
   Status split_edge(Index a, Index b, MetricAdaptPass& p) {
     m_.shell(a, b, shell_);
     if (shell_.empty()) return Status::InvalidInput;
+    if (frozen_in(shell_)) return Status::Frozen;
     MoveConstraint c;
     Vec3 onto;
     if (!split_plan(a, b, c, onto)) return Status::Topology;
     Index nv = kInvalid;
     const Vec3 mid = scale(add(m_.point(a), m_.point(b)), 0.5);
-    const Status s = inserter_.insert_seeded(shell_, mid, c, nullptr, &nv);
+    const Status s = inserter_.insert_seeded(shell_, mid, c, o_.frozen, &nv);
     if (s != Status::Applied) return s;
     f_.resize(6 * static_cast<std::size_t>(m_.num_verts()));
     set_metric(f_, nv, metric_between(mid, a, b));
@@ -185,7 +193,7 @@ class Adapter {
       features_[key(nv, b)] = m_.add_edge(nv, b, tag);
     }
     if (dist(onto, mid) > (o_.geometry ? o_.geometry->tolerance() : 0)) {
-      const Status moved = inserter_.move(nv, onto, c, nullptr);
+      const Status moved = inserter_.move(nv, onto, c, o_.frozen);
       p.projection_status.add(moved);
       if (moved == Status::Applied && o_.metric_function) set_metric(f_, nv, o_.metric_function(onto));
     }
@@ -239,6 +247,10 @@ class Adapter {
       if (!m_.vert_alive(a) || !m_.vert_alive(b)) continue;
       m_.shell(a, b, shell_);
       if (shell_.empty() || !(length(m_, f_, a, b) < o_.collapse_length)) continue;
+      if (frozen_in(shell_)) {
+        p.collapse_status.add(Status::Frozen);
+        continue;
+      }
       if (class_rank(m_.vert2class[b]) < class_rank(m_.vert2class[a])) std::swap(a, b);
       Status s = Status::Corner;
       for (const Edge& vu : {Edge{a, b}, Edge{b, a}}) {
@@ -247,7 +259,7 @@ class Adapter {
           s = Status::NoGain;
           continue;
         }
-        s = collapse_vertex(m_, vu[0], vu[1], nullptr, co);
+        s = collapse_vertex(m_, vu[0], vu[1], o_.frozen, co);
         if (s == Status::Applied) break;
       }
       p.collapse_status.add(s);
@@ -268,9 +280,9 @@ class Adapter {
       const Quad v = quad_of(m_, t);
       bool done = false;
       for (const auto& e : kEdgeVerts)
-        if (!done && remove_edge(m_, v[e[0]], v[e[1]], nullptr, &measure_) == Status::Applied) done = true;
+        if (!done && remove_edge(m_, v[e[0]], v[e[1]], o_.frozen, &measure_) == Status::Applied) done = true;
       for (int i = 0; i < 4 && !done; ++i)
-        if (swap_face(m_, t, i, nullptr, &measure_) == Status::Applied) done = true;
+        if (swap_face(m_, t, i, o_.frozen, &measure_) == Status::Applied) done = true;
       p.swaps += done;
     }
   }
@@ -282,7 +294,7 @@ class Adapter {
     m_.ball(v, ball_);
     double worst_old = INFINITY;
     for (Index t : ball_) worst_old = std::min(worst_old, tetq_[t]);
-    if (worst_old >= o_.swap_quality) return false;
+    if (worst_old >= o_.swap_quality || frozen_in(ball_)) return false;
     const Vec3 x = m_.point(v);
     Vec3 target{0, 0, 0};
     Index n = 0;
@@ -370,6 +382,22 @@ bool settled(const MetricAdaptPass& p, const MetricMeasures& before, double frac
          !(p.after.min_quality > before.min_quality);
 }
 
+// Edges out of [collapse_length, split_length] with an end on a frozen tet.
+Index left_at_frozen(const Mesh& m, const std::vector<double>& f, const MetricAdaptOptions& o) {
+  if (!o.frozen) return 0;
+  std::vector<char> at_frozen(m.num_verts(), 0);
+  for (Index t = 0; t < m.num_tet_slots(); ++t)
+    if (m.tet_alive(t) && o.frozen->contains(t))
+      for (int i = 0; i < 4; ++i) at_frozen[m.tet(t)[i]] = 1;
+  Index left = 0;
+  for (const Edge& e : mesh_edges(m)) {
+    if (!at_frozen[e[0]] && !at_frozen[e[1]]) continue;
+    const double l = length(m, f, e[0], e[1]);
+    left += l > o.split_length || l < o.collapse_length;
+  }
+  return left;
+}
+
 }  // namespace
 
 MetricMeasures measure_in_metric(const Mesh& m, const std::vector<double>& f) {
@@ -436,6 +464,12 @@ MetricAdaptReport adapt_to_metric(Mesh& m, std::vector<double>& vert2metric, con
     if (settled(p, report.passes.size() > 1 ? report.passes[report.passes.size() - 2].after : report.before,
                 options.settle_fraction))
       break;
+  }
+  report.left = left_at_frozen(m, vert2metric, options);
+  if (!options.compact) {
+    report.after = measure_in_metric(m, vert2metric);
+    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return report;
   }
   std::vector<Index> old2new;
   m.compact(&old2new);

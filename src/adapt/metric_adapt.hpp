@@ -35,6 +35,7 @@
 #include "adapt/metric.hpp"
 #include "geometry/geometry.hpp"
 #include "mesh/mesh.hpp"
+#include "operators/frozen.hpp"
 #include "operators/reinsert.hpp"
 #include "operators/status.hpp"
 
@@ -69,6 +70,13 @@ struct MetricAdaptOptions {
   std::function<Metric(const Vec3&)> metric_function;
   // Called after each pass (progress on long runs); may be empty.
   std::function<void(int pass, const MetricMeasures&)> on_pass;
+  // Tets no operator may take (a partition interface): an edge with a
+  // frozen tet in its shell is neither split nor collapsed, swaps and moves
+  // keep off them. May be null.
+  const FrozenSet* frozen = nullptr;
+  // Compact the mesh (and the field) at the end; off where vertex ids must
+  // stay (a partition interior, whose vertices have global numbers).
+  bool compact = true;
 };
 
 struct MetricAdaptPass {
@@ -84,6 +92,7 @@ struct MetricAdaptPass {
 
 struct MetricAdaptReport {
   MetricMeasures before, after;
+  Index left = 0;  // edges still out of range at the end that touch a frozen tet
   std::vector<MetricAdaptPass> passes;
   double seconds = 0;
   std::string summary() const;  // a few lines for the CLI
@@ -95,7 +104,7 @@ void write_metric_adapt_json(const MetricAdaptReport& report, std::ostream& os);
 
 // Adapts m to vert2metric (one metric per vertex, checked: Error naming
 // `source` and the vertex otherwise). Both grow together; on return the
-// mesh is compacted and vert2metric matches it. Throws Error for options
+// mesh is compacted (unless options.compact is off) and vert2metric matches it. Throws Error for options
 // out of range (a split length below twice the collapse length would make
 // the two undo each other).
 MetricAdaptReport adapt_to_metric(Mesh& m, std::vector<double>& vert2metric, const MetricAdaptOptions& options = {},

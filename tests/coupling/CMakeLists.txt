@@ -6,3 +6,5 @@ target_compile_definitions(coupling_reproject PRIVATE LAMINA_GMSH="${LAMINA_GMSH
 # Serial modules of the coupling.
 lamina_add_test(NAME coupling_transfer SOURCES transfer_test.cpp LIBS lamina_coupling)
 lamina_add_test(NAME coupling_cycle SOURCES cycle_test.cpp LIBS lamina_coupling)
+lamina_add_test(NAME coupling_adapt SOURCES adapt_test.cpp ${PROJECT_SOURCE_DIR}/tests/plex/mpi_main.cpp
+  LIBS lamina_coupling NPROCS 2)

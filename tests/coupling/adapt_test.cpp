@@ -1,0 +1,105 @@
+// Metric-based adaptation of a distributed mesh on 2 ranks: the interiors
+// first, the interface in a later round; the gathered result is valid,
+// keeps the box, and is as unit in the metric as the serial run's.
+#include "coupling/adapt.hpp"
+
+#include <gtest/gtest.h>
+
+#include <iostream>
+#include <map>
+
+#include "../plex/plex_test_util.hpp"
+#include "adapt/analytic_metric.hpp"
+#include "mesh/check.hpp"
+#include "mesh/generate.hpp"
+
+namespace lamina::coupling {
+namespace {
+
+using plex::test::comm_rank;
+
+struct Adapted {
+  PetscErrorCode ierr = 0;
+  DistributedAdaptReport report;
+  Mesh gathered;  // rank 0
+};
+
+Adapted adapt_on_two_ranks(const Mesh& whole, const AnalyticMetricSpec& spec, int max_rounds) {
+  Adapted a;
+  DM dm = plex::test::distributed_from_root(whole), out = nullptr;
+  MetricAdaptOptions o;
+  o.metric_function = [spec](const Vec3& p) { return spec.at(p); };
+  a.ierr = adapt_distributed(dm, o, max_rounds, &out, &a.report);
+  if (!a.ierr) {
+    EXPECT_EQ(plex::test::check_dm(out), 0);
+    EXPECT_EQ(plex::dmplex_to_mesh(out, &a.gathered, nullptr), 0);
+  }
+  if (comm_rank() == 0) std::cout << a.report.summary();
+  DMDestroy(&out);
+  DMDestroy(&dm);
+  return a;
+}
+
+std::map<Index, double> area_by_tag(const Mesh& m) {
+  std::map<Index, double> area;
+  for (Index k = 0; k < m.num_tris(); ++k) {
+    const Index* t = m.tri(k);
+    const Vec3 a = m.point(t[0]), b = m.point(t[1]), c = m.point(t[2]);
+    const Vec3 u{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, w{c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    const Vec3 n{u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+    area[m.tri2tag[k]] += 0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  }
+  return area;
+}
+
+TEST(DistributedAdapt, TheInterfaceIsAdaptedInALaterRoundAndTheResultMatchesSerial) {
+  const Mesh box = generate_box(3);
+  const AnalyticMetricSpec spec{AnalyticMetric::Linear, 0.04};
+  const Adapted a = adapt_on_two_ranks(comm_rank() == 0 ? box : Mesh{}, spec, 6);
+  ASSERT_EQ(a.ierr, 0);
+  // Round 0 adapts the interiors and leaves the edges at the interface;
+  // round 1 takes them.
+  ASSERT_GE(a.report.rounds.changes.size(), 2u);
+  EXPECT_GT(a.report.splits[0], 0);
+  EXPECT_GT(a.report.rounds.left[0], 0);
+  EXPECT_GT(a.report.splits[1] + a.report.collapses[1], 0);
+  EXPECT_LT(a.report.rounds.left.back(), a.report.rounds.left[0]);
+  if (comm_rank() != 0) return;
+  const ValidityReport v = check_mesh(a.gathered);
+  ASSERT_TRUE(v.ok()) << v.summary();
+  const auto before = area_by_tag(box), after = area_by_tag(a.gathered);
+  ASSERT_EQ(after.size(), before.size());
+  for (const auto& [tag, area] : before) EXPECT_NEAR(after.at(tag), area, 1e-12) << "tag " << tag;
+  // The serial run on the same box, for comparison.
+  Mesh serial = box;
+  std::vector<double> f = evaluate_metric(serial, spec);
+  MetricAdaptOptions o;
+  o.metric_function = [spec](const Vec3& p) { return spec.at(p); };
+  const MetricAdaptReport s = adapt_to_metric(serial, f, o);
+  const MetricMeasures d = measure_in_metric(a.gathered, evaluate_metric(a.gathered, spec));
+  std::cout << "distributed: " << d.verts << " vertices, " << 100 * d.in_range << " % in range, quality min "
+            << d.min_quality << "; serial: " << s.after.verts << ", " << 100 * s.after.in_range << " %, "
+            << s.after.min_quality << "\n";
+  // Not as good as serial yet (93 % in range against 97.7 %, the worst
+  // tet 0.07 against 0.41: the interface bands leave short edges no
+  // collapse takes), but close and valid.
+  EXPECT_GT(d.in_range, 0.9);
+  EXPECT_GT(d.in_range, s.after.in_range - 0.08);
+  EXPECT_GT(d.min_quality, 0.03);
+  EXPECT_NEAR(d.verts, s.after.verts, 0.15 * s.after.verts);
+}
+
+TEST(DistributedAdapt, BadOptionsAreRefusedOnEveryRank) {
+  DM dm = plex::test::distributed_from_root(comm_rank() == 0 ? generate_box(2) : Mesh{}), out = nullptr;
+  DistributedAdaptReport r;
+  MetricAdaptOptions o;  // no metric function
+  PetscPushErrorHandler(PetscIgnoreErrorHandler, nullptr);
+  EXPECT_NE(adapt_distributed(dm, o, 3, &out, &r), 0);
+  o.metric_function = [](const Vec3&) { return isotropic_metric(0.3); };
+  EXPECT_NE(adapt_distributed(dm, o, 1, &out, &r), 0);
+  PetscPopErrorHandler();
+  DMDestroy(&dm);
+}
+
+}  // namespace
+}  // namespace lamina::coupling
