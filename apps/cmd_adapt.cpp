@@ -1,5 +1,6 @@
 // lamina adapt MESH --metric M -o OUT: metric-based adaptation with the local
 // operators (adapt/metric_adapt.hpp).
+#include <chrono>
 #include <cmath>
 #include <iostream>
 #include <sstream>
@@ -8,8 +9,11 @@
 #include "adapt/metric_adapt.hpp"
 #include "base/log.hpp"
 #include "cli.hpp"
+#include "coupling/adapt.hpp"
+#include "distributed.hpp"
 #include "io/file.hpp"
 #include "io/sol.hpp"
+#include "plex/plex.hpp"
 #include "mesh/check.hpp"
 #include "model.hpp"
 
@@ -19,7 +23,8 @@ int cmd_adapt(const Context& ctx, const std::vector<std::string>& argv);
 
 namespace {
 
-const CommandRegistration kAdapt{"adapt", "MESH --metric M -o OUT  adapt the mesh to a metric field", cmd_adapt};
+const CommandRegistration kAdapt{"adapt", "MESH --metric M -o OUT  adapt the mesh to a metric field", cmd_adapt,
+                                 true};
 
 const char* kAdaptUsage =
     "usage: lamina adapt MESH --metric M -o OUT [--cad MODEL] [--passes N]\n"
@@ -33,6 +38,11 @@ const char* kAdaptUsage =
     "model. Prints the UGAWG measures (edges of metric length in [1/sqrt2,\n"
     "sqrt2], metric mean ratio) before, after each pass and at the end. Exit 1\n"
     "if the result is invalid (never expected).\n"
+    "\n"
+    "Under mpiexec -n P (analytic metrics only) the mesh is read on rank 0 and\n"
+    "distributed (DMPlex); each rank adapts its partition interior, the\n"
+    "interface frozen, then the interface moves and the rest is adapted, in\n"
+    "rounds (--rounds); rank 0 gathers, measures, checks and writes the result.\n"
     "\n"
     "M: uniform, linear, polar-1, polar-2 (the UGAWG benchmark's analytic\n"
     "metrics, evaluated at every vertex each pass), or a .sol/.solb file on\n"
@@ -49,6 +59,7 @@ const char* kAdaptUsage =
     "  --map gmsh|nearest    mesh tags to CAD faces (default gmsh)\n"
     "  --passes N            at most N passes (default 12); passes end earlier\n"
     "                        when one changes fewer than 0.2 % of the vertices\n"
+    "  --rounds R            under mpiexec: rounds of the interface (default 6)\n"
     "  --metric-out F        write the metric on the adapted mesh (.sol .solb)\n"
     "  --report R.json       write the measures and the passes as JSON\n"
     "  --binary              write .msh as binary\n"
@@ -79,6 +90,45 @@ std::vector<double> read_metric_file(const std::string& path, const Mesh& m) {
   throw_error(path, ": no symmetric-matrix or scalar field on the vertices");
 }
 
+// Writes the mesh, the metric on it and the report (rank 0).
+void write_outputs(const Args& args, const Mesh& m, const std::vector<double>& field, const MetricAdaptReport& r);
+
+// Under mpiexec: distribute, adapt in rounds, gather on rank 0, measure,
+// check and write there. Every rank returns rank 0's status.
+int adapt_distributed_cli(const Context& ctx, const Args& args, MetricAdaptOptions o, const AnalyticMetricSpec& spec,
+                          const Mesh& whole) {
+  const int rounds = args.has("--rounds") ? parse_int(args.get("--rounds"), "--rounds", 2, 100) : 6;
+  DM dm = distribute_mesh(whole, {}), out = nullptr;
+  coupling::DistributedAdaptReport dr;
+  o.on_pass = nullptr;
+  const auto start = std::chrono::steady_clock::now();
+  const PetscErrorCode ierr = coupling::adapt_distributed(dm, o, rounds, &out, &dr);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  DMDestroy(&dm);
+  petsc_check(ierr, "the distributed adaptation");
+  Mesh m;
+  const PetscErrorCode gathered = plex::dmplex_to_mesh(out, &m, nullptr);
+  DMDestroy(&out);
+  petsc_check(gathered, "dmplex_to_mesh");
+  int status = kExitOk;
+  on_root(ctx, [&] {
+    m.region_names = whole.region_names;
+    m.surface_names = whole.surface_names;
+    MetricAdaptReport r;
+    r.before = measure_in_metric(whole, evaluate_metric(whole, spec));
+    const std::vector<double> field = evaluate_metric(m, spec);
+    r.after = measure_in_metric(m, field);
+    r.seconds = seconds;
+    std::cout << "distributed over " << ctx.size << " ranks\n" << dr.summary() << r.summary();
+    const ValidityReport v = check_mesh(m);
+    if (!v.ok()) std::cout << "the adapted mesh is INVALID:\n" << v.summary();
+    status = v.ok() ? kExitOk : kExitInvalid;
+    write_outputs(args, m, field, r);
+  });
+  MPI_Bcast(&status, 1, MPI_INT, 0, PETSC_COMM_WORLD);
+  return status;
+}
+
 void write_report(const MetricAdaptReport& r, const std::string& path) {
   std::ostringstream json;
   write_metric_adapt_json(r, json);
@@ -86,6 +136,12 @@ void write_report(const MetricAdaptReport& r, const std::string& path) {
   f.write(json.str());
   f.commit();
   log::info("wrote ", path);
+}
+
+void write_outputs(const Args& args, const Mesh& m, const std::vector<double>& field, const MetricAdaptReport& r) {
+  write_any(m, args.get("--output"), args.has("--binary"));
+  if (args.has("--metric-out")) io::write_sol({io::SolField{io::SolType::SymMatrix, field}}, args.get("--metric-out"));
+  if (args.has("--report")) write_report(r, args.get("--report"));
 }
 
 }  // namespace
@@ -97,11 +153,12 @@ int cmd_adapt(const Context& ctx, const std::vector<std::string>& argv) {
                                       {"--cad", true, ""},
                                       {"--map", true, ""},
                                       {"--passes", true, ""},
+                                      {"--rounds", true, ""},
                                       {"--metric-out", true, ""},
                                       {"--report", true, ""},
                                       {"--binary", false, ""}});
   if (args.help) {
-    std::cout << kAdaptUsage;
+    if (ctx.rank == 0) std::cout << kAdaptUsage;
     return kExitOk;
   }
   expect_positional(args, 1, "MESH");
@@ -122,22 +179,29 @@ int cmd_adapt(const Context& ctx, const std::vector<std::string>& argv) {
   const std::string ext = io::extension(metric);
   if (!analytic && ext != ".sol" && ext != ".solb")
     throw UsageError("--metric must be uniform, linear, polar-1, polar-2 or a .sol/.solb file, not '" + metric + "'");
-  for (const char* out : {"--output", "--metric-out", "--report"})
-    if (args.has(out)) io::check_writable(args.get(out));
+  if (ctx.size > 1 && !analytic)
+    throw UsageError("a metric file is not supported under mpiexec yet (only the analytic metrics): run on one rank");
+  if (ctx.size == 1 && args.has("--rounds")) throw UsageError("--rounds is for runs under mpiexec");
   std::vector<int> tet2layer;
-  Mesh m = read_any(args.positional[0], &tet2layer);
-  if (!tet2layer.empty() || !m.hybrids.empty()) {
-    log::warning("the adaptation re-meshes boundary layers: the layer index and prism records are dropped"
-                 " (rebuild the layers with lamina layers)");
-    m.hybrids.clear();
-  }
-  std::vector<double> field = analytic ? evaluate_metric(m, spec) : read_metric_file(metric, m);
+  Mesh m;
+  on_root(ctx, [&] {
+    for (const char* out : {"--output", "--metric-out", "--report"})
+      if (args.has(out)) io::check_writable(args.get(out));
+    m = read_any(args.positional[0], &tet2layer);
+    if (!tet2layer.empty() || !m.hybrids.empty()) {
+      log::warning("the adaptation re-meshes boundary layers: the layer index and prism records are dropped"
+                   " (rebuild the layers with lamina layers)");
+      m.hybrids.clear();
+    }
+  });
   if (analytic) o.metric_function = [spec](const Vec3& p) { return spec.at(p); };
   Model model;
   if (args.has("--cad")) {
     model = load_model(ctx, m, args.get("--cad"), map_mode, 1e-2);
     o.geometry = model.view;
   }
+  if (ctx.size > 1) return adapt_distributed_cli(ctx, args, o, spec, m);
+  std::vector<double> field = analytic ? evaluate_metric(m, spec) : read_metric_file(metric, m);
   o.on_pass = [](int pass, const MetricMeasures& x) {
     log::info("pass ", pass + 1, ": ", x.verts, " vertices, ", x.tets, " tets, ", 100 * x.in_range,
               " % of edges in range, quality min ", x.min_quality);
@@ -146,9 +210,7 @@ int cmd_adapt(const Context& ctx, const std::vector<std::string>& argv) {
   std::cout << r.summary();
   const ValidityReport v = check_mesh(m);
   if (!v.ok()) std::cout << "the adapted mesh is INVALID:\n" << v.summary();
-  write_any(m, args.get("--output"), args.has("--binary"));
-  if (args.has("--metric-out")) io::write_sol({io::SolField{io::SolType::SymMatrix, field}}, args.get("--metric-out"));
-  if (args.has("--report")) write_report(r, args.get("--report"));
+  write_outputs(args, m, field, r);
   return v.ok() ? kExitOk : kExitInvalid;
 }
 

@@ -233,6 +233,18 @@ mpi)
   cmp -s serial.body mpi.body || { fail "mpi info counts differ from serial"; diff serial.body mpi.body | head; }
   expect_exit 0 check.out mpirun2 "$lamina" check s.msh
   expect_grep 'valid .*checked on 2 ranks' check.out
+  # Metric adaptation on 2 ranks: the interiors, then the interface, in
+  # rounds; rank 0 writes a valid mesh mostly unit in the metric.
+  expect_exit 0 box3.out "$lamina" generate box --n 3 -o box3.meshb
+  expect_exit 0 adapt.out mpirun2 "$lamina" adapt box3.meshb --metric linear --h0 0.04 -o adapted.meshb
+  expect_grep '^distributed over 2 ranks' adapt.out
+  expect_grep '^rounds: [2-6]; per round' adapt.out
+  expect_grep '^after: [0-9]+ vertices, [0-9]+ tets, (8[5-9]|9[0-9])\.[0-9]* % of edges in' adapt.out
+  expect_exit 0 adapted.out "$lamina" check adapted.meshb
+  expect_grep '^adapted.meshb: valid' adapted.out
+  expect_exit 2 adapt-file.out mpirun2 "$lamina" adapt box3.meshb --metric m.solb -o x.meshb
+  expect_grep 'a metric file is not supported under mpiexec yet' adapt-file.out
+  test -e x.meshb && fail "x.meshb written by a failed run"
   expect_exit 0 gen2.out "$lamina" generate box --n 3 -o box.mesh
   invert_first_tet box.mesh inverted.mesh
   expect_exit 1 inv.out mpirun2 "$lamina" check inverted.mesh
