@@ -5,15 +5,9 @@
 #include <utility>
 
 #include "base/error.hpp"
+#include "mesh/predicates.hpp"
 
 namespace lamina::plex::detail {
-
-double orient_det(const double* a, const double* b, const double* c, const double* d) {
-  const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-  const double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-  const double w[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
-  return u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) + u[2] * (v[0] * w[1] - v[1] * w[0]);
-}
 
 PetscErrorCode label_value(DM dm, const char* name, PetscInt point, PetscInt fallback, PetscInt* value) {
   DMLabel label = nullptr;
@@ -27,13 +21,59 @@ PetscErrorCode label_value(DM dm, const char* name, PetscInt point, PetscInt fal
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode label_join(DM dm, const char* name, PetscInt n, const PetscInt pts[], PetscInt value) {
-  PetscInt count;
-  const PetscInt* join;
+namespace {
+
+// The edge point between vertex points a and b (-1: none), from a's support.
+PetscErrorCode edge_between(DM dm, PetscInt a, PetscInt b, PetscInt* edge) {
+  PetscInt n;
+  const PetscInt* support;
   PetscFunctionBeginUser;
-  PetscCall(DMPlexGetFullJoin(dm, n, pts, &count, &join));
-  const PetscInt point = count == 1 ? join[0] : -1;
-  PetscCall(DMPlexRestoreJoin(dm, n, pts, &count, &join));
+  *edge = -1;
+  PetscCall(DMPlexGetSupportSize(dm, a, &n));
+  PetscCall(DMPlexGetSupport(dm, a, &support));
+  for (PetscInt k = 0; k < n && *edge < 0; ++k) {
+    const PetscInt* cone;
+    PetscCall(DMPlexGetCone(dm, support[k], &cone));
+    if (cone[0] == b || cone[1] == b) *edge = support[k];
+  }
+  PetscFunctionReturn(0);
+}
+
+// The face point with vertex points a, b, c (-1: none): a face on edge ab
+// one of whose edges has c.
+PetscErrorCode face_of(DM dm, PetscInt a, PetscInt b, PetscInt c, PetscInt* face) {
+  PetscInt e, n;
+  const PetscInt* support;
+  PetscFunctionBeginUser;
+  *face = -1;
+  PetscCall(edge_between(dm, a, b, &e));
+  if (e < 0) PetscFunctionReturn(0);
+  PetscCall(DMPlexGetSupportSize(dm, e, &n));
+  PetscCall(DMPlexGetSupport(dm, e, &support));
+  for (PetscInt k = 0; k < n && *face < 0; ++k) {
+    PetscInt m;
+    const PetscInt* edges;
+    PetscCall(DMPlexGetConeSize(dm, support[k], &m));
+    PetscCall(DMPlexGetCone(dm, support[k], &edges));
+    for (PetscInt j = 0; j < m && *face < 0; ++j) {
+      const PetscInt* ends;
+      PetscCall(DMPlexGetCone(dm, edges[j], &ends));
+      if (ends[0] == c || ends[1] == c) *face = support[k];
+    }
+  }
+  PetscFunctionReturn(0);
+}
+
+}  // namespace
+
+// Not DMPlexGetFullJoin: its work arrays grow as the largest support size to
+// the depth, which a vertex of a few hundred edges (an anisotropic mesh)
+// makes too large to allocate.
+PetscErrorCode label_join(DM dm, const char* name, PetscInt n, const PetscInt pts[], PetscInt value) {
+  PetscInt point = -1;
+  PetscFunctionBeginUser;
+  if (n == 2) PetscCall(edge_between(dm, pts[0], pts[1], &point));
+  else if (n == 3) PetscCall(face_of(dm, pts[0], pts[1], pts[2], &point));
   PetscCheck(point >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "%s: vertex points %" PetscInt_FMT " %" PetscInt_FMT " %" PetscInt_FMT " span no %s of the mesh",
              name, pts[0], pts[1], n > 2 ? pts[2] : -1, n == 2 ? "edge" : "face");
   PetscCall(DMSetLabelValue(dm, name, point, value));
@@ -116,8 +156,11 @@ PetscErrorCode oriented_cell(DM dm, const LocalView& view, PetscInt c, std::vect
   PetscCall(closure_vertices(dm, c, &scratch));
   PetscCheck(scratch.size() == 4, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "cell %" PetscInt_FMT " has %d vertices; only tetrahedra are supported", c, (int)scratch.size());
   for (int k = 0; k < 4; ++k) out[k] = scratch[k] - view.vStart;
+  // The exact sign: a thin tet (an anisotropic mesh's) can have a floating
+  // determinant of the wrong sign, and would come out inverted.
   const double* x = view.vert2coords.data();
-  if (orient_det(x + 3 * out[0], x + 3 * out[1], x + 3 * out[2], x + 3 * out[3]) < 0) std::swap(out[0], out[1]);
+  auto point = [x](PetscInt v) { return Vec3{x[3 * v], x[3 * v + 1], x[3 * v + 2]}; };
+  if (orient3d_sign(point(out[0]), point(out[1]), point(out[2]), point(out[3])) < 0) std::swap(out[0], out[1]);
   PetscFunctionReturn(0);
 }
 

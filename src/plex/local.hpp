@@ -45,9 +45,6 @@ PetscErrorCode shared_points(DM dm, std::vector<char>* point2shared, std::vector
 // Vertex points (in [vStart, vEnd)) of a point's closure, in closure order.
 PetscErrorCode closure_vertices(DM dm, PetscInt point, std::vector<PetscInt>* verts);
 
-// det[b-a, c-a, d-a] of four points (stride-3 coordinates).
-double orient_det(const double* a, const double* b, const double* c, const double* d);
-
 // Labels the join of n vertex points (an edge for 2, a face for 3) with
 // value in label name; errors naming the vertices when they span no point.
 PetscErrorCode label_join(DM dm, const char* name, PetscInt n, const PetscInt pts[], PetscInt value);

@@ -2,11 +2,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
 #include "mesh/check.hpp"
 #include "mesh/generate.hpp"
+#include "mesh/predicates.hpp"
 #include "plex/local.hpp"
 #include "plex/plex.hpp"
 #include "plex_test_util.hpp"
@@ -40,6 +42,60 @@ TEST(PlexConvert, BoxRoundTripIsExact) {
   EXPECT_TRUE(back.same_content(unnamed, &why)) << why;
   const ValidityReport report = check_mesh(back);
   EXPECT_TRUE(report.ok()) << report.summary();
+}
+
+// A tet whose floating-point determinant is negative (-1.4e-17) though it
+// is positive in exact arithmetic: the conversion back must not flip it.
+TEST(PlexConvert, AThinTetKeepsItsExactOrientation) {
+  Mesh m;
+  m.add_vertex({0.39837051216532393, 0.19035710899955932, 0.59699075038410954});
+  m.add_vertex({0.88842031245570918, 0.37060545027006264, 0.038438150678162898});
+  m.add_vertex({0.28326488067922861, 0.88530455675050668, 0.26177481299450028});
+  m.add_vertex({0.65118709764054739, 0.29773995609095116, 0.29972861807471912});
+  ASSERT_GT(orient3d_sign(m.point(0), m.point(1), m.point(2), m.point(3)), 0);
+  // Each of the 12 even orderings: the DM's closure order follows the input's.
+  const int even[12][4] = {{0, 1, 2, 3}, {0, 2, 3, 1}, {0, 3, 1, 2}, {1, 0, 3, 2}, {1, 2, 0, 3}, {1, 3, 2, 0},
+                           {2, 0, 1, 3}, {2, 1, 3, 0}, {2, 3, 0, 1}, {3, 0, 2, 1}, {3, 1, 0, 2}, {3, 2, 1, 0}};
+  for (const auto& o : even) {
+    Mesh one = m;
+    one.add_tet(o[0], o[1], o[2], o[3], 1);
+    one.build_adjacency();
+    close_boundary(one, [](const Vec3&) { return Index{1}; });
+    DM dm = nullptr;
+    ASSERT_EQ(mesh_to_dmplex(PETSC_COMM_SELF, one, &dm), 0);
+    Mesh back;
+    ASSERT_EQ(dmplex_to_mesh(dm, &back), 0);
+    DMDestroy(&dm);
+    ASSERT_EQ(back.num_live_tets(), 1);
+    const Index* t = back.tet(0);
+    EXPECT_GT(orient3d_sign(back.point(t[0]), back.point(t[1]), back.point(t[2]), back.point(t[3])), 0)
+        << "input order " << o[0] << o[1] << o[2] << o[3];
+  }
+}
+
+// 2,000 tets round one edge: its ends have 2,000 edges. Labelling faces through
+// DMPlexGetFullJoin needed work arrays of the support size to the depth and
+// failed to allocate them.
+TEST(PlexConvert, AVertexOfThousandsOfEdgesConverts) {
+  constexpr int n = 2000;
+  Mesh m;
+  const Index top = m.add_vertex({0, 0, 1}), bottom = m.add_vertex({0, 0, -1});
+  for (int i = 0; i < n; ++i) m.add_vertex({std::cos(2 * M_PI * i / n), std::sin(2 * M_PI * i / n), 0});
+  for (int i = 0; i < n; ++i) {
+    Index r0 = 2 + i, r1 = 2 + (i + 1) % n;
+    if (orient3d_sign(m.point(top), m.point(bottom), m.point(r0), m.point(r1)) < 0) std::swap(r0, r1);
+    m.add_tet(top, bottom, r0, r1, 1);
+  }
+  m.build_adjacency();
+  close_boundary(m, [](const Vec3& c) { return Index{c[2] > 0 ? 1 : 2}; });
+  ASSERT_TRUE(check_mesh(m).ok());
+  DM dm = nullptr;
+  ASSERT_EQ(mesh_to_dmplex(PETSC_COMM_SELF, m, &dm), 0);
+  EXPECT_EQ(test::check_dm(dm), 0);
+  Mesh back;
+  ASSERT_EQ(dmplex_to_mesh(dm, &back), 0);
+  DMDestroy(&dm);
+  EXPECT_EQ(test::canonical_difference(back, m), "");
 }
 
 TEST(PlexConvert, VertexRefsAndFeatureEdgesRoundTrip) {
