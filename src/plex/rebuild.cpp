@@ -244,7 +244,12 @@ PetscErrorCode rebuild_distributed(MPI_Comm comm, const PartitionInterior& part,
   if (!ierr) ierr = rebuild_labels(*dm, m, live, sorted_gids, rn, layers ? &part.tet2layer : nullptr);
   int failed = ierr != 0 ? 1 : 0, any = 0;
   PetscCallMPI(MPI_Allreduce(&failed, &any, 1, MPI_INT, MPI_MAX, comm));
-  if (any) PetscCall(DMDestroy(dm));  // no half-labelled DM on any rank
+  // No half-labelled DM on any rank; a failing destroy must not skip the
+  // agreement below, where the other ranks wait.
+  if (any) {
+    const PetscErrorCode destroyed = DMDestroy(dm);
+    if (!ierr) ierr = destroyed;
+  }
   PetscCall(detail::agree(comm, ierr));
   PetscFunctionReturn(0);
 }

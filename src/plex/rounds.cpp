@@ -59,7 +59,7 @@ Topology topology_of(const PartitionInterior& part) {
   for (Index k = 0; k < m.num_tet_slots(); ++k) {
     if (!m.tet_alive(k)) continue;
     const Index* v = m.tet(k);
-    const Index layer = part.tet2layer.empty() ? -1 : part.tet2layer[k];
+    const Index layer = k < static_cast<Index>(part.tet2layer.size()) ? part.tet2layer[k] : -1;
     std::array<Index, 6> e{v[0], v[1], v[2], v[3], m.tet2tag.empty() ? 0 : m.tet2tag[k], layer};
     sort_first(e, 4);
     t.tets.push_back(e);
@@ -120,7 +120,9 @@ PetscErrorCode replace(DM* cur, PetscErrorCode ierr, DM next) {
 
 std::int64_t count_frozen(const PartitionInterior& part) {
   std::int64_t n = 0;
-  for (Index t = 0; t < part.mesh.num_tet_slots(); ++t) n += part.mesh.tet_alive(t) && part.tet2frozen[t];
+  // New tet slots (past the end of tet2frozen) are not frozen.
+  const Index frozen_slots = std::min(part.mesh.num_tet_slots(), static_cast<Index>(part.tet2frozen.size()));
+  for (Index t = 0; t < frozen_slots; ++t) n += part.mesh.tet_alive(t) && part.tet2frozen[t];
   return n;
 }
 
