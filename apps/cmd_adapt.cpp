@@ -110,8 +110,7 @@ int adapt_distributed_cli(const Context& ctx, const Args& args, MetricAdaptOptio
   const PetscErrorCode gathered = plex::dmplex_to_mesh(out, &m, nullptr);
   DMDestroy(&out);
   petsc_check(gathered, "dmplex_to_mesh");
-  int status = kExitOk;
-  on_root(ctx, [&] {
+  return status_from_root(ctx, [&] {
     m.region_names = whole.region_names;
     m.surface_names = whole.surface_names;
     MetricAdaptReport r;
@@ -122,11 +121,9 @@ int adapt_distributed_cli(const Context& ctx, const Args& args, MetricAdaptOptio
     std::cout << "distributed over " << ctx.size << " ranks\n" << dr.summary() << r.summary();
     const ValidityReport v = check_mesh(m);
     if (!v.ok()) std::cout << "the adapted mesh is INVALID:\n" << v.summary();
-    status = v.ok() ? kExitOk : kExitInvalid;
     write_outputs(args, m, field, r);
+    return v.ok() ? kExitOk : kExitInvalid;
   });
-  MPI_Bcast(&status, 1, MPI_INT, 0, PETSC_COMM_WORLD);
-  return status;
 }
 
 void write_report(const MetricAdaptReport& r, const std::string& path) {
@@ -164,8 +161,7 @@ int cmd_adapt(const Context& ctx, const std::vector<std::string>& argv) {
   expect_positional(args, 1, "MESH");
   if (!args.has("--metric")) throw UsageError("missing --metric M");
   if (!args.has("--output")) throw UsageError("missing -o OUT");
-  const std::string map_mode = args.has("--map") ? args.get("--map") : "gmsh";
-  if (map_mode != "gmsh" && map_mode != "nearest") throw UsageError("--map must be gmsh or nearest");
+  const std::string map_mode = map_mode_option(args);
   MetricAdaptOptions o;
   if (args.has("--passes")) o.max_passes = parse_int(args.get("--passes"), "--passes", 1, 1000);
   AnalyticMetricSpec spec;

@@ -91,19 +91,16 @@ int project_distributed(const Context& ctx, const Args& args, const ReprojectOpt
   const PetscErrorCode gathered = plex::dmplex_to_mesh(out, &m, &layers);
   DMDestroy(&out);
   petsc_check(gathered, "dmplex_to_mesh");
-  int status = kExitOk;
-  on_root(ctx, [&] {
+  return status_from_root(ctx, [&] {
     m.region_names = whole.region_names;
     m.surface_names = whole.surface_names;
     m.curve_names = whole.curve_names;
     std::cout << "distributed over " << ctx.size << " ranks\n" << r.summary();
     const ValidityReport v = check_mesh(m);
     if (!v.ok()) std::cout << "the projected mesh is INVALID:\n" << v.summary();
-    status = v.ok() ? kExitOk : kExitInvalid;
     if (args.has("--output")) write_any(m, args.get("--output"), args.has("--binary"), {}, layers.empty() ? nullptr : &layers);
+    return v.ok() ? kExitOk : kExitInvalid;
   });
-  MPI_Bcast(&status, 1, MPI_INT, 0, PETSC_COMM_WORLD);
-  return status;
 }
 
 }  // namespace
@@ -123,8 +120,7 @@ int cmd_project(const Context& ctx, const std::vector<std::string>& argv) {
   }
   expect_positional(args, 1, "MESH");
   if (!args.has("--cad")) throw UsageError("missing --cad MODEL");
-  const std::string map_mode = args.has("--map") ? args.get("--map") : "gmsh";
-  if (map_mode != "gmsh" && map_mode != "nearest") throw UsageError("--map must be gmsh or nearest");
+  const std::string map_mode = map_mode_option(args);
   const ReprojectOptions options = project_options(args);
   double map_tolerance = 1e-2;
   if (args.has("--map-tolerance")) {

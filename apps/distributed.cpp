@@ -285,4 +285,11 @@ MeshInfo distributed_info(const Context& ctx, const std::string& path, bool want
   return info;
 }
 
+int status_from_root(const Context& ctx, const std::function<int()>& fn) {
+  int status = kExitOk;
+  on_root(ctx, [&] { status = fn(); });
+  MPI_Bcast(&status, 1, MPI_INT, 0, PETSC_COMM_WORLD);
+  return status;
+}
+
 }  // namespace lamina::cli

@@ -30,6 +30,9 @@ void agree_or_throw(const std::string& message);
 // Collective. Runs fn on rank 0; an Error it throws is thrown on every rank
 // (any other exception too, as an Error saying it is internal).
 void on_root(const Context& ctx, const std::function<void()>& fn);
+// Collective. Runs fn (which returns an exit status) on rank 0, as on_root
+// does, and returns rank 0's status on every rank.
+int status_from_root(const Context& ctx, const std::function<int()>& fn);
 // Collective. Throws Error on every rank when ierr is non-zero on any.
 void petsc_check(PetscErrorCode ierr, const char* what);
 // Collective. m (rank 0; the others pass an empty mesh) as a DMPlex

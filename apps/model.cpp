@@ -69,4 +69,10 @@ Model load_model(const Context& ctx, const Mesh& m, const std::string& path, con
   return model;
 }
 
+std::string map_mode_option(const Args& args) {
+  const std::string mode = args.has("--map") ? args.get("--map") : "gmsh";
+  if (mode != "gmsh" && mode != "nearest") throw UsageError("--map must be gmsh or nearest");
+  return mode;
+}
+
 }  // namespace lamina::cli

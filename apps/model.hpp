@@ -11,6 +11,9 @@
 
 namespace lamina::cli {
 
+// --map gmsh|nearest (default gmsh); UsageError for anything else.
+std::string map_mode_option(const Args& args);
+
 // `view` is the geometry to use; the others keep what it refers to.
 struct Model {
   std::unique_ptr<geom::Geometry> cad;

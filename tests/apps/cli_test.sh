@@ -569,16 +569,16 @@ adapt)
   expect_exit 0 again.out "$lamina" adapt lin.meshb --metric lin.solb -o again.meshb
   expect_grep '^before: [0-9]+ vertices, [0-9]+ tets, (8[5-9]|9[0-9])\.' again.out
   # A scalar size field in a .sol file: an isotropic metric.
-  { printf 'MeshVersionFormatted 2\nDimension 3\nSolAtVertices\n64\n1 1\n'
-    for i in $(seq 64); do echo 0.25; done; echo End; } > size.sol
+  size_sol() { printf 'MeshVersionFormatted 2\nDimension 3\nSolAtVertices\n%d\n1 1\n' "$1"
+               for i in $(seq "$1"); do echo 0.25; done; echo End; }
+  size_sol 64 > size.sol
   expect_exit 0 size.out "$lamina" adapt box.meshb --metric size.sol -o size.meshb
   expect_grep '^after: .* (8[0-9]|9[0-9])\.[0-9]* % of edges in' size.out
   # Bad input: the file and the vertex named, nothing written.
   sed 's/^0.25$/-1/' size.sol > negative.sol
   expect_exit 2 neg.out "$lamina" adapt box.meshb --metric negative.sol -o neg.meshb
   expect_grep 'negative.sol: vertex 1: size -1 is not positive' neg.out
-  { printf 'MeshVersionFormatted 2\nDimension 3\nSolAtVertices\n63\n1 1\n'
-    for i in $(seq 63); do echo 0.25; done; echo End; } > short.sol
+  size_sol 63 > short.sol
   expect_exit 2 short.out "$lamina" adapt box.meshb --metric short.sol -o short.meshb
   expect_grep 'short.sol: the size field has 63 vertices, the mesh 64' short.out
   expect_exit 2 name.out "$lamina" adapt box.meshb --metric polar -o x.meshb

@@ -16,6 +16,17 @@
 namespace lamina::plex {
 namespace {
 
+// m as a DMPlex (PETSc's checks must pass) and back.
+Mesh checked_round_trip(const Mesh& m) {
+  DM dm = nullptr;
+  Mesh back;
+  EXPECT_EQ(mesh_to_dmplex(PETSC_COMM_SELF, m, &dm), 0);
+  EXPECT_EQ(test::check_dm(dm), 0);
+  EXPECT_EQ(dmplex_to_mesh(dm, &back), 0);
+  DMDestroy(&dm);
+  return back;
+}
+
 TEST(PlexConvert, BoxRoundTripIsExact) {
   const Mesh box = generate_box(4);
   DM dm = nullptr;
@@ -89,13 +100,7 @@ TEST(PlexConvert, AVertexOfThousandsOfEdgesConverts) {
   m.build_adjacency();
   close_boundary(m, [](const Vec3& c) { return Index{c[2] > 0 ? 1 : 2}; });
   ASSERT_TRUE(check_mesh(m).ok());
-  DM dm = nullptr;
-  ASSERT_EQ(mesh_to_dmplex(PETSC_COMM_SELF, m, &dm), 0);
-  EXPECT_EQ(test::check_dm(dm), 0);
-  Mesh back;
-  ASSERT_EQ(dmplex_to_mesh(dm, &back), 0);
-  DMDestroy(&dm);
-  EXPECT_EQ(test::canonical_difference(back, m), "");
+  EXPECT_EQ(test::canonical_difference(checked_round_trip(m), m), "");
 }
 
 TEST(PlexConvert, VertexRefsAndFeatureEdgesRoundTrip) {
@@ -190,12 +195,7 @@ TEST(PlexConvert, SplitTetRoundTrip) {
   test::split_tet(box, 0);  // tet 0 has a boundary face
   box.build_adjacency();
   ASSERT_TRUE(check_mesh(box).ok()) << check_mesh(box).summary();
-  DM dm = nullptr;
-  ASSERT_EQ(mesh_to_dmplex(PETSC_COMM_SELF, box, &dm), 0);
-  EXPECT_EQ(test::check_dm(dm), 0);
-  Mesh back;
-  ASSERT_EQ(dmplex_to_mesh(dm, &back), 0);
-  DMDestroy(&dm);
+  const Mesh back = checked_round_trip(box);
   EXPECT_EQ(back.num_live_tets(), before + 3);
   EXPECT_EQ(test::canonical_difference(back, box), "");
 }
