@@ -193,9 +193,16 @@ class Adapter {
       features_[key(nv, b)] = m_.add_edge(nv, b, tag);
     }
     if (dist(onto, mid) > (o_.geometry ? o_.geometry->tolerance() : 0)) {
+      const Index before = m_.num_verts();
       const Status moved = inserter_.move(nv, onto, c, o_.frozen);
       p.projection_status.add(moved);
       if (moved == Status::Applied && o_.metric_function) set_metric(f_, nv, o_.metric_function(onto));
+      // A Steiner point that unblocked the move is a vertex too.
+      f_.resize(6 * static_cast<std::size_t>(m_.num_verts()));
+      for (Index w = before; w < m_.num_verts(); ++w) {
+        set_metric(f_, w, metric_between(m_.point(w), a, b));
+        m_.vert2class[w] = VertexClass::Interior;
+      }
     }
     return Status::Applied;
   }
