@@ -11,46 +11,32 @@
 namespace lamina {
 namespace {
 
-// Vertex neighbours by tet edges, CSR.
+// Vertex neighbours by tet edges, CSR, each list ascending.
 struct Adjacency {
   std::vector<Index> offset, neighbours;
 };
 
 Adjacency vertex_adjacency(const Mesh& m) {
-  std::vector<std::vector<Index>> lists(m.num_verts());
-  for (Index t = 0; t < m.num_tet_slots(); ++t) {
-    if (!m.tet_alive(t)) continue;
-    const Index* v = m.tet(t);
-    for (const auto& e : kEdgeVerts) {
-      lists[v[e[0]]].push_back(v[e[1]]);
-      lists[v[e[1]]].push_back(v[e[0]]);
-    }
-  }
+  const std::vector<std::array<Index, 2>> edges = tet_edges(m);
   Adjacency a;
-  a.offset.assign(1, 0);
-  for (auto& l : lists) {
-    std::sort(l.begin(), l.end());
-    l.erase(std::unique(l.begin(), l.end()), l.end());
-    a.neighbours.insert(a.neighbours.end(), l.begin(), l.end());
-    a.offset.push_back(static_cast<Index>(a.neighbours.size()));
-  }
+  a.offset.assign(static_cast<std::size_t>(m.num_verts()) + 1, 0);
+  for (const auto& e : edges) ++a.offset[e[0] + 1], ++a.offset[e[1] + 1];
+  for (std::size_t i = 1; i < a.offset.size(); ++i) a.offset[i] += a.offset[i - 1];
+  a.neighbours.resize(a.offset.back());
+  std::vector<Index> next(a.offset.begin(), a.offset.end() - 1);
+  for (const auto& e : edges) a.neighbours[next[e[0]]++] = e[1], a.neighbours[next[e[1]]++] = e[0];
+  for (Index v = 0; v < m.num_verts(); ++v) std::sort(a.neighbours.begin() + a.offset[v], a.neighbours.begin() + a.offset[v + 1]);
   return a;
 }
 
 // |H| with its eigenvalues floored: at `floor`, and at `ratio2` times the
 // largest (so no size exceeds max_ratio times the smallest).
-Eigen::Matrix3d abs_floored(const Metric& h, double floor, double ratio2) {
-  Eigen::Matrix3d a;
-  a << h[0], h[1], h[3], h[1], h[2], h[4], h[3], h[4], h[5];
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(a);
-  Eigen::Vector3d d = eig.eigenvalues().cwiseAbs();
-  const double top = d.maxCoeff();
-  for (int i = 0; i < 3; ++i) d[i] = std::max({d[i], floor, ratio2 * top});
-  return eig.eigenvectors() * d.asDiagonal() * eig.eigenvectors().transpose();
-}
-
-Metric to_metric(const Eigen::Matrix3d& a) {
-  return {a(0, 0), 0.5 * (a(0, 1) + a(1, 0)), a(1, 1), 0.5 * (a(0, 2) + a(2, 0)), 0.5 * (a(1, 2) + a(2, 1)), a(2, 2)};
+Metric abs_floored(const Metric& h, double floor, double ratio2) {
+  return map_eigenvalues(h, [&](std::array<double, 3>& l) {
+    for (double& x : l) x = std::abs(x);
+    const double top = std::max({l[0], l[1], l[2]});
+    for (double& x : l) x = std::max({x, floor, ratio2 * top});
+  });
 }
 
 // A quarter of the volume of each live tet, to each of its vertices.
@@ -135,21 +121,20 @@ std::vector<double> multiscale_metric(const Mesh& m, const std::vector<double>& 
   std::vector<double> out(hessians.size(), 0.0);
   const std::vector<double> vol = vertex_volumes(m);
   double sum = 0;
-  std::vector<Eigen::Matrix3d> abs_h(m.num_verts());
+  std::vector<Metric> abs_h(m.num_verts());
   for (Index v = 0; v < m.num_verts(); ++v) {
     if (!m.vert_alive(v)) continue;
     abs_h[v] = abs_floored(metric_at(hessians, v), floor, ratio2);
-    sum += vol[v] * std::pow(abs_h[v].determinant(), e_sum);
+    sum += vol[v] * std::pow(metric_det(abs_h[v]), e_sum);
   }
   const double d = std::pow(o.complexity, 2.0 / 3.0) * std::pow(sum, -2.0 / 3.0);
   const double lambda_max = o.h_min > 0 ? 1.0 / (o.h_min * o.h_min) : INFINITY, lambda_min = 1.0 / (h_max * h_max);
   for (Index v = 0; v < m.num_verts(); ++v) {
     if (!m.vert_alive(v)) continue;
-    Eigen::Matrix3d mv = d * std::pow(abs_h[v].determinant(), e_local) * abs_h[v];
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(mv);
-    Eigen::Vector3d l = eig.eigenvalues();
-    for (int i = 0; i < 3; ++i) l[i] = std::clamp(l[i], lambda_min, lambda_max);
-    set_metric(out, v, to_metric(eig.eigenvectors() * l.asDiagonal() * eig.eigenvectors().transpose()));
+    const double s = d * std::pow(metric_det(abs_h[v]), e_local);
+    set_metric(out, v, map_eigenvalues(abs_h[v], [&](std::array<double, 3>& l) {
+                 for (double& x : l) x = std::clamp(s * x, lambda_min, lambda_max);
+               }));
   }
   return out;
 }

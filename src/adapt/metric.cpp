@@ -19,15 +19,6 @@ Metric from_matrix(const Eigen::Matrix3d& a) {
   return {a(0, 0), 0.5 * (a(1, 0) + a(0, 1)), a(1, 1), 0.5 * (a(2, 0) + a(0, 2)), 0.5 * (a(2, 1) + a(1, 2)), a(2, 2)};
 }
 
-// f applied to the eigenvalues of a symmetric matrix.
-template <class F>
-Eigen::Matrix3d spectral(const Eigen::Matrix3d& a, F f) {
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(a);
-  Eigen::Vector3d d = eig.eigenvalues();
-  for (int i = 0; i < 3; ++i) d[i] = f(d[i]);
-  return eig.eigenvectors() * d.asDiagonal() * eig.eigenvectors().transpose();
-}
-
 }  // namespace
 
 Metric metric_from_sizes(const std::array<Vec3, 3>& axes, const Vec3& h) {
@@ -87,10 +78,26 @@ double metric_mean_ratio(const std::array<Vec3, 4>& p, const std::array<const Me
   return volume < 0 ? -q : q;
 }
 
+Metric map_eigenvalues(const Metric& m, const std::function<void(std::array<double, 3>&)>& f) {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(to_matrix(m));
+  std::array<double, 3> l{eig.eigenvalues()[0], eig.eigenvalues()[1], eig.eigenvalues()[2]};
+  f(l);
+  const Eigen::Vector3d d(l[0], l[1], l[2]);
+  return from_matrix(eig.eigenvectors() * d.asDiagonal() * eig.eigenvectors().transpose());
+}
+
 Metric interpolate_metric(const Metric* const* m, const double* w, int n) {
-  Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
-  for (int i = 0; i < n; ++i) sum += w[i] * spectral(to_matrix(*m[i]), [](double x) { return std::log(x); });
-  return from_matrix(spectral(sum, [](double x) { return std::exp(x); }));
+  auto log_of = [](std::array<double, 3>& l) {
+    for (double& x : l) x = std::log(x);
+  };
+  Metric sum{0, 0, 0, 0, 0, 0};
+  for (int i = 0; i < n; ++i) {
+    const Metric lg = map_eigenvalues(*m[i], log_of);
+    for (int k = 0; k < 6; ++k) sum[k] += w[i] * lg[k];
+  }
+  return map_eigenvalues(sum, [](std::array<double, 3>& l) {
+    for (double& x : l) x = std::exp(x);
+  });
 }
 
 void check_metric_field(const Mesh& m, const std::vector<double>& vert2metric, const std::string& source) {

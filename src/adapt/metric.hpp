@@ -9,6 +9,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,10 @@ double metric_edge_length(const Metric& a, const Metric& b, const Vec3& v);
 // like the volume): the metric of largest determinant of the four measures
 // the volume and the mean squared edge length.
 double metric_mean_ratio(const std::array<Vec3, 4>& p, const std::array<const Metric*, 4>& m);
+
+// The tensor with m's eigenvectors and the eigenvalues f makes of its own
+// (ascending; f changes them in place): |H|, log M, exp L, clamped sizes.
+Metric map_eigenvalues(const Metric& m, const std::function<void(std::array<double, 3>&)>& f);
 
 // Log-Euclidean interpolation: exp(sum_i w_i log M_i), for weights summing
 // to 1 (a new point on an edge, or a point in a tet of another mesh).

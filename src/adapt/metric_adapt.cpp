@@ -10,9 +10,9 @@
 #include "base/json.hpp"
 #include "geometry/ridge.hpp"
 #include "mesh/classify.hpp"
-#include "mesh/predicates.hpp"
 #include "mesh/vec3.hpp"
 #include "operators/collapse.hpp"
+#include "operators/relocate.hpp"
 #include "operators/swap.hpp"
 
 namespace lamina {
@@ -20,33 +20,6 @@ namespace {
 
 using Edge = std::array<Index, 2>;
 using Quad = std::array<Index, 4>;
-
-// The distinct edges of the live tets, as sorted pairs, in order: bucketed
-// by their smaller end (a counting sort), each bucket sorted and made unique.
-std::vector<Edge> mesh_edges(const Mesh& m) {
-  std::vector<Index> offset(static_cast<std::size_t>(m.num_verts()) + 1, 0);
-  for (Index t = 0; t < m.num_tet_slots(); ++t) {
-    if (!m.tet_alive(t)) continue;
-    const Index* v = m.tet(t);
-    for (const auto& e : kEdgeVerts) ++offset[std::min(v[e[0]], v[e[1]]) + 1];
-  }
-  for (std::size_t i = 1; i < offset.size(); ++i) offset[i] += offset[i - 1];
-  std::vector<Index> other(offset.back()), next(offset.begin(), offset.end() - 1);
-  for (Index t = 0; t < m.num_tet_slots(); ++t) {
-    if (!m.tet_alive(t)) continue;
-    const Index* v = m.tet(t);
-    for (const auto& e : kEdgeVerts) other[next[std::min(v[e[0]], v[e[1]])]++] = std::max(v[e[0]], v[e[1]]);
-  }
-  std::vector<Edge> edges;
-  edges.reserve(other.size() / 4);
-  for (Index a = 0; a + 1 < static_cast<Index>(offset.size()); ++a) {
-    const auto first = other.begin() + offset[a], last = other.begin() + offset[a + 1];
-    std::sort(first, last);
-    for (auto it = first; it != last; ++it)
-      if (it == first || *it != *(it - 1)) edges.push_back({a, *it});
-  }
-  return edges;
-}
 
 double length(const Mesh& m, const std::vector<double>& f, Index a, Index b) {
   return metric_edge_length(metric_at(f, a), metric_at(f, b), sub(m.point(b), m.point(a)));
@@ -89,9 +62,6 @@ class Adapter {
   }
 
   void pass(MetricAdaptPass& p) {
-    if (o_.metric_function)
-      for (Index v = 0; v < m_.num_verts(); ++v)
-        if (m_.vert_alive(v)) set_metric(f_, v, o_.metric_function(m_.point(v)));
     auto timed = [&p](double& seconds, auto&& step) {
       const auto t0 = std::chrono::steady_clock::now();
       step();
@@ -209,7 +179,7 @@ class Adapter {
 
   void split(MetricAdaptPass& p) {
     std::vector<std::pair<double, Edge>> todo;
-    for (const Edge& e : mesh_edges(m_)) {
+    for (const Edge& e : tet_edges(m_)) {
       const double l = length(m_, f_, e[0], e[1]);
       if (l > o_.split_length) todo.push_back({l, e});
     }
@@ -243,7 +213,7 @@ class Adapter {
 
   void collapse(MetricAdaptPass& p) {
     std::vector<std::pair<double, Edge>> todo;
-    for (const Edge& e : mesh_edges(m_)) {
+    for (const Edge& e : tet_edges(m_)) {
       const double l = length(m_, f_, e[0], e[1]);
       if (l < o_.collapse_length) todo.push_back({l, e});
     }
@@ -318,17 +288,12 @@ class Adapter {
     target = scale(target, 1.0 / static_cast<double>(n));
     const Metric keep = metric_at(f_, v);
     for (const Vec3& y : {target, scale(add(target, x), 0.5)}) {
-      if (!finite(y)) continue;
-      m_.set_point(v, y);
+      // The move keeping every tet positive; the gain is the metric's.
+      if (relocate_vertex(m_, v, y, RelocateOptions{false}) != Status::Applied) continue;
       if (o_.metric_function) set_metric(f_, v, o_.metric_function(y));
       double worst_new = INFINITY;
       ballq_.clear();
       for (Index t : ball_) {
-        const Index* tv = m_.tet(t);
-        if (orient3d_sign(m_.point(tv[0]), m_.point(tv[1]), m_.point(tv[2]), m_.point(tv[3])) <= 0) {
-          worst_new = -INFINITY;
-          break;
-        }
         ballq_.push_back(quality(m_, f_, quad_of(m_, t)));
         worst_new = std::min(worst_new, ballq_.back());
       }
@@ -336,9 +301,9 @@ class Adapter {
         for (std::size_t k = 0; k < ball_.size(); ++k) tetq_[ball_[k]] = ballq_[k];
         return true;
       }
+      m_.set_point(v, x);
+      set_metric(f_, v, keep);
     }
-    m_.set_point(v, x);
-    set_metric(f_, v, keep);
     return false;
   }
 
@@ -397,7 +362,7 @@ Index left_at_frozen(const Mesh& m, const std::vector<double>& f, const MetricAd
     if (m.tet_alive(t) && o.frozen->contains(t))
       for (int i = 0; i < 4; ++i) at_frozen[m.tet(t)[i]] = 1;
   Index left = 0;
-  for (const Edge& e : mesh_edges(m)) {
+  for (const Edge& e : tet_edges(m)) {
     if (!at_frozen[e[0]] && !at_frozen[e[1]]) continue;
     const double l = length(m, f, e[0], e[1]);
     left += l > o.split_length || l < o.collapse_length;
@@ -412,7 +377,7 @@ MetricMeasures measure_in_metric(const Mesh& m, const std::vector<double>& f) {
   r.length_histogram.assign(16, 0);
   r.quality_histogram.assign(10, 0);
   for (Index v = 0; v < m.num_verts(); ++v) r.verts += m.vert_alive(v);
-  const std::vector<Edge> edges = mesh_edges(m);
+  const std::vector<Edge> edges = tet_edges(m);
   r.edges = static_cast<Index>(edges.size());
   r.min_length = INFINITY;
   r.max_length = 0;
@@ -454,11 +419,14 @@ MetricAdaptReport adapt_to_metric(Mesh& m, std::vector<double>& vert2metric, con
   check_options(options);
   check_metric_field(m, vert2metric, source);
   const auto start = std::chrono::steady_clock::now();
+  // With a function, every vertex's metric follows it from here on: new
+  // vertices and moved ones get it where they are.
+  if (options.metric_function)
+    for (Index v = 0; v < m.num_verts(); ++v)
+      if (m.vert_alive(v)) set_metric(vert2metric, v, options.metric_function(m.point(v)));
   MetricAdaptReport report;
   report.before = measure_in_metric(m, vert2metric);
-  ClassifyOptions co;
-  co.use_feature_edges = true;
-  classify_vertices(m, co);
+  classify_vertices(m);
   Adapter adapter(m, vert2metric, options);
   for (int k = 0; k < options.max_passes; ++k) {
     const auto t0 = std::chrono::steady_clock::now();

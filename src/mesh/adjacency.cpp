@@ -114,4 +114,29 @@ void Mesh::build_adjacency() {
   build_vert2tet();
 }
 
+std::vector<std::array<Index, 2>> tet_edges(const Mesh& m) {
+  std::vector<Index> offset(static_cast<std::size_t>(m.num_verts()) + 1, 0);
+  for (Index t = 0; t < m.num_tet_slots(); ++t) {
+    if (!m.tet_alive(t)) continue;
+    const Index* v = m.tet(t);
+    for (const auto& e : kEdgeVerts) ++offset[std::min(v[e[0]], v[e[1]]) + 1];
+  }
+  for (std::size_t i = 1; i < offset.size(); ++i) offset[i] += offset[i - 1];
+  std::vector<Index> other(offset.back()), next(offset.begin(), offset.end() - 1);
+  for (Index t = 0; t < m.num_tet_slots(); ++t) {
+    if (!m.tet_alive(t)) continue;
+    const Index* v = m.tet(t);
+    for (const auto& e : kEdgeVerts) other[next[std::min(v[e[0]], v[e[1]])]++] = std::max(v[e[0]], v[e[1]]);
+  }
+  std::vector<std::array<Index, 2>> edges;
+  edges.reserve(other.size() / 4);
+  for (Index a = 0; a + 1 < static_cast<Index>(offset.size()); ++a) {
+    const auto first = other.begin() + offset[a], last = other.begin() + offset[a + 1];
+    std::sort(first, last);
+    for (auto it = first; it != last; ++it)
+      if (it == first || *it != *(it - 1)) edges.push_back({a, *it});
+  }
+  return edges;
+}
+
 }  // namespace lamina

@@ -220,4 +220,9 @@ class Mesh {
 // Signed volume (floating point, 1/6 det) of tet t; use predicates for signs.
 double tet_volume(const Mesh& m, Index t);
 
+// The distinct edges of the live tets as sorted pairs (a < b), in
+// ascending order: bucketed by the smaller end (a counting sort), each
+// bucket sorted. Linear in the tets but for the small buckets' sorts.
+std::vector<std::array<Index, 2>> tet_edges(const Mesh& m);
+
 }  // namespace lamina
