@@ -58,10 +58,11 @@ CycleReport run_cycle(CycleState& state, const std::vector<double>& sensor, cons
   }
   // 6. The fields onto the new mesh.
   std::vector<std::vector<double>> fields;
-  for (std::size_t k = 0; k < state.fields.size(); ++k) {
-    TransferReport t;
-    fields.push_back(transfer_field(state.mesh, state.fields[k], state.components[k], m, FieldKind::Values, &t));
-    r.transfer.push_back(t);
+  if (!state.fields.empty()) {
+    const TransferMap map = map_vertices(state.mesh, m);  // located once for every field
+    r.transfer = map.report;
+    for (std::size_t k = 0; k < state.fields.size(); ++k)
+      fields.push_back(apply_transfer(map, state.fields[k], state.components[k], state.mesh.num_verts()));
   }
   state.mesh = std::move(m);
   state.tet2layer = std::move(tet2layer);
@@ -83,7 +84,7 @@ std::string CycleReport::summary() const {
     for (const auto& [tag, c] : layers.coverage) os << ", tag " << tag << ": " << 100 * c.full_fraction << " % full";
     os << "\n";
   }
-  for (std::size_t k = 0; k < transfer.size(); ++k) os << "field " << k << ": " << transfer[k].summary() << "\n";
+  if (transfer.inside + transfer.outside > 0) os << transfer.summary() << "\n";
   os << "cycle took " << seconds << " s\n";
   return os.str();
 }

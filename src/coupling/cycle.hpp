@@ -52,7 +52,7 @@ struct CycleReport {
   MetricAdaptReport adapt;
   ReprojectReport reproject;
   LayerReport layers;
-  std::vector<TransferReport> transfer;  // per field
+  TransferReport transfer;  // the new vertices located in the old mesh (once for all fields)
   double seconds = 0;
   std::string summary() const;
 };

@@ -111,19 +111,23 @@ void combine(const std::vector<double>& values, int components, FieldKind kind, 
   }
 }
 
-}  // namespace
-
-std::vector<double> transfer_field(const Mesh& source, const std::vector<double>& values, int components,
-                                   const Mesh& target, FieldKind kind, TransferReport* report) {
-  const auto start = std::chrono::steady_clock::now();
+void check_field(const std::vector<double>& values, int components, Index source_verts, FieldKind kind) {
   if (components < 1 || (kind == FieldKind::Metric && components != 6))
     throw_error("transfer: ", components, " components per vertex (a metric has 6)");
-  if (values.size() != static_cast<std::size_t>(source.num_verts()) * components)
-    throw_error("transfer: the field has ", values.size(), " values, the source mesh ", source.num_verts(),
+  if (values.size() != static_cast<std::size_t>(source_verts) * components)
+    throw_error("transfer: the field has ", values.size(), " values, the source mesh ", source_verts,
                 " vertices of ", components);
+}
+
+}  // namespace
+
+TransferMap map_vertices(const Mesh& source, const Mesh& target) {
+  const auto start = std::chrono::steady_clock::now();
   if (source.num_live_tets() == 0) throw_error("transfer: the source mesh has no tet");
-  TransferReport r;
-  std::vector<double> out(static_cast<std::size_t>(target.num_verts()) * components, 0.0);
+  TransferMap map;
+  map.vert2source.assign(4 * static_cast<std::size_t>(target.num_verts()), kInvalid);
+  map.vert2weight.assign(4 * static_cast<std::size_t>(target.num_verts()), 0.0);
+  TransferReport& r = map.report;
   // Target vertices in Morton order.
   Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
   std::vector<Index> order;
@@ -140,7 +144,8 @@ std::vector<double> transfer_field(const Mesh& source, const std::vector<double>
   Index seed = kInvalid;
   for (Index v : order) {
     const Vec3 p = target.point(v);
-    double* dst = out.data() + static_cast<std::size_t>(v) * components;
+    Index* src = map.vert2source.data() + 4 * static_cast<std::size_t>(v);
+    double* w = map.vert2weight.data() + 4 * static_cast<std::size_t>(v);
     Index t = locate_point(source, p, seed, false);
     double bary[3], distance = 0;
     Index tri = kInvalid;
@@ -153,12 +158,14 @@ std::vector<double> transfer_field(const Mesh& source, const std::vector<double>
       if (t == kInvalid && tri != kInvalid && boundary.behind(tri, p, bary)) t = locate_point(source, p, kInvalid, true);
     }
     if (t != kInvalid) {
-      const std::array<double, 4> w = barycentric(source, t, p);
-      combine(values, components, kind, source.tet(t), w.data(), 4, dst);
+      const std::array<double, 4> b = barycentric(source, t, p);
+      std::copy_n(source.tet(t), 4, src);
+      std::copy(b.begin(), b.end(), w);
       seed = t;
       ++r.inside;
     } else if (tri != kInvalid) {
-      combine(values, components, kind, source.tri(tri), bary, 3, dst);
+      std::copy_n(source.tri(tri), 3, src);
+      std::copy_n(bary, 3, w);
       ++r.outside;
       r.max_outside = std::max(r.max_outside, distance);
     } else {
@@ -166,7 +173,29 @@ std::vector<double> transfer_field(const Mesh& source, const std::vector<double>
     }
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (report) *report = r;
+  return map;
+}
+
+std::vector<double> apply_transfer(const TransferMap& map, const std::vector<double>& values, int components,
+                                   Index source_verts, FieldKind kind) {
+  check_field(values, components, source_verts, kind);
+  const std::size_t n = map.vert2source.size() / 4;
+  std::vector<double> out(n * components, 0.0);
+  for (std::size_t v = 0; v < n; ++v) {
+    const Index* src = map.vert2source.data() + 4 * v;
+    if (src[0] == kInvalid) continue;  // a dead target slot
+    combine(values, components, kind, src, map.vert2weight.data() + 4 * v, src[3] == kInvalid ? 3 : 4,
+            out.data() + v * components);
+  }
+  return out;
+}
+
+std::vector<double> transfer_field(const Mesh& source, const std::vector<double>& values, int components,
+                                   const Mesh& target, FieldKind kind, TransferReport* report) {
+  check_field(values, components, source.num_verts(), kind);  // before the work of locating
+  const TransferMap map = map_vertices(source, target);
+  std::vector<double> out = apply_transfer(map, values, components, source.num_verts(), kind);
+  if (report) *report = map.report;
   return out;
 }
 

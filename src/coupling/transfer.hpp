@@ -29,10 +29,26 @@ struct TransferReport {
 
 enum class FieldKind { Values, Metric };
 
-// `values` has `components` entries per source vertex slot; the result has
-// as many per target vertex slot (dead target slots get zeros). Throws Error
-// for a size mismatch, components < 1 (6 for a metric), or a source with no
-// live tet.
+// Where each live target vertex lies in the source: 4 source vertices and
+// their weights per target vertex slot (a boundary triangle's 3 and
+// kInvalid, weight 0, outside the source; all kInvalid at dead slots).
+// Locate once, transfer any number of fields. Throws Error for a source
+// with no live tet.
+struct TransferMap {
+  std::vector<Index> vert2source;   // stride 4
+  std::vector<double> vert2weight;  // stride 4
+  TransferReport report;
+};
+TransferMap map_vertices(const Mesh& source, const Mesh& target);
+
+// A field of the source (source_verts vertex slots) through the map.
+// Throws Error for a size mismatch or components < 1 (6 for a metric).
+std::vector<double> apply_transfer(const TransferMap& map, const std::vector<double>& values, int components,
+                                   Index source_verts, FieldKind kind = FieldKind::Values);
+
+// Both in one call. `values` has `components` entries per source vertex
+// slot; the result has as many per target vertex slot (dead target slots
+// get zeros).
 std::vector<double> transfer_field(const Mesh& source, const std::vector<double>& values, int components,
                                    const Mesh& target, FieldKind kind = FieldKind::Values,
                                    TransferReport* report = nullptr);

@@ -94,8 +94,8 @@ TEST(Cycle, TwiceRoundWithLayersKeepsEverythingAndCarriesTheFields) {
     // The fields came along: the position exactly; the solution as convex
     // combinations of its old values, those of kept vertices unchanged.
     ASSERT_EQ(s.fields[1].size(), 3 * static_cast<std::size_t>(s.mesh.num_verts()));
-    ASSERT_EQ(r.transfer.size(), 2u);
-    EXPECT_EQ(r.transfer[1].outside, 0);
+    EXPECT_EQ(r.transfer.inside, s.mesh.num_verts());
+    EXPECT_EQ(r.transfer.outside, 0);
     Index kept = 0;
     for (Index w = 0; w < s.mesh.num_verts(); ++w) {
       for (int k = 0; k < 3; ++k) ASSERT_NEAR(s.fields[1][3 * w + k], s.mesh.point(w)[k], 1e-9);
