@@ -54,20 +54,6 @@ std::vector<double> solve(const Mesh& m) {
   return u;
 }
 
-// The sphere case's model: the box faces (tags 1..6) and the sphere (7).
-geom::AnalyticGeometry sphere_case_model(const SphereCaseOptions& c) {
-  geom::AnalyticGeometry g;
-  for (int d = 0; d < 3; ++d)
-    for (int s = 0; s < 2; ++s) {
-      Vec3 p{0, 0, 0}, n{0, 0, 0};
-      n[d] = s ? 1 : -1;
-      p[d] = n[d] * c.half_width;
-      g.add_plane(2 * d + 1 + s, p, n);
-    }
-  g.add_sphere(7, {0, 0, 0}, c.radius, false);
-  return g;
-}
-
 }  // namespace
 
 int cmd_demo_cycle(const Context& ctx, const std::vector<std::string>& argv) {
@@ -89,7 +75,7 @@ int cmd_demo_cycle(const Context& ctx, const std::vector<std::string>& argv) {
   const std::string dir = args.get("--output");
   make_directory(dir);
   const SphereCaseOptions sphere{0.5, 2.0, 10};
-  const geom::AnalyticGeometry model = sphere_case_model(sphere);
+  const geom::AnalyticGeometry model = geom::sphere_in_box_model(sphere);
   coupling::CycleOptions o;
   o.geometry = &model;
   o.metric.complexity = complexity;

@@ -119,4 +119,17 @@ Projection AnalyticGeometry::project_curve(Index tag, const Vec3& p, const Vec3*
   return make(p, add(s.a, scale(u, s.r)), cross(s.b, u));
 }
 
+AnalyticGeometry sphere_in_box_model(const SphereCaseOptions& options) {
+  AnalyticGeometry g;
+  for (int d = 0; d < 3; ++d)
+    for (int side = 0; side < 2; ++side) {
+      Vec3 p{0, 0, 0}, n{0, 0, 0};
+      n[d] = side ? 1 : -1;
+      p[d] = n[d] * options.half_width;
+      g.add_plane(2 * d + 1 + side, p, n);
+    }
+  g.add_sphere(7, {0, 0, 0}, options.radius, false);
+  return g;
+}
+
 }  // namespace lamina::geom

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "geometry/geometry.hpp"
+#include "mesh/generate.hpp"
 
 namespace lamina::geom {
 
@@ -35,5 +36,10 @@ class AnalyticGeometry : public Geometry {
   };
   std::map<Index, Shape> surfaces_, curves_;
 };
+
+// The model of the built-in sphere-in-box case (mesh/generate.hpp): the
+// box faces as planes (tags 1..6 as generate_box), the sphere (tag 7) with
+// its normal out of the domain.
+AnalyticGeometry sphere_in_box_model(const SphereCaseOptions& options = {});
 
 }  // namespace lamina::geom

@@ -21,18 +21,7 @@ namespace {
 
 constexpr Index kWall = 7;
 
-geom::AnalyticGeometry model() {
-  geom::AnalyticGeometry g;
-  for (int d = 0; d < 3; ++d)
-    for (int s = 0; s < 2; ++s) {
-      Vec3 p{0, 0, 0}, n{0, 0, 0};
-      p[d] = n[d] = s ? 1 : -1;
-      p[d] *= 2;
-      g.add_plane(2 * d + 1 + s, p, n);
-    }
-  g.add_sphere(kWall, {0, 0, 0}, 0.5, false);
-  return g;
-}
+geom::AnalyticGeometry model() { return geom::sphere_in_box_model({0.5, 2.0, 8}); }
 
 double radius(const Vec3& p) { return std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]); }
 // A "solution" with a shear layer round the sphere.

@@ -134,5 +134,14 @@ TEST(Analytic, DegenerateInputsFailWithoutNaN) {
   EXPECT_EQ(g.surfaces(), (std::vector<Index>{1, 2}));
 }
 
+TEST(Analytic, TheSphereCaseLiesOnItsModel) {
+  const SphereCaseOptions c{0.5, 2.0, 8};
+  const Mesh m = generate_sphere_in_box(c);
+  const DistanceReport d = distance_report(m, sphere_in_box_model(c));
+  EXPECT_LT(d.max, 1e-12);
+  EXPECT_EQ(d.unprojected, 0);
+  EXPECT_EQ(d.max_by_tag.size(), 7u);
+}
+
 }  // namespace
 }  // namespace lamina::geom
