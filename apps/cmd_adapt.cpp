@@ -129,9 +129,7 @@ int adapt_distributed_cli(const Context& ctx, const Args& args, MetricAdaptOptio
 void write_report(const MetricAdaptReport& r, const std::string& path) {
   std::ostringstream json;
   write_metric_adapt_json(r, json);
-  io::AtomicFile f(path, false);
-  f.write(json.str());
-  f.commit();
+  io::write_text_file(path, json.str());
   log::info("wrote ", path);
 }
 

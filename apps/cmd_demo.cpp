@@ -80,9 +80,7 @@ int cmd_demo(const Context& ctx, const std::vector<std::string>& argv) {
   write_any(layered, dir + "/layers.vtu", false, {{"layer", layer_cell_data(layered, run.tet2layer)}});
   std::ostringstream json;
   write_layer_report_json(run.report, json);
-  io::AtomicFile f(dir + "/layers.json", false);
-  f.write(json.str());
-  f.commit();
+  io::write_text_file(dir + "/layers.json", json.str());
   return run.report.valid ? kExitOk : kExitInvalid;
 }
 

@@ -325,9 +325,7 @@ int cmd_layers(const Context& ctx, const std::vector<std::string>& argv) {
     const std::string path = args.get("--report");
     std::ostringstream json;
     write_layer_report_json(run.report, json);
-    io::AtomicFile f(path, false);
-    f.write(json.str());
-    f.commit();
+    io::write_text_file(path, json.str());
     log::info("wrote ", path);
   }
   (void)ctx;

@@ -65,8 +65,9 @@ struct MetricAdaptOptions {
   ReinsertOptions reinsert;
   // New boundary vertices are projected onto it (may be null: midpoints).
   const geom::Geometry* geometry = nullptr;
-  // The metric at a point (e.g. AnalyticMetricSpec::at): evaluated at new
-  // vertices and at every vertex before each pass. Empty: interpolated.
+  // The metric at a point (e.g. AnalyticMetricSpec::at): evaluated at every
+  // vertex at the start and wherever a vertex is made or moved. Empty:
+  // interpolated.
   std::function<Metric(const Vec3&)> metric_function;
   // Called after each pass (progress on long runs); may be empty.
   std::function<void(int pass, const MetricMeasures&)> on_pass;

@@ -196,4 +196,10 @@ void BinaryReader::swap_bytes(void* p, std::size_t n) {
   for (std::size_t i = 0; i < n / 2; ++i) std::swap(b[i], b[n - 1 - i]);
 }
 
+void write_text_file(const std::string& path, std::string_view text) {
+  AtomicFile f(path, false);
+  f.write(text);
+  f.commit();
+}
+
 }  // namespace lamina::io

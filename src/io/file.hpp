@@ -33,6 +33,9 @@ std::string extension(const std::string& path);
 // is a directory. Lets a long run fail before its work, not after it.
 void check_writable(const std::string& path);
 
+// Writes text to path whole or not at all (an AtomicFile, committed).
+void write_text_file(const std::string& path, std::string_view text);
+
 class AtomicFile {
  public:
   // binary selects "wb" over "w" (matters only for portability).

@@ -79,3 +79,13 @@ TEST(AtomicFile, LeavesNoTargetWhenNotCommitted) {
   struct stat st {};
   EXPECT_NE(::stat(path.c_str(), &st), 0) << "an uncommitted write left " << path;
 }
+
+TEST(WriteTextFile, WritesTheWholeTextOrNamesTheMissingDirectory) {
+  const std::string path = temp("text.json");
+  io::write_text_file(path, "{\"a\": 1}\n");
+  EXPECT_EQ(io::read_file(path), "{\"a\": 1}\n");
+  io::write_text_file(path, "x");  // replaced whole
+  EXPECT_EQ(io::read_file(path), "x");
+  const std::string missing = temp("no_such_dir") + "/text.json";
+  EXPECT_NE(error_of([&] { io::write_text_file(missing, "y"); }).find("no_such_dir"), std::string::npos);
+}
