@@ -1,5 +1,6 @@
 #include "adapt/metric.hpp"
 
+#include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
@@ -34,6 +35,52 @@ Metric metric_from_sizes(const std::array<Vec3, 3>& axes, const Vec3& h) {
     m[5] += s * e[2] * e[2];
   }
   return m;
+}
+
+bool implied_metric(const std::array<Vec3, 4>& p, Metric* out) {
+  // e^T N e = 1 for the six edges: six equations in N's six entries.
+  Eigen::Matrix<double, 6, 6> a;
+  int row = 0;
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j, ++row) {
+      const Vec3 e = sub(p[j], p[i]);
+      a.row(row) << e[0] * e[0], 2 * e[0] * e[1], e[1] * e[1], 2 * e[0] * e[2], 2 * e[1] * e[2], e[2] * e[2];
+    }
+  const Eigen::FullPivLU<Eigen::Matrix<double, 6, 6>> lu(a);
+  if (!lu.isInvertible()) return false;
+  const Eigen::Matrix<double, 6, 1> n = lu.solve(Eigen::Matrix<double, 6, 1>::Ones());
+  const Metric m{n[0], n[1], n[2], n[3], n[4], n[5]};
+  if (!metric_is_spd(m)) return false;
+  *out = m;
+  return true;
+}
+
+namespace {
+
+// b's eigenvalues relative to a (b v = lambda a v) and the vectors, which
+// are a-orthonormal.
+Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix3d> reduce(const Metric& a, const Metric& b) {
+  return Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix3d>(to_matrix(b), to_matrix(a));
+}
+
+}  // namespace
+
+Metric metric_union(const Metric& a, const Metric& b) {
+  const auto es = reduce(a, b);
+  // V^T a V = I and V^T b V = diag(lambda): the union is V^-T diag(min(1, lambda)) V^-1.
+  const Eigen::Matrix3d v_inv = es.eigenvectors().inverse();
+  const Eigen::Vector3d d = es.eigenvalues().cwiseMin(1.0);
+  return from_matrix(v_inv.transpose() * d.asDiagonal() * v_inv);
+}
+
+bool metric_within(const Metric& a, const Metric& b) {
+  return reduce(a, b).eigenvalues().minCoeff() >= 1.0 - 1e-10;  // a union's equal directions come out 1 - ulp
+}
+
+Metric scale_metric(const Metric& m, double s) {
+  Metric r = m;
+  for (double& x : r) x /= s * s;
+  return r;
 }
 
 Metric isotropic_metric(double h) { return {1 / (h * h), 0, 1 / (h * h), 0, 0, 1 / (h * h)}; }

@@ -44,6 +44,21 @@ Metric map_eigenvalues(const Metric& m, const std::function<void(std::array<doub
 // to 1 (a new point on an edge, or a point in a tet of another mesh).
 Metric interpolate_metric(const Metric* const* m, const double* w, int n);
 
+// The metric in which tet p is the unit regular tet (its six edges of
+// length 1): the size the mesh has there. false when the tet is flat.
+bool implied_metric(const std::array<Vec3, 4>& p, Metric* out);
+
+// The union of two metrics: in the basis that reduces both, the smaller
+// eigenvalue (the larger size) in each direction; its unit ball holds both
+// unit balls. a must be SPD, b SPD.
+Metric metric_union(const Metric& a, const Metric& b);
+// True when b asks for a size at most a's in every direction (its unit ball
+// lies within a's: metric_union(a, b) is a), to a relative 1e-10.
+bool metric_within(const Metric& a, const Metric& b);
+
+// m / s^2: the metric whose unit edges are s times as long.
+Metric scale_metric(const Metric& m, double s);
+
 // The metric of vertex v in a field.
 inline Metric metric_at(const std::vector<double>& vert2metric, Index v) {
   const double* p = vert2metric.data() + 6 * static_cast<std::size_t>(v);
