@@ -6,6 +6,7 @@
 #include <map>
 #include <sstream>
 
+#include "adapt/gradation.hpp"
 #include "base/error.hpp"
 #include "base/json.hpp"
 #include "geometry/ridge.hpp"
@@ -55,8 +56,11 @@ int class_rank(VertexClass k) {
 
 class Adapter {
  public:
-  Adapter(Mesh& m, std::vector<double>& f, const MetricAdaptOptions& o)
-      : m_(m), f_(f), o_(o), inserter_(m, o.reinsert), measure_(f) {
+  // graded: per vertex, 1 where f holds a graded metric (gradation.hpp;
+  // empty: none). Graded vertices keep theirs when moved, and new vertices
+  // next to one interpolate, instead of evaluating the metric function.
+  Adapter(Mesh& m, std::vector<double>& f, std::vector<char>& graded, const MetricAdaptOptions& o)
+      : m_(m), f_(f), graded_(graded), o_(o), inserter_(m, o.reinsert), measure_(f) {
     for (Index e = 0; e < m.num_edges(); ++e)
       features_[key(m.edge2verts[2 * e], m.edge2verts[2 * e + 1])] = e;
   }
@@ -83,12 +87,29 @@ class Adapter {
     return false;
   }
 
-  Metric metric_between(const Vec3& x, Index a, Index b) const {
-    if (o_.metric_function) return o_.metric_function(x);
+  bool graded(Index v) const { return !graded_.empty() && graded_[v]; }
+  // The metric function applies at v (not graded).
+  bool follows_function(Index v) const { return o_.metric_function && !graded(v); }
+
+  // The metric of a new vertex at x on edge (a, b), and whether it is
+  // graded (either end is).
+  Metric metric_between(const Vec3& x, Index a, Index b, bool* is_graded) const {
+    *is_graded = graded(a) || graded(b);
+    if (o_.metric_function && !*is_graded) return o_.metric_function(x);
     const Metric ma = metric_at(f_, a), mb = metric_at(f_, b);
     const Metric* ms[2] = {&ma, &mb};
     const double w[2] = {0.5, 0.5};
     return interpolate_metric(ms, w, 2);
+  }
+
+  // A new vertex: its metric, and whether it is graded.
+  void set_new_vertex(Index v, const Metric& metric, bool is_graded) {
+    f_.resize(6 * static_cast<std::size_t>(m_.num_verts()));
+    set_metric(f_, v, metric);
+    if (!graded_.empty()) {
+      graded_.resize(m_.num_verts(), 0);
+      graded_[v] = is_graded;
+    }
   }
 
   // The boundary triangles on edge (a, b), from its shell.
@@ -146,10 +167,11 @@ class Adapter {
     if (!split_plan(a, b, c, onto)) return Status::Topology;
     Index nv = kInvalid;
     const Vec3 mid = scale(add(m_.point(a), m_.point(b)), 0.5);
+    bool mid_graded = false;
+    const Metric at_mid = metric_between(mid, a, b, &mid_graded);
     const Status s = inserter_.insert_seeded(shell_, mid, c, o_.frozen, &nv);
     if (s != Status::Applied) return s;
-    f_.resize(6 * static_cast<std::size_t>(m_.num_verts()));
-    set_metric(f_, nv, metric_between(mid, a, b));
+    set_new_vertex(nv, at_mid, mid_graded);
     m_.vert2class[nv] = c.motion == Motion::Interior  ? VertexClass::Interior
                         : c.motion == Motion::Surface ? VertexClass::Surface
                                                       : VertexClass::Ridge;
@@ -166,11 +188,12 @@ class Adapter {
       const Index before = m_.num_verts();
       const Status moved = inserter_.move(nv, onto, c, o_.frozen);
       p.projection_status.add(moved);
-      if (moved == Status::Applied && o_.metric_function) set_metric(f_, nv, o_.metric_function(onto));
+      if (moved == Status::Applied && follows_function(nv)) set_metric(f_, nv, o_.metric_function(onto));
       // A Steiner point that unblocked the move is a vertex too.
-      f_.resize(6 * static_cast<std::size_t>(m_.num_verts()));
       for (Index w = before; w < m_.num_verts(); ++w) {
-        set_metric(f_, w, metric_between(m_.point(w), a, b));
+        bool w_graded = false;
+        const Metric mw = metric_between(m_.point(w), a, b, &w_graded);
+        set_new_vertex(w, mw, w_graded);
         m_.vert2class[w] = VertexClass::Interior;
       }
     }
@@ -290,7 +313,7 @@ class Adapter {
     for (const Vec3& y : {target, scale(add(target, x), 0.5)}) {
       // The move keeping every tet positive; the gain is the metric's.
       if (relocate_vertex(m_, v, y, RelocateOptions{false}) != Status::Applied) continue;
-      if (o_.metric_function) set_metric(f_, v, o_.metric_function(y));
+      if (follows_function(v)) set_metric(f_, v, o_.metric_function(y));
       double worst_new = INFINITY;
       ballq_.clear();
       for (Index t : ball_) {
@@ -326,6 +349,7 @@ class Adapter {
 
   Mesh& m_;
   std::vector<double>& f_;
+  std::vector<char>& graded_;
   const MetricAdaptOptions& o_;
   Reinserter inserter_;
   MetricQuality measure_;
@@ -341,6 +365,10 @@ void check_options(const MetricAdaptOptions& o) {
                 o.collapse_length, " (> 0), or the two would undo each other");
   if (!(o.collapse_quality >= 0 && o.collapse_quality <= 1) || !(o.swap_quality >= 0 && o.swap_quality <= 1))
     throw_error("adapt: the quality bounds must be in [0, 1]");
+  if (!(o.frozen_gradation == 0 || o.frozen_gradation > 1))
+    throw_error("adapt: the frozen gradation ", o.frozen_gradation, " must be 0 (off) or above 1");
+  if (o.frozen_gradation > 0 && !o.metric_function)
+    throw_error("adapt: the frozen gradation needs the metric function (the true metric comes back from it)");
   if (o.smooth_sweeps < 0 || !(o.settle_fraction >= 0) || !(o.collapse_turn_deg >= 0 && o.collapse_turn_deg <= 180))
     throw_error("adapt: smoothing sweeps, settle fraction or collapse turn out of range");
 }
@@ -354,7 +382,9 @@ bool settled(const MetricAdaptPass& p, const MetricMeasures& before, double frac
          !(p.after.min_quality > before.min_quality);
 }
 
-// Edges out of [collapse_length, split_length] with an end on a frozen tet.
+// Edges with an end on a frozen tet and a length out of [collapse_length /
+// 2, 2 split_length]: far out of range, where the adaptation leaves a few
+// just out of [collapse_length, split_length] everywhere.
 Index left_at_frozen(const Mesh& m, const std::vector<double>& f, const MetricAdaptOptions& o) {
   if (!o.frozen) return 0;
   std::vector<char> at_frozen(m.num_verts(), 0);
@@ -365,7 +395,7 @@ Index left_at_frozen(const Mesh& m, const std::vector<double>& f, const MetricAd
   for (const Edge& e : tet_edges(m)) {
     if (!at_frozen[e[0]] && !at_frozen[e[1]]) continue;
     const double l = length(m, f, e[0], e[1]);
-    left += l > o.split_length || l < o.collapse_length;
+    left += l > 2 * o.split_length || l < 0.5 * o.collapse_length;
   }
   return left;
 }
@@ -426,8 +456,14 @@ MetricAdaptReport adapt_to_metric(Mesh& m, std::vector<double>& vert2metric, con
       if (m.vert_alive(v)) set_metric(vert2metric, v, options.metric_function(m.point(v)));
   MetricAdaptReport report;
   report.before = measure_in_metric(m, vert2metric);
+  // The passes adapt to the graded metric; the true one comes back at the end.
+  std::vector<char> graded;
+  if (options.frozen_gradation > 0 && options.frozen) {
+    graded = grade_from_frozen(m, vert2metric, *options.frozen, options.frozen_gradation);
+    report.graded = static_cast<Index>(std::count(graded.begin(), graded.end(), 1));
+  }
   classify_vertices(m);
-  Adapter adapter(m, vert2metric, options);
+  Adapter adapter(m, vert2metric, graded, options);
   for (int k = 0; k < options.max_passes; ++k) {
     const auto t0 = std::chrono::steady_clock::now();
     MetricAdaptPass p;
@@ -439,6 +475,10 @@ MetricAdaptReport adapt_to_metric(Mesh& m, std::vector<double>& vert2metric, con
     if (settled(p, report.passes.size() > 1 ? report.passes[report.passes.size() - 2].after : report.before,
                 options.settle_fraction))
       break;
+  }
+  for (std::size_t v = 0; v < graded.size(); ++v) {
+    const Index i = static_cast<Index>(v);
+    if (graded[v] && m.vert_alive(i)) set_metric(vert2metric, i, options.metric_function(m.point(i)));
   }
   report.left = left_at_frozen(m, vert2metric, options);
   if (!options.compact) {

@@ -75,6 +75,13 @@ struct MetricAdaptOptions {
   // frozen tet in its shell is neither split nor collapsed, swaps and moves
   // keep off them. May be null.
   const FrozenSet* frozen = nullptr;
+  // Above 1, with frozen tets: the passes adapt to the metric graded away
+  // from the frozen tets' sizes by this ratio per element (gradation.hpp),
+  // so that no needles form along frozen edges much longer than the metric
+  // asks; a later round, with the interface moved, refines further. The
+  // measures of each pass are in the graded metric, the report's before and
+  // after and the returned field in the true one. 0: off.
+  double frozen_gradation = 0;
   // Compact the mesh (and the field) at the end; off where vertex ids must
   // stay (a partition interior, whose vertices have global numbers).
   bool compact = true;
@@ -93,7 +100,10 @@ struct MetricAdaptPass {
 
 struct MetricAdaptReport {
   MetricMeasures before, after;
-  Index left = 0;  // edges still out of range at the end that touch a frozen tet
+  // Edges touching a frozen tet at the end, of length out of
+  // [collapse_length / 2, 2 split_length] (work a later round can do).
+  Index left = 0;
+  Index graded = 0;  // vertices whose metric the frozen gradation scaled
   std::vector<MetricAdaptPass> passes;
   double seconds = 0;
   std::string summary() const;  // a few lines for the CLI

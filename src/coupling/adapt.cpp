@@ -23,6 +23,7 @@ PetscErrorCode adapt_distributed(DM dm, const MetricAdaptOptions& options, int m
     MetricAdaptOptions local = options;
     local.frozen = &frozen;
     local.compact = false;  // local vertex ids carry global numbers
+    if (local.frozen_gradation == 0) local.frozen_gradation = kDistributedGradation;
     local.on_pass = nullptr;
     std::vector<double> metric(6 * static_cast<std::size_t>(part.mesh.num_verts()));
     for (Index v = 0; v < part.mesh.num_verts(); ++v) set_metric(metric, v, options.metric_function(part.mesh.point(v)));
@@ -60,7 +61,7 @@ std::string DistributedAdaptReport::summary() const {
   for (auto c : swaps) os << " " << c;
   os << ", moves";
   for (auto c : moves) os << " " << c;
-  os << "; edges out of range left at the interface:";
+  os << "; edges far out of range left at the interface:";
   for (auto c : rounds.left) os << " " << c;
   os << "\nseconds per round, adaptation / DMPlex (extract, rebuild, move the interface):";
   for (std::size_t r = 0; r < rounds.pass_seconds.size(); ++r)

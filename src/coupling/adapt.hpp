@@ -4,6 +4,11 @@
 // at the interface are adapted in a later round. The metric must be a
 // function of the position (an analytic metric, or the solver's own): it is
 // evaluated where the vertices are, on every rank.
+//
+// Each round grades the metric away from the frozen tets
+// (adapt/gradation.hpp, options.frozen_gradation, kDistributedGradation
+// when 0): refining up to coarse frozen tets would leave needles along their
+// edges that the next round cannot mend.
 #pragma once
 
 #include <petscdmplex.h>
@@ -16,8 +21,14 @@
 
 namespace lamina::coupling {
 
+// The gradation ratio per element away from the frozen interface: 2 gave
+// the best worst quality on the UGAWG linear case (benchmarks/README.md).
+inline constexpr double kDistributedGradation = 2.0;
+
 struct DistributedAdaptReport {
-  plex::PartitionRounds rounds;  // changes: splits + collapses per round; left: out-of-range edges at the interface
+  // changes: splits, collapses, swaps and moves per round; left: edges at
+  // the interface far out of range (MetricAdaptReport::left).
+  plex::PartitionRounds rounds;
   // Per round, summed over the ranks: splits, collapses, swaps, moves.
   std::vector<std::int64_t> splits, collapses, swaps, moves;
   std::string summary() const;

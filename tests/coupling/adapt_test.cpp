@@ -64,6 +64,9 @@ TEST(DistributedAdapt, TheInterfaceIsAdaptedInALaterRoundAndTheResultMatchesSeri
   EXPECT_GT(a.report.rounds.left[0], 0);
   EXPECT_GT(a.report.splits[1] + a.report.collapses[1], 0);
   EXPECT_LT(a.report.rounds.left.back(), a.report.rounds.left[0]);
+  // The rounds end because nothing is left, before the cap.
+  EXPECT_LT(a.report.rounds.changes.size(), 6u);
+  EXPECT_EQ(a.report.rounds.left.back(), 0);
   if (comm_rank() != 0) return;
   const ValidityReport v = check_mesh(a.gathered);
   ASSERT_TRUE(v.ok()) << v.summary();
@@ -80,12 +83,12 @@ TEST(DistributedAdapt, TheInterfaceIsAdaptedInALaterRoundAndTheResultMatchesSeri
   std::cout << "distributed: " << d.verts << " vertices, " << 100 * d.in_range << " % in range, quality min "
             << d.min_quality << "; serial: " << s.after.verts << ", " << 100 * s.after.in_range << " %, "
             << s.after.min_quality << "\n";
-  // Not as good as serial yet (93 % in range against 97.7 %, the worst
-  // tet 0.07 against 0.41: the interface bands leave short edges no
-  // collapse takes), but close and valid.
-  EXPECT_GT(d.in_range, 0.9);
-  EXPECT_GT(d.in_range, s.after.in_range - 0.08);
-  EXPECT_GT(d.min_quality, 0.03);
+  // Close to serial (95.6 % in range against 97.7 %, the worst tet 0.40
+  // against 0.41). Without the gradation away from the frozen interface it
+  // was 93 % and 0.07: needles along the coarse frozen edges.
+  EXPECT_GT(d.in_range, 0.93);
+  EXPECT_GT(d.in_range, s.after.in_range - 0.04);
+  EXPECT_GT(d.min_quality, 0.5 * s.after.min_quality);
   EXPECT_NEAR(d.verts, s.after.verts, 0.15 * s.after.verts);
 }
 
