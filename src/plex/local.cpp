@@ -80,14 +80,6 @@ PetscErrorCode label_join(DM dm, const char* name, PetscInt n, const PetscInt pt
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode agree(MPI_Comm comm, PetscErrorCode ierr) {
-  int mine = ierr != 0 ? 1 : 0, any = 0;
-  PetscFunctionBeginUser;
-  PetscCallMPI(MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, comm));
-  PetscCall(ierr);
-  PetscCheck(!any, PETSC_COMM_SELF, PETSC_ERR_LIB, "the operation failed on another rank");
-  PetscFunctionReturn(0);
-}
 
 PetscErrorCode closure_vertices(DM dm, PetscInt point, std::vector<PetscInt>* verts) {
   PetscInt vStart, vEnd, n = 0, *pts = nullptr;
@@ -296,3 +288,16 @@ void throw_on_petsc_error(PetscErrorCode ierr, const ErrorCapture& capture, cons
 }
 
 }  // namespace lamina::plex::detail
+
+namespace lamina::plex {
+
+PetscErrorCode agree(MPI_Comm comm, PetscErrorCode ierr) {
+  int mine = ierr != 0 ? 1 : 0, any = 0;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, comm));
+  PetscCall(ierr);
+  PetscCheck(!any, PETSC_COMM_SELF, PETSC_ERR_LIB, "the operation failed on another rank");
+  PetscFunctionReturn(0);
+}
+
+}  // namespace lamina::plex

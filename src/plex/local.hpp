@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "mesh/mesh.hpp"
+#include "plex/plex.hpp"
 
 namespace lamina::plex::detail {
 
@@ -49,10 +50,7 @@ PetscErrorCode closure_vertices(DM dm, PetscInt point, std::vector<PetscInt>* ve
 // value in label name; errors naming the vertices when they span no point.
 PetscErrorCode label_join(DM dm, const char* name, PetscInt n, const PetscInt pts[], PetscInt value);
 
-// Collective agreement on a local status: returns ierr on the ranks where it
-// failed and an error on the others when any rank failed, so no rank goes on
-// to a collective call alone.
-PetscErrorCode agree(MPI_Comm comm, PetscErrorCode ierr);
+using plex::agree;  // plex.hpp
 
 // Not collective. Gives dm (a fresh DMPLEX of dimension 3) the interpolated
 // topology of nc tets on nv vertices: cells[4c..4c+3] are vertex numbers in

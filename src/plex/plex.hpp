@@ -25,6 +25,11 @@
 
 namespace lamina::plex {
 
+// Collective agreement on a local status: returns ierr on the ranks where it
+// failed and an error on the others when any rank failed, so no rank goes on
+// to a collective call alone.
+PetscErrorCode agree(MPI_Comm comm, PetscErrorCode ierr);
+
 // Collective. Builds an interpolated serial DMPlex on comm from m, which is
 // read on rank 0 only (other ranks may pass an empty mesh); distribute after.
 // Hybrid records are not carried (the DM holds tets). With a non-empty
@@ -130,6 +135,24 @@ struct PartitionRounds {
 inline constexpr int kInterfaceShifts = 3;
 PetscErrorCode run_partition_rounds(DM dm, const LocalPass& pass, int min_rounds, int max_rounds, DM* out,
                                     PartitionRounds* report);
+
+// Collective. A solver's vertex field: `field` is a global Vec of a DM
+// with dm's points (dm itself or a DMClone) whose local section has the same
+// number of dofs (*components) on every vertex and none on other points.
+// Rank 0 gets the values in dmplex_to_mesh's vertex order (by global vertex
+// number), *components per vertex; the other ranks an empty vector. Bad
+// layouts are errors on every rank, naming the point.
+PetscErrorCode gather_vertex_field(DM dm, Vec field, PetscInt* components, std::vector<double>* values);
+
+// Collective. Distributes a serial DM (every cell on rank 0, as
+// mesh_to_dmplex makes it) with vertex fields given on rank 0 (fields[k]:
+// components[k] values per vertex, in the Mesh's vertex order): *out is the
+// distributed DM (serial itself, with a new reference, on one rank), and
+// out_fields[k] a global Vec on a clone of it whose local section has
+// components[k] dofs per vertex (DMPlexDistributeField). The caller destroys
+// them.
+PetscErrorCode distribute_with_fields(DM serial, const std::vector<std::vector<double>>& fields,
+                                      const std::vector<PetscInt>& components, DM* out, std::vector<Vec>* out_fields);
 
 // Collective. HDF5 through PETSc's DMPlex viewer plus an XDMF file beside it
 // (path with .h5 replaced by .xmf, or .xmf appended) for ParaView, written by
