@@ -8,3 +8,5 @@ lamina_add_test(NAME coupling_transfer SOURCES transfer_test.cpp LIBS lamina_cou
 lamina_add_test(NAME coupling_cycle SOURCES cycle_test.cpp LIBS lamina_coupling)
 lamina_add_test(NAME coupling_adapt SOURCES adapt_test.cpp ${PROJECT_SOURCE_DIR}/tests/plex/mpi_main.cpp
   LIBS lamina_coupling NPROCS 2)
+lamina_add_test(NAME coupling_plex_cycle SOURCES plex_cycle_test.cpp ${PROJECT_SOURCE_DIR}/tests/plex/mpi_main.cpp
+  LIBS lamina_coupling NPROCS 2)
