@@ -7,11 +7,14 @@
 #include "base/log.hpp"
 #include "cli.hpp"
 #include "coupling/cycle.hpp"
+#include "coupling/plex_cycle.hpp"
+#include "distributed.hpp"
 #include "geometry/analytic.hpp"
 #include "io/sol.hpp"
 #include "layers/run.hpp"
 #include "mesh/check.hpp"
 #include "mesh/generate.hpp"
+#include "plex/plex.hpp"
 
 namespace lamina::cli {
 
@@ -20,7 +23,7 @@ int cmd_demo_cycle(const Context& ctx, const std::vector<std::string>& argv);
 namespace {
 
 const CommandRegistration kDemoCycle{"demo cycle", "-o DIR  adaptation cycles with layers on the sphere case",
-                                     cmd_demo_cycle};
+                                     cmd_demo_cycle, true};
 
 const char* kCycleUsage =
     "usage: lamina demo cycle -o DIR [--cycles K] [--complexity N] [--layers L]\n"
@@ -35,6 +38,9 @@ const char* kCycleUsage =
     "the new mesh; the transferred u is compared with the next solve.\n"
     "Writes DIR/cycle_K.msh (tets with the layer index) and DIR/cycle_K.solb\n"
     "(the transferred u) after cycle K. Exit 1 if a mesh is invalid.\n"
+    "Under mpiexec the mesh is a distributed DMPlex and u a Vec on it, as a\n"
+    "PETSc solver holds them (coupling::run_cycle_plex): each cycle gathers\n"
+    "them onto rank 0, runs there and distributes the new mesh with u again.\n"
     "\n"
     "options:\n"
     "  -o, --output DIR     output directory (required)\n"
@@ -52,6 +58,65 @@ std::vector<double> solve(const Mesh& m) {
   std::vector<double> u(m.num_verts());
   for (Index v = 0; v < m.num_verts(); ++v) u[v] = solution(m.point(v));
   return u;
+}
+
+// After cycle k: the report, the transferred u against the next solve, the
+// check, and the files. True when the mesh (and its layers) are valid.
+bool report_cycle(int k, const Mesh& m, const std::vector<int>& tet2layer, const std::vector<double>& u,
+                  const coupling::CycleReport& r, bool layers, const std::string& dir) {
+  const std::vector<double> fresh = solve(m);
+  double err = 0;
+  for (Index v = 0; v < m.num_verts(); ++v) err = std::max(err, std::abs(fresh[v] - u[v]));
+  std::cout << "cycle " << k << ":\n" << r.summary() << "transferred u against the next solve: largest difference "
+            << err << "\n";
+  const ValidityReport check = check_mesh(m);
+  if (!check.ok()) std::cout << "the mesh is INVALID:\n" << check.summary();
+  const std::string stem = dir + "/cycle_" + std::to_string(k);
+  write_any(m, stem + ".msh", false, {}, tet2layer.empty() ? nullptr : &tet2layer);
+  io::write_sol({io::SolField{io::SolType::Scalar, u}}, stem + ".solb");
+  return check.ok() && (!layers || r.layers.valid);
+}
+
+// Under mpiexec: the mesh as a distributed DM and u as a Vec on it.
+int distributed_cycles(const Context& ctx, const SphereCaseOptions& sphere, const coupling::CycleOptions& o, int cycles,
+                       const std::string& dir) {
+  Mesh m;
+  std::vector<int> tet2layer;
+  if (ctx.rank == 0) {
+    m = generate_sphere_in_box(sphere);
+    if (o.layers.layers > 0) tet2layer = build_layers(m, o.layers, false).tet2layer;
+  }
+  DM dm = distribute_mesh(m, tet2layer);
+  int status = kExitOk;
+  for (int k = 1; k <= cycles && status == kExitOk; ++k) {
+    on_root(ctx, [&] { log::info("cycle ", k, " of ", cycles, " on ", ctx.size, " ranks"); });
+    Vec u = nullptr;  // the solver's step
+    PetscErrorCode ierr = plex::create_vertex_field(dm, 1, [](const PetscReal* x, PetscScalar* v) {
+      v[0] = solution({x[0], x[1], x[2]});
+    }, &u);
+    DM next = nullptr;
+    std::vector<Vec> moved;
+    coupling::CycleReport r;
+    if (!ierr) ierr = coupling::run_cycle_plex(dm, {u}, 0, 0, o, &next, &moved, &r);
+    VecDestroy(&u);
+    DMDestroy(&dm);
+    petsc_check(ierr, "the cycle");
+    dm = next;
+    Mesh g;
+    std::vector<int> layer_of;
+    std::vector<double> values;
+    PetscInt components = 0;
+    ierr = plex::dmplex_to_mesh(dm, &g, &layer_of);
+    if (!ierr) ierr = plex::gather_vertex_field(dm, moved[0], &components, &values);
+    for (Vec& v : moved) VecDestroy(&v);
+    if (ierr) DMDestroy(&dm);
+    petsc_check(ierr, "gathering the new mesh and u");
+    status = status_from_root(ctx, [&] {
+      return report_cycle(k, g, layer_of, values, r, o.layers.layers > 0, dir) ? kExitOk : kExitInvalid;
+    });
+  }
+  DMDestroy(&dm);
+  return status;
 }
 
 }  // namespace
@@ -73,7 +138,7 @@ int cmd_demo_cycle(const Context& ctx, const std::vector<std::string>& argv) {
     if (!(complexity >= 100 && complexity <= 1e7)) throw UsageError("--complexity must be in [100, 1e7]");
   }
   const std::string dir = args.get("--output");
-  make_directory(dir);
+  on_root(ctx, [&] { make_directory(dir); });
   const SphereCaseOptions sphere{0.5, 2.0, 10};
   const geom::AnalyticGeometry model = geom::sphere_in_box_model(sphere);
   coupling::CycleOptions o;
@@ -83,6 +148,7 @@ int cmd_demo_cycle(const Context& ctx, const std::vector<std::string>& argv) {
   o.layers.layers = layers;
   o.layers.first_height = 5e-3;
   o.layers.wall_tags = {7};
+  if (ctx.size > 1) return distributed_cycles(ctx, sphere, o, cycles, dir);
   coupling::CycleState s;
   s.mesh = generate_sphere_in_box(sphere);
   if (layers > 0) s.tet2layer = build_layers(s.mesh, o.layers, false).tet2layer;
@@ -94,19 +160,8 @@ int cmd_demo_cycle(const Context& ctx, const std::vector<std::string>& argv) {
     const std::vector<double> u = solve(s.mesh);  // the solver's step
     s.fields = {u};
     const coupling::CycleReport r = coupling::run_cycle(s, u, o);
-    const std::vector<double> fresh = solve(s.mesh);
-    double err = 0;
-    for (Index v = 0; v < s.mesh.num_verts(); ++v) err = std::max(err, std::abs(fresh[v] - s.fields[0][v]));
-    std::cout << "cycle " << k << ":\n" << r.summary() << "transferred u against the next solve: largest difference "
-              << err << "\n";
-    const ValidityReport check = check_mesh(s.mesh);
-    if (!check.ok()) std::cout << "the mesh is INVALID:\n" << check.summary();
-    valid = check.ok() && (layers == 0 || r.layers.valid);
-    const std::string stem = dir + "/cycle_" + std::to_string(k);
-    write_any(s.mesh, stem + ".msh", false, {}, s.tet2layer.empty() ? nullptr : &s.tet2layer);
-    io::write_sol({io::SolField{io::SolType::Scalar, s.fields[0]}}, stem + ".solb");
+    valid = report_cycle(k, s.mesh, s.tet2layer, s.fields[0], r, layers > 0, dir);
   }
-  (void)ctx;
   return valid ? kExitOk : kExitInvalid;
 }
 

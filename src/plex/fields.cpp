@@ -3,6 +3,7 @@
 // a new serial DM and distributed with it.
 #include <mpi.h>
 
+#include <functional>
 #include <vector>
 
 #include "plex/local.hpp"
@@ -118,6 +119,46 @@ PetscErrorCode to_global(DM fdm, Vec local, Vec* global) {
 }
 
 }  // namespace
+
+PetscErrorCode create_vertex_field(DM dm, PetscInt components,
+                                   const std::function<void(const PetscReal* x, PetscScalar* u)>& f, Vec* field) {
+  DM fdm;
+  Vec local, coords;
+  PetscSection section, csection;
+  PetscInt pStart, pEnd, vStart, vEnd;
+  const PetscScalar* x;
+  PetscScalar* u;
+  PetscFunctionBeginUser;
+  PetscCheck(components > 0, PetscObjectComm((PetscObject)dm), PETSC_ERR_ARG_OUTOFRANGE,
+             "create_vertex_field: %" PetscInt_FMT " components", components);
+  PetscCall(DMClone(dm, &fdm));
+  PetscCall(DMPlexGetChart(dm, &pStart, &pEnd));
+  PetscCall(DMPlexGetDepthStratum(dm, 0, &vStart, &vEnd));
+  PetscCall(PetscSectionCreate(PetscObjectComm((PetscObject)dm), &section));
+  PetscCall(PetscSectionSetChart(section, pStart, pEnd));
+  for (PetscInt v = vStart; v < vEnd; ++v) PetscCall(PetscSectionSetDof(section, v, components));
+  PetscCall(PetscSectionSetUp(section));
+  PetscCall(DMSetLocalSection(fdm, section));
+  PetscCall(DMCreateLocalVector(fdm, &local));
+  PetscCall(DMGetCoordinatesLocal(dm, &coords));
+  PetscCall(DMGetCoordinateSection(dm, &csection));
+  PetscCall(VecGetArrayRead(coords, &x));
+  PetscCall(VecGetArray(local, &u));
+  for (PetscInt v = vStart; v < vEnd; ++v) {
+    PetscInt cu, cx;
+    PetscCall(PetscSectionGetOffset(section, v, &cu));
+    PetscCall(PetscSectionGetOffset(csection, v, &cx));
+    PetscReal p[3] = {PetscRealPart(x[cx]), PetscRealPart(x[cx + 1]), PetscRealPart(x[cx + 2])};
+    PetscCallCXX(f(p, &u[cu]));
+  }
+  PetscCall(VecRestoreArray(local, &u));
+  PetscCall(VecRestoreArrayRead(coords, &x));
+  PetscCall(PetscSectionDestroy(&section));
+  PetscCall(to_global(fdm, local, field));
+  PetscCall(VecDestroy(&local));
+  PetscCall(DMDestroy(&fdm));
+  PetscFunctionReturn(0);
+}
 
 PetscErrorCode gather_vertex_field(DM dm, Vec field, PetscInt* components, std::vector<double>* values) {
   MPI_Comm comm = PetscObjectComm((PetscObject)dm);

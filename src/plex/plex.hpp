@@ -144,6 +144,12 @@ PetscErrorCode run_partition_rounds(DM dm, const LocalPass& pass, int min_rounds
 // layouts are errors on every rank, naming the point.
 PetscErrorCode gather_vertex_field(DM dm, Vec field, PetscInt* components, std::vector<double>* values);
 
+// Collective. A vertex field as a solver makes one: a global Vec on a
+// clone of dm whose local section has `components` dofs on every vertex,
+// set at each vertex by f(coordinates, values).
+PetscErrorCode create_vertex_field(DM dm, PetscInt components,
+                                   const std::function<void(const PetscReal* x, PetscScalar* u)>& f, Vec* field);
+
 // Collective. Distributes a serial DM (every cell on rank 0, as
 // mesh_to_dmplex makes it) with vertex fields given on rank 0 (fields[k]:
 // components[k] values per vertex, in the Mesh's vertex order): *out is the

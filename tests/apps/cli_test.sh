@@ -264,6 +264,20 @@ mpi)
   expect_grep 'missing\.msh' missing.out
   n_err=$(grep -c 'error:' missing.out)
   [ "$n_err" -eq 1 ] || fail "expected one error line from rank 0, got $n_err"
+  # The coupling cycle on a distributed DMPlex with u as a Vec on it
+  # (run_cycle_plex): rank 0 writes valid meshes, the layers come back and
+  # the second cycle's mesh follows u better.
+  expect_exit 0 dcycle.out mpirun2 "$lamina" demo cycle -o dcycle --cycles 2 --complexity 1500 --layers 3
+  expect_grep '^cycle 2 of 2 on 2 ranks' dcycle.out
+  for k in 1 2; do
+    test -s "dcycle/cycle_$k.msh" || fail "dcycle/cycle_$k.msh not written"
+    test -s "dcycle/cycle_$k.solb" || fail "dcycle/cycle_$k.solb not written"
+  done
+  expect_exit 0 dcheck.out "$lamina" check dcycle/cycle_2.msh
+  expect_grep '^dcycle/cycle_2.msh: valid' dcheck.out
+  expect_grep '^layers: 3 requested, valid yes, tag 7: (9[5-9]|100)(\.[0-9]*)? % full' dcycle.out
+  awk '/largest difference/ { d[++n] = $NF } END { exit !(n == 2 && d[2] < d[1]) }' dcycle.out \
+    || fail "the transfer error did not drop: $(grep 'largest difference' dcycle.out | tr '\n' ' ')"
   # A serial command under mpiexec says it runs on rank 0 only.
   expect_exit 0 gen3.out mpirun2 "$lamina" generate box --n 2 -o box2.mesh
   expect_grep 'runs on rank 0 only \(of 2 ranks\)' gen3.out

@@ -103,6 +103,9 @@ TEST(PlexFields, BadLayoutsAreRefusedOnEveryRank) {
   Vec mixed;
   DMCreateGlobalVector(cdm, &mixed);
   EXPECT_NE(gather_vertex_field(dm, mixed, &components, &values), 0);
+  Vec none = nullptr;
+  EXPECT_NE(create_vertex_field(dm, 0, [](const PetscReal*, PetscScalar*) {}, &none), 0);
+  EXPECT_EQ(none, nullptr);
   PetscPopErrorHandler();
   VecDestroy(&mixed);
   VecDestroy(&bare);

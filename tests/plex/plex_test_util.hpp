@@ -205,45 +205,11 @@ inline PetscErrorCode check_dm(DM dm) {
   return ierr;
 }
 
-// A global Vec with `components` dofs per vertex on a clone of dm, set from
-// the vertex coordinates by f.
+// A vertex field set from the coordinates by f (plex::create_vertex_field).
 inline Vec vertex_field(DM dm, PetscInt components, const std::function<void(const double*, double*)>& f) {
-  DM fdm;
-  PetscSection section;
-  PetscInt pStart, pEnd, vStart, vEnd;
-  EXPECT_EQ(DMClone(dm, &fdm), 0);
-  DMPlexGetChart(dm, &pStart, &pEnd);
-  DMPlexGetDepthStratum(dm, 0, &vStart, &vEnd);
-  PetscSectionCreate(PETSC_COMM_WORLD, &section);
-  PetscSectionSetChart(section, pStart, pEnd);
-  for (PetscInt v = vStart; v < vEnd; ++v) PetscSectionSetDof(section, v, components);
-  PetscSectionSetUp(section);
-  DMSetLocalSection(fdm, section);
-  PetscSectionDestroy(&section);
-  Vec local, global, coords;
-  PetscSection csec;
-  DMCreateLocalVector(fdm, &local);
-  DMGetCoordinatesLocal(dm, &coords);
-  DMGetCoordinateSection(dm, &csec);
-  const PetscScalar* x;
-  PetscScalar* u;
-  VecGetArrayRead(coords, &x);
-  VecGetArray(local, &u);
-  PetscSection lsec;
-  DMGetLocalSection(fdm, &lsec);
-  for (PetscInt v = vStart; v < vEnd; ++v) {
-    PetscInt cu, cx;
-    PetscSectionGetOffset(lsec, v, &cu);
-    PetscSectionGetOffset(csec, v, &cx);
-    f(&x[cx], &u[cu]);
-  }
-  VecRestoreArray(local, &u);
-  VecRestoreArrayRead(coords, &x);
-  DMCreateGlobalVector(fdm, &global);
-  DMLocalToGlobal(fdm, local, INSERT_VALUES, global);
-  VecDestroy(&local);
-  DMDestroy(&fdm);
-  return global;
+  Vec v = nullptr;
+  EXPECT_EQ(create_vertex_field(dm, components, f, &v), 0);
+  return v;
 }
 
 }  // namespace lamina::plex::test
