@@ -11,23 +11,6 @@
 namespace lamina {
 namespace {
 
-// The edge graph as CSR arrays: vert2first (size n + 1) into vert2nbr.
-void edge_graph(const Mesh& m, std::vector<Index>& vert2first, std::vector<Index>& vert2nbr) {
-  const std::vector<std::array<Index, 2>> edges = tet_edges(m);
-  vert2first.assign(m.num_verts() + 1, 0);
-  for (const auto& e : edges) {
-    ++vert2first[e[0] + 1];
-    ++vert2first[e[1] + 1];
-  }
-  for (Index v = 0; v < m.num_verts(); ++v) vert2first[v + 1] += vert2first[v];
-  vert2nbr.resize(vert2first.back());
-  std::vector<Index> next(vert2first.begin(), vert2first.end() - 1);
-  for (const auto& e : edges) {
-    vert2nbr[next[e[0]]++] = e[1];
-    vert2nbr[next[e[1]]++] = e[0];
-  }
-}
-
 // Per vertex of a frozen tet, the mean implied metric of its frozen tets;
 // vert2has says which vertices have one.
 void frozen_metrics(const Mesh& m, const FrozenSet& frozen, std::vector<Metric>& vert2n, std::vector<char>& vert2has) {
@@ -71,16 +54,16 @@ std::vector<char> grade_from_frozen(const Mesh& m, std::vector<double>& f, const
       src[v] = v;
       heap.push({1.0, v});
     }
-  std::vector<Index> vert2first, vert2nbr;
-  if (!heap.empty()) edge_graph(m, vert2first, vert2nbr);
+  VertexGraph graph;
+  if (!heap.empty()) graph = tet_vertex_graph(m);
   const double slope = 1 - 1 / ratio;
   while (!heap.empty()) {
     const auto [e, v] = heap.top();
     heap.pop();
     if (e < eta[v]) continue;  // a larger value came later
     const Metric& n = vert2n[src[v]];
-    for (Index k = vert2first[v]; k < vert2first[v + 1]; ++k) {
-      const Index w = vert2nbr[k];
+    for (Index k = graph.vert2first[v]; k < graph.vert2first[v + 1]; ++k) {
+      const Index w = graph.vert2nbr[k];
       const double candidate = e - slope * std::sqrt(metric_norm2(n, sub(m.point(w), m.point(v))));
       if (!(candidate > eta[w]) || !(candidate > 0)) continue;
       if (metric_within(metric_at(f, w), scale_metric(n, candidate))) continue;  // no larger size asked there

@@ -11,24 +11,6 @@
 namespace lamina {
 namespace {
 
-// Vertex neighbours by tet edges, CSR, each list ascending.
-struct Adjacency {
-  std::vector<Index> offset, neighbours;
-};
-
-Adjacency vertex_adjacency(const Mesh& m) {
-  const std::vector<std::array<Index, 2>> edges = tet_edges(m);
-  Adjacency a;
-  a.offset.assign(static_cast<std::size_t>(m.num_verts()) + 1, 0);
-  for (const auto& e : edges) ++a.offset[e[0] + 1], ++a.offset[e[1] + 1];
-  for (std::size_t i = 1; i < a.offset.size(); ++i) a.offset[i] += a.offset[i - 1];
-  a.neighbours.resize(a.offset.back());
-  std::vector<Index> next(a.offset.begin(), a.offset.end() - 1);
-  for (const auto& e : edges) a.neighbours[next[e[0]]++] = e[1], a.neighbours[next[e[1]]++] = e[0];
-  for (Index v = 0; v < m.num_verts(); ++v) std::sort(a.neighbours.begin() + a.offset[v], a.neighbours.begin() + a.offset[v + 1]);
-  return a;
-}
-
 // |H| with its eigenvalues floored: at `floor`, and at `ratio2` times the
 // largest (so no size exceeds max_ratio times the smallest).
 Metric abs_floored(const Metric& h, double floor, double ratio2) {
@@ -58,16 +40,16 @@ std::vector<double> recover_hessians(const Mesh& m, const std::vector<double>& f
     throw_error("hessian: the field has ", field.size(), " values for ", m.num_verts(), " vertices");
   for (Index v = 0; v < m.num_verts(); ++v)
     if (m.vert_alive(v) && !std::isfinite(field[v])) throw_error("hessian: vertex ", v + 1, ": value ", field[v]);
-  const Adjacency adj = vertex_adjacency(m);
+  const VertexGraph adj = tet_vertex_graph(m);
   std::vector<double> out(6 * static_cast<std::size_t>(m.num_verts()), 0.0);
   std::vector<Index> ring;
   for (Index v = 0; v < m.num_verts(); ++v) {
-    if (!m.vert_alive(v) || adj.offset[v] == adj.offset[v + 1]) continue;
-    ring.assign(adj.neighbours.begin() + adj.offset[v], adj.neighbours.begin() + adj.offset[v + 1]);
+    if (!m.vert_alive(v) || adj.vert2first[v] == adj.vert2first[v + 1]) continue;
+    ring.assign(adj.vert2nbr.begin() + adj.vert2first[v], adj.vert2nbr.begin() + adj.vert2first[v + 1]);
     if (ring.size() < 12) {
       const std::size_t first = ring.size();
       for (std::size_t k = 0; k < first; ++k)
-        ring.insert(ring.end(), adj.neighbours.begin() + adj.offset[ring[k]], adj.neighbours.begin() + adj.offset[ring[k] + 1]);
+        ring.insert(ring.end(), adj.vert2nbr.begin() + adj.vert2first[ring[k]], adj.vert2nbr.begin() + adj.vert2first[ring[k] + 1]);
       std::sort(ring.begin(), ring.end());
       ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
       ring.erase(std::remove(ring.begin(), ring.end(), v), ring.end());

@@ -139,4 +139,18 @@ std::vector<std::array<Index, 2>> tet_edges(const Mesh& m) {
   return edges;
 }
 
+VertexGraph tet_vertex_graph(const Mesh& m) {
+  const std::vector<std::array<Index, 2>> edges = tet_edges(m);
+  VertexGraph g;
+  g.vert2first.assign(static_cast<std::size_t>(m.num_verts()) + 1, 0);
+  for (const auto& e : edges) ++g.vert2first[e[0] + 1], ++g.vert2first[e[1] + 1];
+  for (std::size_t i = 1; i < g.vert2first.size(); ++i) g.vert2first[i] += g.vert2first[i - 1];
+  g.vert2nbr.resize(g.vert2first.back());
+  // The edges come sorted by (a, b): each vertex gets its smaller
+  // neighbours first, in order, then its larger ones, in order.
+  std::vector<Index> next(g.vert2first.begin(), g.vert2first.end() - 1);
+  for (const auto& e : edges) g.vert2nbr[next[e[0]]++] = e[1], g.vert2nbr[next[e[1]]++] = e[0];
+  return g;
+}
+
 }  // namespace lamina

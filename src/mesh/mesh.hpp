@@ -225,4 +225,11 @@ double tet_volume(const Mesh& m, Index t);
 // bucket sorted. Linear in the tets but for the small buckets' sorts.
 std::vector<std::array<Index, 2>> tet_edges(const Mesh& m);
 
+// The live tets' edge graph as CSR arrays: vertex v's neighbours are
+// vert2nbr[vert2first[v] .. vert2first[v + 1]), ascending.
+struct VertexGraph {
+  std::vector<Index> vert2first, vert2nbr;
+};
+VertexGraph tet_vertex_graph(const Mesh& m);
+
 }  // namespace lamina

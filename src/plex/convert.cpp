@@ -10,33 +10,6 @@ namespace lamina::plex {
 
 namespace {
 
-template <typename T>
-MPI_Datatype mpi_type();
-template <>
-MPI_Datatype mpi_type<PetscInt>() { return MPIU_INT; }
-template <>
-MPI_Datatype mpi_type<double>() { return MPI_DOUBLE; }
-
-// Gathers every rank's vector onto rank 0 (concatenated in rank order).
-template <typename T>
-PetscErrorCode gather_to_root(MPI_Comm comm, const std::vector<T>& local, std::vector<T>* all) {
-  PetscMPIInt rank, size;
-  PetscFunctionBeginUser;
-  PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  PetscCallMPI(MPI_Comm_size(comm, &size));
-  const int n = static_cast<int>(local.size());
-  std::vector<int> counts(rank == 0 ? size : 0), displs(rank == 0 ? size : 0);
-  PetscCallMPI(MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm));
-  int total = 0;
-  for (int r = 0; r < static_cast<int>(counts.size()); ++r) {
-    displs[r] = total;
-    total += counts[r];
-  }
-  PetscCallCXX(all->assign(total, T()));
-  PetscCallMPI(MPI_Gatherv(local.data(), n, mpi_type<T>(), all->data(), counts.data(), displs.data(), mpi_type<T>(), 0, comm));
-  PetscFunctionReturn(0);
-}
-
 // This rank's contribution in global vertex numbers.
 struct Contribution {
   std::vector<PetscInt> vert_gids;   // owned vertices
@@ -192,12 +165,12 @@ PetscErrorCode dmplex_to_mesh(DM dm, Mesh* m, std::vector<int>* tet2layer) {
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   PetscCall(contribution(dm, &mine));
-  PetscCall(gather_to_root(comm, mine.vert_gids, &all.vert_gids));
-  PetscCall(gather_to_root(comm, mine.vert_coords, &all.vert_coords));
-  PetscCall(gather_to_root(comm, mine.tets, &all.tets));
-  PetscCall(gather_to_root(comm, mine.tris, &all.tris));
-  PetscCall(gather_to_root(comm, mine.vert_refs, &all.vert_refs));
-  PetscCall(gather_to_root(comm, mine.edges, &all.edges));
+  PetscCall(detail::gather_to_root(comm, mine.vert_gids, &all.vert_gids));
+  PetscCall(detail::gather_to_root(comm, mine.vert_coords, &all.vert_coords));
+  PetscCall(detail::gather_to_root(comm, mine.tets, &all.tets));
+  PetscCall(detail::gather_to_root(comm, mine.tris, &all.tris));
+  PetscCall(detail::gather_to_root(comm, mine.vert_refs, &all.vert_refs));
+  PetscCall(detail::gather_to_root(comm, mine.edges, &all.edges));
   PetscCallCXX(*m = Mesh());
   if (tet2layer) tet2layer->clear();
   const PetscErrorCode ierr = rank == 0 ? assemble_on_root(all, m, tet2layer) : 0;

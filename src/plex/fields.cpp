@@ -70,26 +70,10 @@ PetscErrorCode owned_values(DM dm, DM fdm, Vec field, PetscInt components, std::
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode gather_on_root(MPI_Comm comm, const std::vector<double>& mine, std::vector<double>* all) {
-  PetscMPIInt size, rank;
-  PetscFunctionBeginUser;
-  PetscCallMPI(MPI_Comm_size(comm, &size));
-  PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  const int n = static_cast<int>(mine.size());
-  std::vector<int> counts(size, 0), displs(size, 0);
-  PetscCallMPI(MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm));
-  for (int r = 1; r < size; ++r) displs[r] = displs[r - 1] + counts[r - 1];
-  if (rank == 0) PetscCallCXX(all->resize(static_cast<std::size_t>(displs[size - 1] + counts[size - 1])));
-  PetscCallMPI(MPI_Gatherv(mine.data(), n, MPI_DOUBLE, all->data(), counts.data(), displs.data(), MPI_DOUBLE, 0, comm));
-  PetscFunctionReturn(0);
-}
-
-// A clone of dm with `components` dofs on every vertex and a local Vec of
-// the values (vertex i of the DM is point vStart + i), rank 0's.
-PetscErrorCode field_on(DM dm, const std::vector<double>& values, PetscInt components, DM* fdm, Vec* local) {
+// A clone of dm whose local section has `components` dofs on every vertex.
+PetscErrorCode vertex_field_dm(DM dm, PetscInt components, DM* fdm) {
   PetscSection section;
-  PetscInt pStart, pEnd, vStart, vEnd, n;
-  PetscScalar* x;
+  PetscInt pStart, pEnd, vStart, vEnd;
   PetscFunctionBeginUser;
   PetscCall(DMClone(dm, fdm));
   PetscCall(DMPlexGetChart(dm, &pStart, &pEnd));
@@ -100,6 +84,16 @@ PetscErrorCode field_on(DM dm, const std::vector<double>& values, PetscInt compo
   PetscCall(PetscSectionSetUp(section));
   PetscCall(DMSetLocalSection(*fdm, section));
   PetscCall(PetscSectionDestroy(&section));
+  PetscFunctionReturn(0);
+}
+
+// A clone of dm with `components` dofs on every vertex and a local Vec of
+// the values (vertex i of the DM is point vStart + i), rank 0's.
+PetscErrorCode field_on(DM dm, const std::vector<double>& values, PetscInt components, DM* fdm, Vec* local) {
+  PetscInt n;
+  PetscScalar* x;
+  PetscFunctionBeginUser;
+  PetscCall(vertex_field_dm(dm, components, fdm));
   PetscCall(DMCreateLocalVector(*fdm, local));
   PetscCall(VecGetLocalSize(*local, &n));
   PetscCheck(n == static_cast<PetscInt>(values.size()), PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ,
@@ -125,20 +119,15 @@ PetscErrorCode create_vertex_field(DM dm, PetscInt components,
   DM fdm;
   Vec local, coords;
   PetscSection section, csection;
-  PetscInt pStart, pEnd, vStart, vEnd;
+  PetscInt vStart, vEnd;
   const PetscScalar* x;
   PetscScalar* u;
   PetscFunctionBeginUser;
   PetscCheck(components > 0, PetscObjectComm((PetscObject)dm), PETSC_ERR_ARG_OUTOFRANGE,
              "create_vertex_field: %" PetscInt_FMT " components", components);
-  PetscCall(DMClone(dm, &fdm));
-  PetscCall(DMPlexGetChart(dm, &pStart, &pEnd));
+  PetscCall(vertex_field_dm(dm, components, &fdm));
+  PetscCall(DMGetLocalSection(fdm, &section));
   PetscCall(DMPlexGetDepthStratum(dm, 0, &vStart, &vEnd));
-  PetscCall(PetscSectionCreate(PetscObjectComm((PetscObject)dm), &section));
-  PetscCall(PetscSectionSetChart(section, pStart, pEnd));
-  for (PetscInt v = vStart; v < vEnd; ++v) PetscCall(PetscSectionSetDof(section, v, components));
-  PetscCall(PetscSectionSetUp(section));
-  PetscCall(DMSetLocalSection(fdm, section));
   PetscCall(DMCreateLocalVector(fdm, &local));
   PetscCall(DMGetCoordinatesLocal(dm, &coords));
   PetscCall(DMGetCoordinateSection(dm, &csection));
@@ -153,7 +142,6 @@ PetscErrorCode create_vertex_field(DM dm, PetscInt components,
   }
   PetscCall(VecRestoreArray(local, &u));
   PetscCall(VecRestoreArrayRead(coords, &x));
-  PetscCall(PetscSectionDestroy(&section));
   PetscCall(to_global(fdm, local, field));
   PetscCall(VecDestroy(&local));
   PetscCall(DMDestroy(&fdm));
@@ -179,7 +167,7 @@ PetscErrorCode gather_vertex_field(DM dm, Vec field, PetscInt* components, std::
   *components = hi;
   std::vector<double> mine, all;
   PetscCall(detail::agree(comm, owned_values(dm, fdm, field, *components, &mine)));
-  PetscCall(gather_on_root(comm, mine, &all));
+  PetscCall(detail::gather_to_root(comm, mine, &all));
   if (rank == 0) {
     const std::size_t stride = static_cast<std::size_t>(*components) + 1, nv = all.size() / stride;
     PetscCallCXX(values->assign(nv * static_cast<std::size_t>(*components), 0.0));

@@ -85,4 +85,31 @@ class ErrorCapture {
 // Throws lamina::Error "<what>: <PETSc message>" when ierr != 0.
 void throw_on_petsc_error(PetscErrorCode ierr, const ErrorCapture& capture, const std::string& what);
 
+template <typename T>
+MPI_Datatype mpi_type();
+template <>
+inline MPI_Datatype mpi_type<PetscInt>() { return MPIU_INT; }
+template <>
+inline MPI_Datatype mpi_type<double>() { return MPI_DOUBLE; }
+
+// Gathers every rank's vector onto rank 0 (concatenated in rank order).
+template <typename T>
+PetscErrorCode gather_to_root(MPI_Comm comm, const std::vector<T>& local, std::vector<T>* all) {
+  PetscMPIInt rank, size;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  const int n = static_cast<int>(local.size());
+  std::vector<int> counts(rank == 0 ? size : 0), displs(rank == 0 ? size : 0);
+  PetscCallMPI(MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm));
+  int total = 0;
+  for (int r = 0; r < static_cast<int>(counts.size()); ++r) {
+    displs[r] = total;
+    total += counts[r];
+  }
+  PetscCallCXX(all->assign(total, T()));
+  PetscCallMPI(MPI_Gatherv(local.data(), n, mpi_type<T>(), all->data(), counts.data(), displs.data(), mpi_type<T>(), 0, comm));
+  PetscFunctionReturn(0);
+}
+
 }  // namespace lamina::plex::detail

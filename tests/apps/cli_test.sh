@@ -36,6 +36,21 @@ mpirun2() { "$mpiexec" --oversubscribe -n 2 "$@"; }
 
 # The first triangle of a .mesh file is dropped (count decremented): the
 # boundary is open.
+# A `demo cycle -o DIR --cycles 2 --layers 3` run printed to OUT: both
+# cycles' files, a valid last mesh, the layers back, and the transferred
+# field closer to the next solve in the second cycle.
+check_cycle_run() {  # DIR OUT
+  for k in 1 2; do
+    test -s "$1/cycle_$k.msh" || fail "$1/cycle_$k.msh not written"
+    test -s "$1/cycle_$k.solb" || fail "$1/cycle_$k.solb not written"
+  done
+  expect_exit 0 "$1-check.out" "$lamina" check "$1/cycle_2.msh"
+  expect_grep "^$1/cycle_2.msh: valid" "$1-check.out"
+  expect_grep '^layers: 3 requested, valid yes, tag 7: (9[5-9]|100)(\.[0-9]*)? % full' "$2"
+  awk '/largest difference/ { d[++n] = $NF } END { exit !(n == 2 && d[2] < d[1]) }' "$2" \
+    || fail "the transfer error did not drop: $(grep 'largest difference' "$2" | tr '\n' ' ')"
+}
+
 drop_first_triangle() {
   awk 'state == 2 { state = 3; next }
        state == 1 { print $1 - 1; state = 2; next }
@@ -269,15 +284,7 @@ mpi)
   # the second cycle's mesh follows u better.
   expect_exit 0 dcycle.out mpirun2 "$lamina" demo cycle -o dcycle --cycles 2 --complexity 1500 --layers 3
   expect_grep '^cycle 2 of 2 on 2 ranks' dcycle.out
-  for k in 1 2; do
-    test -s "dcycle/cycle_$k.msh" || fail "dcycle/cycle_$k.msh not written"
-    test -s "dcycle/cycle_$k.solb" || fail "dcycle/cycle_$k.solb not written"
-  done
-  expect_exit 0 dcheck.out "$lamina" check dcycle/cycle_2.msh
-  expect_grep '^dcycle/cycle_2.msh: valid' dcheck.out
-  expect_grep '^layers: 3 requested, valid yes, tag 7: (9[5-9]|100)(\.[0-9]*)? % full' dcycle.out
-  awk '/largest difference/ { d[++n] = $NF } END { exit !(n == 2 && d[2] < d[1]) }' dcycle.out \
-    || fail "the transfer error did not drop: $(grep 'largest difference' dcycle.out | tr '\n' ' ')"
+  check_cycle_run dcycle dcycle.out
   # A serial command under mpiexec says it runs on rank 0 only.
   expect_exit 0 gen3.out mpirun2 "$lamina" generate box --n 2 -o box2.mesh
   expect_grep 'runs on rank 0 only \(of 2 ranks\)' gen3.out
@@ -607,17 +614,7 @@ cycle)
   expect_exit 0 help.out "$lamina" demo cycle --help
   expect_grep '^usage: lamina demo cycle' help.out
   expect_exit 0 run.out "$lamina" demo cycle -o out --cycles 2 --complexity 1500 --layers 3
-  for k in 1 2; do
-    test -s "out/cycle_$k.msh" || fail "out/cycle_$k.msh not written"
-    test -s "out/cycle_$k.solb" || fail "out/cycle_$k.solb not written"
-  done
-  expect_exit 0 check.out "$lamina" check out/cycle_2.msh
-  expect_grep '^out/cycle_2.msh: valid' check.out
-  expect_grep '^layers: 3 requested, valid yes, tag 7: (9[5-9]|100)(\.[0-9]*)? % full' run.out
-  # The second cycle's mesh follows the field better: the transferred field
-  # is closer to the next solve.
-  awk '/largest difference/ { d[++n] = $NF } END { exit !(n == 2 && d[2] < d[1]) }' run.out \
-    || fail "the transfer error did not drop: $(grep 'largest difference' run.out | tr '\n' ' ')"
+  check_cycle_run out run.out
   expect_exit 2 bad.out "$lamina" demo cycle -o out --complexity 10
   expect_grep 'complexity must be in' bad.out
   ;;

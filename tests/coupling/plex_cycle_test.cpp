@@ -2,7 +2,9 @@
 // and two vertex fields (a solution, the position) go in, a valid
 // distributed DM with the layers' label and the fields on it come out, the
 // position exactly where it was; twice round, so the second cycle finds the
-// first one's layers in the label. Bad fields are refused on every rank.
+// first one's layers in the label; the result does not depend on the
+// partition. Bad indices and a failing cycle are errors on every rank (bad
+// field layouts: tests/plex/fields_test.cpp).
 #include "coupling/plex_cycle.hpp"
 
 #include <gtest/gtest.h>
@@ -193,32 +195,17 @@ TEST(PlexCycle, TheResultDoesNotDependOnThePartition) {
   DMDestroy(&dm);
 }
 
-TEST(PlexCycle, BadFieldsAreRefusedOnEveryRank) {
+TEST(PlexCycle, BadIndicesAndAFailingCycleAreErrorsOnEveryRank) {
   const geom::AnalyticGeometry g = geom::sphere_in_box_model({0.5, 2.0, 6});
   CycleOptions o = options(g);
   o.layers.layers = 0;
   Mesh m = comm_rank() == 0 ? generate_sphere_in_box({0.5, 2.0, 6}) : Mesh{};
   DM dm = plex::test::distributed_from_root(m);
-  // A field with dofs on the cells, not on the vertices.
-  DM cdm;
-  DMClone(dm, &cdm);
-  PetscSection section;
-  PetscInt pStart, pEnd, cStart, cEnd;
-  DMPlexGetChart(dm, &pStart, &pEnd);
-  DMPlexGetHeightStratum(dm, 0, &cStart, &cEnd);
-  PetscSectionCreate(PETSC_COMM_WORLD, &section);
-  PetscSectionSetChart(section, pStart, pEnd);
-  for (PetscInt c = cStart; c < cEnd; ++c) PetscSectionSetDof(section, c, 1);
-  PetscSectionSetUp(section);
-  DMSetLocalSection(cdm, section);
-  PetscSectionDestroy(&section);
-  Vec cell_field, good = vertex_field(dm, 1, [](const double* x, double* u) { u[0] = solution(x); });
-  DMCreateGlobalVector(cdm, &cell_field);
+  Vec good = vertex_field(dm, 1, [](const double* x, double* u) { u[0] = solution(x); });
   DM next = nullptr;
   std::vector<Vec> next_fields;
   CycleReport r;
   PetscPushErrorHandler(PetscIgnoreErrorHandler, nullptr);
-  EXPECT_NE(run_cycle_plex(dm, {cell_field}, 0, 0, o, &next, &next_fields, &r), 0);
   EXPECT_NE(run_cycle_plex(dm, {good}, 1, 0, o, &next, &next_fields, &r), 0);  // no field 1
   EXPECT_NE(run_cycle_plex(dm, {good}, 0, 1, o, &next, &next_fields, &r), 0);  // no component 1
   // A linear sensor has no Hessian: the cycle's Error, on rank 0, fails every rank.
@@ -229,8 +216,6 @@ TEST(PlexCycle, BadFieldsAreRefusedOnEveryRank) {
   EXPECT_TRUE(next_fields.empty());
   VecDestroy(&linear);
   VecDestroy(&good);
-  VecDestroy(&cell_field);
-  DMDestroy(&cdm);
   DMDestroy(&dm);
 }
 

@@ -218,3 +218,32 @@ TEST(Mesh, RemoveTriRecordsRenamesWhenTracking) {
   EXPECT_TRUE(m.take_tri_renames().empty());
 }
 
+
+// tet_edges and tet_vertex_graph against the edges of every live tet.
+TEST(MeshEdges, TheEdgeListAndTheGraphHoldEveryTetEdgeOnce) {
+  Mesh m = generate_box(3);
+  m.remove_tet(0);  // a dead slot is skipped
+  std::set<std::array<Index, 2>> expected;
+  for (Index t = 0; t < m.num_tet_slots(); ++t) {
+    if (!m.tet_alive(t)) continue;
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j) {
+        const Index a = m.tet(t)[i], b = m.tet(t)[j];
+        expected.insert({std::min(a, b), std::max(a, b)});
+      }
+  }
+  const auto edges = tet_edges(m);
+  const std::vector<std::array<Index, 2>> all(expected.begin(), expected.end());
+  EXPECT_EQ(all, edges);
+  const VertexGraph g = tet_vertex_graph(m);
+  ASSERT_EQ(g.vert2first.size(), static_cast<std::size_t>(m.num_verts()) + 1);
+  EXPECT_EQ(g.vert2nbr.size(), 2 * edges.size());
+  for (Index v = 0; v < m.num_verts(); ++v)
+    for (Index k = g.vert2first[v]; k < g.vert2first[v + 1]; ++k) {
+      const Index w = g.vert2nbr[k];
+      EXPECT_TRUE(expected.count({std::min(v, w), std::max(v, w)})) << v << " - " << w;
+      if (k > g.vert2first[v]) {
+        EXPECT_LT(g.vert2nbr[k - 1], w) << "vertex " << v << " not ascending";
+      }
+    }
+}
