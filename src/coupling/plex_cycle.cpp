@@ -69,7 +69,6 @@ PetscErrorCode cycle_on_root(CycleState& state, PetscInt sensor_field, PetscInt 
   PetscFunctionReturn(0);
 }
 
-
 }  // namespace
 
 PetscErrorCode run_cycle_plex(DM dm, const std::vector<Vec>& fields, PetscInt sensor_field, PetscInt sensor_component,
