@@ -488,10 +488,7 @@ MetricAdaptReport adapt_to_metric(Mesh& m, std::vector<double>& vert2metric, con
   }
   std::vector<Index> old2new;
   m.compact(&old2new);
-  std::vector<double> compacted(6 * static_cast<std::size_t>(m.num_verts()));
-  for (std::size_t v = 0; v < old2new.size(); ++v)
-    if (old2new[v] != kInvalid) set_metric(compacted, old2new[v], metric_at(vert2metric, static_cast<Index>(v)));
-  vert2metric.swap(compacted);
+  vert2metric = renumbered_slots(vert2metric, 6, old2new, m.num_verts());
   report.after = measure_in_metric(m, vert2metric);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;

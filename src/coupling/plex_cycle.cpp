@@ -6,6 +6,7 @@
 #include <exception>
 
 #include "base/log.hpp"
+#include "layers/run.hpp"
 #include "mesh/canonical.hpp"
 #include "plex/plex.hpp"
 
@@ -18,20 +19,9 @@ namespace {
 // not repeat from run to run: the cycle would not either.
 void to_canonical_order(CycleState& state) {
   CanonicalOrder c = canonical_order(state.mesh);
-  if (!state.tet2layer.empty()) {
-    std::vector<int> moved(c.mesh.num_tet_slots(), -1);
-    for (std::size_t t = 0; t < c.old2new_tets.size() && t < state.tet2layer.size(); ++t)
-      if (c.old2new_tets[t] != kInvalid) moved[c.old2new_tets[t]] = state.tet2layer[t];
-    state.tet2layer.swap(moved);
-  }
-  for (std::size_t k = 0; k < state.fields.size(); ++k) {
-    const std::size_t n = static_cast<std::size_t>(state.components[k]);
-    std::vector<double> moved(n * static_cast<std::size_t>(c.mesh.num_verts()));
-    for (std::size_t v = 0; v < c.old2new_verts.size(); ++v)
-      if (c.old2new_verts[v] != kInvalid)
-        for (std::size_t i = 0; i < n; ++i) moved[n * static_cast<std::size_t>(c.old2new_verts[v]) + i] = state.fields[k][n * v + i];
-    state.fields[k].swap(moved);
-  }
+  if (!state.tet2layer.empty()) state.tet2layer = compacted_layers(state.tet2layer, c.old2new_tets, c.mesh.num_tet_slots());
+  for (std::size_t k = 0; k < state.fields.size(); ++k)
+    state.fields[k] = renumbered_slots(state.fields[k], state.components[k], c.old2new_verts, c.mesh.num_verts());
   state.mesh = std::move(c.mesh);
 }
 

@@ -20,7 +20,6 @@
 
 namespace lamina::coupling {
 
-
 // Collective on dm's communicator. fields[k] as for plex::gather_vertex_field;
 // the sensor driving the metric is component `sensor_component` of field
 // `sensor_field`. options.geometry is used on rank 0 (other ranks may pass

@@ -153,4 +153,13 @@ VertexGraph tet_vertex_graph(const Mesh& m) {
   return g;
 }
 
+std::vector<double> renumbered_slots(const std::vector<double>& values, int stride, const std::vector<Index>& old2new,
+                                     Index count) {
+  const std::size_t k = static_cast<std::size_t>(stride);
+  std::vector<double> out(k * static_cast<std::size_t>(count), 0.0);
+  for (std::size_t v = 0; v < old2new.size() && k * (v + 1) <= values.size(); ++v)
+    if (old2new[v] != kInvalid) std::copy_n(values.begin() + k * v, k, out.begin() + k * static_cast<std::size_t>(old2new[v]));
+  return out;
+}
+
 }  // namespace lamina

@@ -232,4 +232,10 @@ struct VertexGraph {
 };
 VertexGraph tet_vertex_graph(const Mesh& m);
 
+// A per-slot field (`stride` values per slot) renumbered by old2new (what
+// Mesh::compact or canonical_order gives; kInvalid: dropped) into `count`
+// slots; slots nothing maps to get zeros.
+std::vector<double> renumbered_slots(const std::vector<double>& values, int stride, const std::vector<Index>& old2new,
+                                     Index count);
+
 }  // namespace lamina

@@ -80,7 +80,6 @@ PetscErrorCode label_join(DM dm, const char* name, PetscInt n, const PetscInt pt
   PetscFunctionReturn(0);
 }
 
-
 PetscErrorCode closure_vertices(DM dm, PetscInt point, std::vector<PetscInt>* verts) {
   PetscInt vStart, vEnd, n = 0, *pts = nullptr;
   PetscFunctionBeginUser;

@@ -247,3 +247,11 @@ TEST(MeshEdges, TheEdgeListAndTheGraphHoldEveryTetEdgeOnce) {
       }
     }
 }
+
+TEST(MeshEdges, RenumberedSlotsFollowTheMapAndDropTheDead) {
+  const std::vector<double> values{1, 2, 3, 4, 5, 6};      // 3 slots of 2
+  const std::vector<Index> old2new{2, kInvalid, 0};       // slot 1 dropped
+  const std::vector<double> out = renumbered_slots(values, 2, old2new, 3);
+  EXPECT_EQ(out, (std::vector<double>{5, 6, 0, 0, 1, 2}));
+  EXPECT_TRUE(renumbered_slots({}, 3, {}, 0).empty());
+}
