@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 
 #include "base/error.hpp"
@@ -123,6 +124,19 @@ double metric_mean_ratio(const std::array<Vec3, 4>& p, const std::array<const Me
   const double vm = std::abs(volume) * std::sqrt(best_det) / v_eq;
   const double q = std::cbrt(vm * vm) / lsq;
   return volume < 0 ? -q : q;
+}
+
+double metric_tet_count(const std::array<Vec3, 4>& p, const std::function<Metric(const Vec3&)>& f) {
+  double root_det = 0;
+  Vec3 centroid{0, 0, 0};
+  for (const Vec3& x : p) {
+    root_det += std::sqrt(std::max(metric_det(f(x)), 0.0));
+    centroid = add(centroid, scale(x, 0.25));
+  }
+  for (const auto& e : kEdgeVerts) root_det += std::sqrt(std::max(metric_det(f(scale(add(p[e[0]], p[e[1]]), 0.5))), 0.0));
+  root_det += std::sqrt(std::max(metric_det(f(centroid)), 0.0));
+  const double volume = std::abs(dot(sub(p[1], p[0]), cross(sub(p[2], p[0]), sub(p[3], p[0])))) / 6.0;
+  return volume * root_det / 11.0 / (std::sqrt(2.0) / 12.0);
 }
 
 Metric map_eigenvalues(const Metric& m, const std::function<void(std::array<double, 3>&)>& f) {

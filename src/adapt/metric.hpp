@@ -56,6 +56,11 @@ Metric metric_union(const Metric& a, const Metric& b);
 // lies within a's: metric_union(a, b) is a), to a relative 1e-10.
 bool metric_within(const Metric& a, const Metric& b);
 
+// About how many unit regular tets of metric f tet p holds (its volume
+// in f over sqrt(2)/12): |volume| times the mean of sqrt(det f) at its
+// corners, edge midpoints and centroid. The work of refining p to f.
+double metric_tet_count(const std::array<Vec3, 4>& p, const std::function<Metric(const Vec3&)>& f);
+
 // m / s^2: the metric whose unit edges are s times as long.
 Metric scale_metric(const Metric& m, double s);
 

@@ -382,9 +382,12 @@ bool settled(const MetricAdaptPass& p, const MetricMeasures& before, double frac
          !(p.after.min_quality > before.min_quality);
 }
 
-// Edges with an end on a frozen tet and a length out of [collapse_length /
-// 2, 2 split_length]: far out of range, where the adaptation leaves a few
-// just out of [collapse_length, split_length] everywhere.
+// Edges far out of range (out of [collapse_length / 2, 2 split_length],
+// where the adaptation leaves a few just out of [collapse_length,
+// split_length] everywhere) that the frozen tets kept from being fixed: a
+// long one with a frozen tet in its shell (no split), a short one with both
+// ends on frozen tets (no collapse either way). Others out of range were
+// declined for reasons a later round would meet again.
 Index left_at_frozen(const Mesh& m, const std::vector<double>& f, const MetricAdaptOptions& o) {
   if (!o.frozen) return 0;
   std::vector<char> at_frozen(m.num_verts(), 0);
@@ -392,10 +395,16 @@ Index left_at_frozen(const Mesh& m, const std::vector<double>& f, const MetricAd
     if (m.tet_alive(t) && o.frozen->contains(t))
       for (int i = 0; i < 4; ++i) at_frozen[m.tet(t)[i]] = 1;
   Index left = 0;
+  std::vector<Index> shell;
   for (const Edge& e : tet_edges(m)) {
     if (!at_frozen[e[0]] && !at_frozen[e[1]]) continue;
     const double l = length(m, f, e[0], e[1]);
-    left += l > 2 * o.split_length || l < 0.5 * o.collapse_length;
+    if (l < 0.5 * o.collapse_length) {
+      left += at_frozen[e[0]] && at_frozen[e[1]];
+    } else if (l > 2 * o.split_length) {
+      m.shell(e[0], e[1], shell);
+      left += std::any_of(shell.begin(), shell.end(), [&](Index t) { return o.frozen->contains(t); });
+    }
   }
   return left;
 }

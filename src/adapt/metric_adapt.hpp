@@ -100,8 +100,9 @@ struct MetricAdaptPass {
 
 struct MetricAdaptReport {
   MetricMeasures before, after;
-  // Edges touching a frozen tet at the end, of length out of
-  // [collapse_length / 2, 2 split_length] (work a later round can do).
+  // Edges of length out of [collapse_length / 2, 2 split_length] at the
+  // end that the frozen tets kept from a split (a frozen tet in the shell)
+  // or a collapse (both ends on frozen tets): work a later round can do.
   Index left = 0;
   Index graded = 0;  // vertices whose metric the frozen gradation scaled
   std::vector<MetricAdaptPass> passes;

@@ -5,6 +5,11 @@
 // function of the position (an analytic metric, or the solver's own): it is
 // evaluated where the vertices are, on every rank.
 //
+// The first rounds start from a partition balanced by each cell's work
+// (1 + the unit tets the metric puts in it, metric_tet_count), cut along x,
+// y, then z (plex::run_partition_rounds' `work`): refining a coarse input
+// would otherwise give one rank nearly all of it.
+//
 // Each round grades the metric away from the frozen tets
 // (adapt/gradation.hpp, options.frozen_gradation, kDistributedGradation
 // when 0): refining up to coarse frozen tets would leave needles along their

@@ -92,6 +92,7 @@ std::string DistributedReprojectReport::summary() const {
   for (std::int64_t c : rounds.changes) os << " " << c;
   os << "; left for a later round (frozen or declined):";
   for (std::int64_t c : rounds.left) os << " " << c;
+  os << " (the rounds ended: " << to_string(rounds.end) << ")";
   os << "; DM rebuilt:";
   for (char c : rounds.rebuilt) os << (c ? " yes" : " no (vertices moved)");
   os << "\nseconds per round, projection / DMPlex (extract, rebuild, move the interface):";

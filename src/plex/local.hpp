@@ -59,6 +59,11 @@ using plex::agree;  // plex.hpp
 // does (interpolate.cpp). No coordinates.
 PetscErrorCode build_interpolated_tets(DM dm, PetscInt nc, PetscInt nv, const PetscInt cells[]);
 
+// Collective. Moves every local cell c to rank cell2target[c] (one
+// DMPlexDistribute with a shell partition); on one rank *moved is dm with a
+// new reference. repartition.cpp.
+PetscErrorCode migrate(DM dm, const std::vector<PetscInt>& cell2target, DM* moved);
+
 // The cell label of the boundary-layer index (values >= 0; -1: none).
 constexpr const char* kLayerLabel = "lamina_layer";
 

@@ -56,6 +56,9 @@ struct PartitionInterior {
   // no such label. Operators that change tets leave it to the caller to
   // carry (layers/remove.hpp, LayerIndexByVertices).
   std::vector<int> tet2layer;
+  // Set by run_partition_rounds: every cell is on rank 0 this round (a
+  // coarse input's first round, see there), so nothing is frozen.
+  bool gathered = false;
 };
 
 // Collective. Extracts this rank's cells of a distributed (overlap 0) dm.
@@ -96,6 +99,23 @@ PetscErrorCode repartition(DM dm, DM* moved);
 // *moved is dm with a new reference.
 PetscErrorCode repartition_shift(DM dm, PetscBool towards_higher, DM* moved, PetscInt layers = 1);
 
+// The work a local pass is expected to do on a cell, from its corners
+// (Mesh order): finite and > 0. It may throw (an error on every rank).
+using CellWork = std::function<double(const std::array<Vec3, 4>& corners)>;
+
+// Collective. A work-balanced partition of dm's cells: recursive coordinate
+// bisection of the cell centroids, level l cutting along axis (axis + l) % 3
+// where the work on each side is in proportion to its share of the ranks
+// (cells on a cut are shared out so that ties do not unbalance it).
+// cell2target: per local cell, its rank. A rank's work is then within one
+// cell's work of its share, per cut. Successive calls with axis 0, 1, 2 cut
+// across each other, so the cells on one partition's interface are interior
+// in the next, but for those on the cuts' crossings.
+PetscErrorCode balanced_targets(DM dm, const CellWork& work, int axis, std::vector<PetscInt>* cell2target);
+// Collective. dm moved to balanced_targets' partition (*moved: a new DM; dm
+// itself with a new reference on one rank).
+PetscErrorCode repartition_balanced(DM dm, const CellWork& work, int axis, DM* moved);
+
 // A local operator on one rank's partition interior: it may change
 // part.mesh (and part.tet2layer) except the tets with tet2frozen set.
 // `round` counts from 0. It may throw; the rounds then fail on every rank.
@@ -104,6 +124,10 @@ struct PassResult {
   std::int64_t left = 0;     // work seen but not done (frozen, or declined): a later round may do it
 };
 using LocalPass = std::function<PassResult(PartitionInterior& part, int round)>;
+
+// Why the rounds ended.
+enum class RoundsEnd { NothingLeft, NoChange, NoProgress, MaxRounds };
+const char* to_string(RoundsEnd e);
 
 struct PartitionRounds {
   // Per round, summed over the ranks.
@@ -114,8 +138,15 @@ struct PartitionRounds {
   // reference) keeps the DM's topology and gets the new coordinates.
   std::vector<char> rebuilt;
   // Per round, wall seconds, the largest over the ranks: the pass; and the
-  // DM work around it (extraction, rebuild, interface move).
-  std::vector<double> pass_seconds, dm_seconds;
+  // DM work around it (extraction, rebuild, interface move, balancing, and
+  // the wait for the slowest rank's pass). pass_seconds_mean: the pass's
+  // mean over the ranks (its ratio to pass_seconds is the balance).
+  std::vector<double> pass_seconds, dm_seconds, pass_seconds_mean;
+  // Per round: 1 when it ran on a work-balanced partition (the `work`
+  // argument of run_partition_rounds), 2 when it ran gathered on rank 0, 0
+  // after an interface shift.
+  std::vector<char> balanced;
+  RoundsEnd end = RoundsEnd::MaxRounds;
   std::string failure;               // this rank's message when its pass threw
 };
 
@@ -128,13 +159,34 @@ struct PartitionRounds {
 // it is two edges from the interface, so one move of the interface shifts
 // it by three layers of cells: every vertex frozen in round r is free in
 // round r + 1. Stops, once min_rounds (>= 1) have run, after a round that
-// left nothing on any rank or after two rounds in a row that changed
-// nothing; or after max_rounds (>= min_rounds). A round that changes
+// left nothing on any rank, after two rounds in a row that changed
+// nothing, or after a shift round that left no less than the shift round
+// two before it (the interface on the same side: what is left is declined
+// whenever it is free, not kept by the interface); or after max_rounds (>=
+// min_rounds): PartitionRounds::end. A round that changes
 // nothing is not rebuilt, nor one that only moves vertices (PartitionRounds::
 // rebuilt). *out gets the final DM (a new reference; dm is not changed).
+//
+// With `work`, the first kBalancedRounds rounds each start from a
+// work-balanced partition (repartition_balanced, axis = round) instead of
+// a shift: a pass whose work is uneven (refining a coarse mesh towards a
+// fine metric) is then shared between the ranks, where a shift would give
+// one rank all the cells of the old interface. The shifts take over after
+// them, for what was left on the cuts' crossings: a cell on round 0's
+// interface is free in round 1 unless it is on round 1's too, then in round
+// 2 unless it is on round 2's, and round 3 (the first shift) frees all of
+// those. So every cell is free in some round after round 0, whatever its
+// edges measure, once kBalancedRounds + 1 rounds have run: that many run at
+// least (at most max_rounds). A coarse input (fewer
+// than kGatherCellsPerRank cells per rank), whose cells would nearly all
+// touch any cut, runs its round 0 with every cell on rank 0 instead
+// (PartitionInterior::gathered): the pass should then do only part of its
+// work, enough for the cuts of the next rounds to leave most cells free.
 inline constexpr int kInterfaceShifts = 3;
+inline constexpr int kBalancedRounds = 3;
+inline constexpr PetscInt kGatherCellsPerRank = 1000;
 PetscErrorCode run_partition_rounds(DM dm, const LocalPass& pass, int min_rounds, int max_rounds, DM* out,
-                                    PartitionRounds* report);
+                                    PartitionRounds* report, const CellWork& work = CellWork());
 
 // Collective. A solver's vertex field: `field` is a global Vec of a DM
 // with dm's points (dm itself or a DMClone) whose local section has the same

@@ -75,21 +75,20 @@ PetscErrorCode shift_targets(DM dm, bool towards_higher, PetscInt layers, std::v
 
 }  // namespace
 
-PetscErrorCode repartition_shift(DM dm, PetscBool towards_higher, DM* moved, PetscInt layers) {
+namespace detail {
+
+PetscErrorCode migrate(DM dm, const std::vector<PetscInt>& cell2target, DM* moved) {
   MPI_Comm comm = PetscObjectComm((PetscObject)dm);
   PetscMPIInt size;
-  std::vector<PetscInt> target;
   PetscPartitioner shell, saved;
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_size(comm, &size));
   *moved = nullptr;
-  PetscCheck(layers >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "repartition_shift: layers must be >= 1, got %" PetscInt_FMT, layers);
-  PetscCall(shift_targets(dm, towards_higher == PETSC_TRUE, layers, &target));
   std::vector<PetscInt> sizes(size, 0), points;
-  for (PetscInt t : target) ++sizes[t];
+  for (PetscInt t : cell2target) ++sizes[t];
   for (PetscMPIInt r = 0; r < size; ++r)
-    for (std::size_t c = 0; c < target.size(); ++c)
-      if (target[c] == r) PetscCallCXX(points.push_back(static_cast<PetscInt>(c)));
+    for (std::size_t c = 0; c < cell2target.size(); ++c)
+      if (cell2target[c] == r) PetscCallCXX(points.push_back(static_cast<PetscInt>(c)));
   PetscCall(PetscPartitionerCreate(comm, &shell));
   PetscCall(PetscPartitionerSetType(shell, PETSCPARTITIONERSHELL));
   PetscCall(PetscPartitionerShellSetPartition(shell, size, sizes.data(), points.data()));
@@ -107,6 +106,19 @@ PetscErrorCode repartition_shift(DM dm, PetscBool towards_higher, DM* moved, Pet
   } else {
     PetscCall(PetscObjectSetName((PetscObject)*moved, "lamina"));
   }
+  PetscFunctionReturn(0);
+}
+
+}  // namespace detail
+
+PetscErrorCode repartition_shift(DM dm, PetscBool towards_higher, DM* moved, PetscInt layers) {
+  MPI_Comm comm = PetscObjectComm((PetscObject)dm);
+  std::vector<PetscInt> target;
+  PetscFunctionBeginUser;
+  *moved = nullptr;
+  PetscCheck(layers >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "repartition_shift: layers must be >= 1, got %" PetscInt_FMT, layers);
+  PetscCall(shift_targets(dm, towards_higher == PETSC_TRUE, layers, &target));
+  PetscCall(detail::migrate(dm, target, moved));
   PetscFunctionReturn(0);
 }
 

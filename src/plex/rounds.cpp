@@ -126,10 +126,24 @@ std::int64_t count_frozen(const PartitionInterior& part) {
   return n;
 }
 
+// Collective. Whether dm has fewer than kGatherCellsPerRank cells per rank.
+PetscErrorCode coarse(DM dm, bool* is_coarse) {
+  MPI_Comm comm = PetscObjectComm((PetscObject)dm);
+  PetscInt cStart, cEnd;
+  PetscMPIInt size;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  PetscCall(DMPlexGetHeightStratum(dm, 0, &cStart, &cEnd));
+  PetscInt cells = cEnd - cStart;
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &cells, 1, MPIU_INT, MPI_SUM, comm));
+  *is_coarse = cells < kGatherCellsPerRank * size;
+  PetscFunctionReturn(0);
+}
+
 }  // namespace
 
 PetscErrorCode run_partition_rounds(DM dm, const LocalPass& pass, int min_rounds, int max_rounds, DM* out,
-                                    PartitionRounds* report) {
+                                    PartitionRounds* report, const CellWork& work) {
   MPI_Comm comm = PetscObjectComm((PetscObject)dm);
   PetscFunctionBeginUser;
   *out = nullptr;
@@ -140,10 +154,31 @@ PetscErrorCode run_partition_rounds(DM dm, const LocalPass& pass, int min_rounds
   DM cur = dm;
   using Clock = std::chrono::steady_clock;
   auto since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
+  PetscMPIInt size;
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  auto balanced = [&](int round) { return work && size > 1 && round < kBalancedRounds; };
+  // Every cell is free in one of rounds 1 to kBalancedRounds (see plex.hpp).
+  if (balanced(0)) min_rounds = std::min(max_rounds, std::max(min_rounds, kBalancedRounds + 1));
   for (int round = 0; round < max_rounds; ++round) {
     const Clock::time_point start = Clock::now();
+    bool gathered = false;
+    if (balanced(round)) {  // the previous round did not shift the interface
+      if (round == 0) PetscCall(coarse(cur, &gathered));
+      DM moved = nullptr;
+      PetscErrorCode ierr = 0;
+      if (gathered) {
+        PetscInt cStart, cEnd;
+        PetscCall(DMPlexGetHeightStratum(cur, 0, &cStart, &cEnd));
+        ierr = detail::migrate(cur, std::vector<PetscInt>(cEnd - cStart, 0), &moved);
+      } else {
+        ierr = repartition_balanced(cur, work, round, &moved);
+      }
+      PetscCall(replace(&cur, ierr, moved));
+    }
+    PetscCallCXX(report->balanced.push_back(gathered ? 2 : balanced(round) ? 1 : 0));
     PartitionInterior part;
     PetscErrorCode ierr = extract_partition_interior(cur, &part);
+    part.gathered = gathered;
     Topology before;
     if (!ierr) PetscCallCXX(before = topology_of(part));
     PassResult result;
@@ -168,20 +203,42 @@ PetscErrorCode run_partition_rounds(DM dm, const LocalPass& pass, int min_rounds
       PetscCall(replace(&cur, ierr, next));
     }
     const bool stalled = round > 0 && counts[0] == 0 && report->changes[round - 1] == 0;
-    const bool last = round + 1 == max_rounds || (round + 1 >= min_rounds && (counts[1] == 0 || stalled));
-    if (!last) {
+    // Two shifts ago the interface had the same side: left no lower since
+    // then is work its pass declines whenever it is free.
+    const int first_shift = work && size > 1 ? kBalancedRounds : 0;
+    const bool stuck = round - 2 >= first_shift && counts[1] >= report->left[round - 2];
+    const bool last = round + 1 == max_rounds || (round + 1 >= min_rounds && (counts[1] == 0 || stalled || stuck));
+    if (last)
+      report->end = counts[1] == 0 ? RoundsEnd::NothingLeft
+                    : stalled      ? RoundsEnd::NoChange
+                    : stuck        ? RoundsEnd::NoProgress
+                                   : RoundsEnd::MaxRounds;
+    if (!last && !balanced(round + 1)) {
       DM moved = nullptr;
       ierr = repartition_shift(cur, round % 2 == 0 ? PETSC_TRUE : PETSC_FALSE, &moved, kInterfaceShifts);
       PetscCall(replace(&cur, ierr, moved));
     }
     seconds[1] = since(start) - seconds[0];
+    double mean = seconds[0] / size;
+    PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &mean, 1, MPI_DOUBLE, MPI_SUM, comm));
     PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, seconds, 2, MPI_DOUBLE, MPI_MAX, comm));
+    PetscCallCXX(report->pass_seconds_mean.push_back(mean));
     PetscCallCXX(report->pass_seconds.push_back(seconds[0]));
     PetscCallCXX(report->dm_seconds.push_back(seconds[1]));
     if (last) break;
   }
   *out = cur;
   PetscFunctionReturn(0);
+}
+
+const char* to_string(RoundsEnd e) {
+  switch (e) {
+    case RoundsEnd::NothingLeft: return "nothing left";
+    case RoundsEnd::NoChange: return "two rounds without a change";
+    case RoundsEnd::NoProgress: return "what is left did not go down in two rounds";
+    case RoundsEnd::MaxRounds: return "the last round allowed";
+  }
+  return "?";
 }
 
 }  // namespace lamina::plex

@@ -52,28 +52,17 @@ std::map<Index, double> area_by_tag(const Mesh& m) {
   return area;
 }
 
-TEST(DistributedAdapt, TheInterfaceIsAdaptedInALaterRoundAndTheResultMatchesSerial) {
-  const Mesh box = generate_box(3);
-  const AnalyticMetricSpec spec{AnalyticMetric::Linear, 0.04};
-  const Adapted a = adapt_on_two_ranks(comm_rank() == 0 ? box : Mesh{}, spec, 6);
-  ASSERT_EQ(a.ierr, 0);
-  // Round 0 adapts the interiors and leaves the edges at the interface;
-  // round 1 takes them.
-  ASSERT_GE(a.report.rounds.changes.size(), 2u);
-  EXPECT_GT(a.report.splits[0], 0);
-  EXPECT_GT(a.report.rounds.left[0], 0);
-  EXPECT_GT(a.report.splits[1] + a.report.collapses[1], 0);
-  EXPECT_LT(a.report.rounds.left.back(), a.report.rounds.left[0]);
-  // The rounds end because nothing is left, before the cap.
-  EXPECT_LT(a.report.rounds.changes.size(), 6u);
-  EXPECT_EQ(a.report.rounds.left.back(), 0);
+// Rank 0: the gathered result is valid, keeps the box's surfaces, and is as
+// unit in the metric as the serial run on the same box (in_range_margin:
+// how far below serial's share of edges in range it may be).
+void expect_valid_and_close_to_serial(const Adapted& a, const Mesh& box, const AnalyticMetricSpec& spec,
+                                      double in_range_margin) {
   if (comm_rank() != 0) return;
   const ValidityReport v = check_mesh(a.gathered);
   ASSERT_TRUE(v.ok()) << v.summary();
   const auto before = area_by_tag(box), after = area_by_tag(a.gathered);
   ASSERT_EQ(after.size(), before.size());
   for (const auto& [tag, area] : before) EXPECT_NEAR(after.at(tag), area, 1e-12) << "tag " << tag;
-  // The serial run on the same box, for comparison.
   Mesh serial = box;
   std::vector<double> f = evaluate_metric(serial, spec);
   MetricAdaptOptions o;
@@ -83,13 +72,58 @@ TEST(DistributedAdapt, TheInterfaceIsAdaptedInALaterRoundAndTheResultMatchesSeri
   std::cout << "distributed: " << d.verts << " vertices, " << 100 * d.in_range << " % in range, quality min "
             << d.min_quality << "; serial: " << s.after.verts << ", " << 100 * s.after.in_range << " %, "
             << s.after.min_quality << "\n";
-  // Close to serial (95.6 % in range against 97.7 %, the worst tet 0.40
-  // against 0.41). Without the gradation away from the frozen interface it
-  // was 93 % and 0.07: needles along the coarse frozen edges.
-  EXPECT_GT(d.in_range, 0.93);
-  EXPECT_GT(d.in_range, s.after.in_range - 0.04);
+  EXPECT_GT(d.in_range, s.after.in_range - in_range_margin);
   EXPECT_GT(d.min_quality, 0.5 * s.after.min_quality);
   EXPECT_NEAR(d.verts, s.after.verts, 0.15 * s.after.verts);
+}
+
+// A 162-tet box: every cell would touch any cut, so round 0 runs on rank
+// 0 alone towards a coarser metric, and the balanced rounds after it finish
+// the job. 97.2 % in range against serial's 97.7 %, the worst tet 0.35 to
+// 0.41 (the partition differs between runs) against 0.41. Before (round 0 on the partition, a shift after): 95.6 %
+// and 0.40, one rank doing nearly all of it; without the gradation away
+// from the frozen interface, 93 % and 0.07.
+TEST(DistributedAdapt, ACoarseInputStartsOnRankZeroAndTheResultMatchesSerial) {
+  const Mesh box = generate_box(3);
+  const AnalyticMetricSpec spec{AnalyticMetric::Linear, 0.04};
+  const Adapted a = adapt_on_two_ranks(comm_rank() == 0 ? box : Mesh{}, spec, 6);
+  ASSERT_EQ(a.ierr, 0);
+  ASSERT_GE(a.report.rounds.changes.size(), 2u);
+  EXPECT_EQ(a.report.rounds.balanced[0], 2);
+  EXPECT_EQ(a.report.rounds.balanced[1], 1);
+  EXPECT_GT(a.report.splits[0], 0);
+  EXPECT_EQ(a.report.rounds.left[0], 0);  // no interface
+  // Round 1 takes the mesh from the coarser metric to the true one.
+  EXPECT_GT(a.report.splits[1], 0);
+  EXPECT_LT(a.report.rounds.changes.size(), 6u);
+  EXPECT_EQ(a.report.rounds.left.back(), 0);
+  EXPECT_EQ(a.report.rounds.end, plex::RoundsEnd::NothingLeft);
+  expect_valid_and_close_to_serial(a, box, spec, 0.02);
+}
+
+// A box of 3,072 tets is not coarse: round 0 runs on a balanced partition,
+// adapts the interiors and leaves the edges at the interface, and a later
+// round (the cut across it) takes them: usually the first shift, round 3,
+// leaves nothing. In 2 runs of 16 one edge was left in the shift rounds
+// and 21-35 (declined when free) in the shifts the other way between
+// them: the rounds end there (RoundsEnd::NoProgress). 90.3 % in range against serial's
+// 90.5 %, the worst tet 0.34 against 0.40.
+TEST(DistributedAdapt, TheInterfaceIsAdaptedInALaterRoundAndTheResultMatchesSerial) {
+  const Mesh box = generate_box(8);
+  const AnalyticMetricSpec spec{AnalyticMetric::Linear, 0.04};
+  const Adapted a = adapt_on_two_ranks(comm_rank() == 0 ? box : Mesh{}, spec, 8);
+  ASSERT_EQ(a.ierr, 0);
+  ASSERT_GE(a.report.rounds.changes.size(), 2u);
+  EXPECT_EQ(a.report.rounds.balanced[0], 1);
+  EXPECT_GT(a.report.splits[0] + a.report.collapses[0], 0);
+  EXPECT_GT(a.report.rounds.left[0], 0);
+  EXPECT_GT(a.report.splits[1] + a.report.collapses[1], 0);
+  EXPECT_LT(a.report.rounds.left.back(), a.report.rounds.left[0]);
+  EXPECT_LT(a.report.rounds.changes.size(), 8u);
+  EXPECT_TRUE(a.report.rounds.end == plex::RoundsEnd::NothingLeft || a.report.rounds.end == plex::RoundsEnd::NoProgress)
+      << to_string(a.report.rounds.end);
+  EXPECT_LE(a.report.rounds.left.back(), a.report.rounds.left[plex::kBalancedRounds - 1] / 10);
+  expect_valid_and_close_to_serial(a, box, spec, 0.04);
 }
 
 TEST(DistributedAdapt, BadOptionsAreRefusedOnEveryRank) {

@@ -16,6 +16,8 @@ endfunction()
 plex_add_serial_test(plex_convert convert_test.cpp)
 plex_add_serial_test(plex_h5 h5_test.cpp)
 lamina_add_test(NAME plex_distributed SOURCES distributed_test.cpp mpi_main.cpp LIBS lamina_plex NPROCS 2)
+lamina_add_test(NAME plex_balance SOURCES balance_test.cpp mpi_main.cpp LIBS lamina_plex NPROCS 2)
+lamina_add_test(NAME plex_balance_3 SOURCES balance_test.cpp mpi_main.cpp LIBS lamina_plex NPROCS 3)
 lamina_add_test(NAME plex_rounds SOURCES rounds_test.cpp mpi_main.cpp LIBS lamina_plex NPROCS 2)
 lamina_add_test(NAME plex_fields SOURCES fields_test.cpp mpi_main.cpp LIBS lamina_plex NPROCS 2)
 # Boundary layers (sphere case) through DMPlexCreateGmshFromFile and HDF5.

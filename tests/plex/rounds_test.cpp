@@ -3,7 +3,9 @@
 // that fails on one rank fails the rounds on every rank.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <functional>
 #include <vector>
 
 #include "base/error.hpp"
@@ -28,11 +30,10 @@ std::vector<char> vertices_of_frozen_tets(const PartitionInterior& part) {
 }
 
 // Marks the vertices of no frozen tet (the ones an operator may move);
-// left: the unmarked vertices of frozen tets.
-PassResult mark_free_vertices(PartitionInterior& part, int /*round*/) {
+// left: the unmarked vertices of frozen tets. A rank may have no cells.
+PassResult mark_free_vertices_anywhere(PartitionInterior& part) {
   Mesh& m = part.mesh;
   const std::vector<char> in_frozen = vertices_of_frozen_tets(part);
-  EXPECT_GT(m.num_live_tets(), 0) << "rank " << comm_rank() << " was emptied";
   PassResult result;
   for (Index v = 0; v < m.num_verts(); ++v) {
     if (m.vert2ref[v] >= kMark) continue;
@@ -46,6 +47,12 @@ PassResult mark_free_vertices(PartitionInterior& part, int /*round*/) {
   return result;
 }
 
+// The same where every rank should have cells.
+PassResult mark_free_vertices(PartitionInterior& part, int /*round*/) {
+  EXPECT_GT(part.mesh.num_live_tets(), 0) << "rank " << comm_rank() << " was emptied";
+  return mark_free_vertices_anywhere(part);
+}
+
 // decorated_box(n) distributed, the rounds run on it, the result gathered
 // on rank 0.
 struct Rounds {
@@ -54,11 +61,11 @@ struct Rounds {
   Mesh box, gathered;  // gathered: rank 0, when the rounds ran
   double max_x = 0;    // the largest x in the result's global coordinate vector
 };
-Rounds run_on_box(int n, const LocalPass& pass, int min_rounds, int max_rounds) {
+Rounds run_on_box(int n, const LocalPass& pass, int min_rounds, int max_rounds, const CellWork& work = CellWork()) {
   Rounds r;
   r.box = test::decorated_box(n);
   DM dm = test::distributed_from_root(r.box), out = nullptr;
-  r.ierr = run_partition_rounds(dm, pass, min_rounds, max_rounds, &out, &r.report);
+  r.ierr = run_partition_rounds(dm, pass, min_rounds, max_rounds, &out, &r.report, work);
   if (!r.ierr) {
     EXPECT_EQ(test::check_dm(out), 0);
     EXPECT_EQ(dmplex_to_mesh(out, &r.gathered), 0);
@@ -92,20 +99,9 @@ void expect_whole_on_root(const Rounds& r) {
   }
 }
 
-TEST(PartitionRounds, EveryVertexIsFreeInSomeRoundAndTheMeshComesBackWhole) {
-  Rounds r = run_on_box(10, mark_free_vertices, 2, 6);
-  ASSERT_EQ(r.ierr, 0);
-  // Round 0 marks the interiors and leaves the interface zone; round 1 (the
-  // interface moved) marks the rest and leaves nothing, which ends the rounds.
-  const PartitionRounds& report = r.report;
-  ASSERT_EQ(report.changes.size(), 2u);
-  EXPECT_GT(report.frozen[0], 0);
-  EXPECT_GT(report.frozen[1], 0);
-  EXPECT_GT(report.changes[0], 0);
-  EXPECT_GT(report.left[0], 0);
-  EXPECT_GT(report.changes[1], 0);
-  EXPECT_EQ(report.left[1], 0);
-  EXPECT_EQ(report.changes[0] + report.changes[1], r.box.num_verts());
+// After the marking pass: every vertex was free (marked) in some round,
+// and with the marks taken off the mesh is the box.
+void expect_every_vertex_marked_and_whole(Rounds& r) {
   if (comm_rank() == 0) {
     Index never_free = 0;  // no ASSERT on one rank: the other would wait in a collective call
     for (Index v = 0; v < r.gathered.num_verts(); ++v) {
@@ -115,6 +111,24 @@ TEST(PartitionRounds, EveryVertexIsFreeInSomeRoundAndTheMeshComesBackWhole) {
     EXPECT_EQ(never_free, 0);
   }
   expect_whole_on_root(r);
+}
+
+TEST(PartitionRounds, EveryVertexIsFreeInSomeRoundAndTheMeshComesBackWhole) {
+  Rounds r = run_on_box(10, mark_free_vertices, 2, 6);
+  ASSERT_EQ(r.ierr, 0);
+  // Round 0 marks the interiors and leaves the interface zone; round 1 (the
+  // interface moved) marks the rest and leaves nothing, which ends the rounds.
+  const PartitionRounds& report = r.report;
+  ASSERT_EQ(report.changes.size(), 2u);
+  EXPECT_EQ(report.end, RoundsEnd::NothingLeft);
+  EXPECT_GT(report.frozen[0], 0);
+  EXPECT_GT(report.frozen[1], 0);
+  EXPECT_GT(report.changes[0], 0);
+  EXPECT_GT(report.left[0], 0);
+  EXPECT_GT(report.changes[1], 0);
+  EXPECT_EQ(report.left[1], 0);
+  EXPECT_EQ(report.changes[0] + report.changes[1], r.box.num_verts());
+  expect_every_vertex_marked_and_whole(r);
 }
 
 // A pass that only moves vertices: every free vertex moves once by the same
@@ -192,6 +206,24 @@ TEST(PartitionRounds, TwoRoundsWithoutAChangeEndTheRounds) {
   ASSERT_EQ(r.ierr, 0);
   EXPECT_EQ(r.report.changes, (std::vector<std::int64_t>{10, 0, 0}));
   EXPECT_EQ(r.report.left, (std::vector<std::int64_t>{2, 2, 2}));
+  EXPECT_EQ(r.report.end, RoundsEnd::NoChange);
+}
+
+// A pass that keeps changing things but leaves as much as it did two
+// rounds before, when the interface was on the same side (work it declines
+// whenever that work is free), ends the rounds too.
+TEST(PartitionRounds, LeftNoLowerThanTwoRoundsBeforeEndsTheRounds) {
+  auto declines = [](PartitionInterior&, int round) { return PassResult{1, round % 2 == 0 ? 1 : 4}; };
+  const Rounds r = run_on_box(10, declines, 1, 8);
+  ASSERT_EQ(r.ierr, 0);
+  EXPECT_EQ(r.report.left, (std::vector<std::int64_t>{2, 8, 2}));
+  EXPECT_EQ(r.report.end, RoundsEnd::NoProgress);
+  // Going down, it goes on.
+  auto shrinking = [](PartitionInterior&, int round) { return PassResult{1, round < 4 ? 4 - round : 0}; };
+  const Rounds s = run_on_box(10, shrinking, 1, 8);
+  ASSERT_EQ(s.ierr, 0);
+  EXPECT_EQ(s.report.left, (std::vector<std::int64_t>{8, 6, 4, 2, 0}));
+  EXPECT_EQ(s.report.end, RoundsEnd::NothingLeft);
 }
 
 TEST(PartitionRounds, AFailingPassFailsEveryRank) {
@@ -202,6 +234,81 @@ TEST(PartitionRounds, AFailingPassFailsEveryRank) {
   const Rounds r = run_on_box_quietly(10, fails_on_rank_1, 2, 6);
   EXPECT_NE(r.ierr, 0);
   EXPECT_EQ(r.report.failure, comm_rank() == 1 ? "no projection for vertex 17" : "");
+}
+
+// Heavy cells in one corner: a partition by cell count is far from even.
+double cornered(const std::array<Vec3, 4>& p) {
+  const double x = (p[0][0] + p[1][0] + p[2][0] + p[3][0]) / 4, y = (p[0][1] + p[1][1] + p[2][1] + p[3][1]) / 4;
+  return x < 0.3 && y < 0.5 ? 40.0 : 1.0;
+}
+
+// The marking pass, recording per round this rank's work (`cornered` over
+// its live tets), whether it ran gathered, and its frozen tets.
+struct Recorder {
+  std::vector<double> work;
+  std::vector<int> gathered, frozen, tets;
+  PassResult operator()(PartitionInterior& part, int round) {
+    double w = 0;
+    int f = 0;
+    for (Index t = 0; t < part.mesh.num_tet_slots(); ++t) {
+      if (!part.mesh.tet_alive(t)) continue;
+      const Index* v = part.mesh.tet(t);
+      w += cornered({part.mesh.point(v[0]), part.mesh.point(v[1]), part.mesh.point(v[2]), part.mesh.point(v[3])});
+      f += part.tet2frozen[t];
+    }
+    work.resize(round + 1);
+    gathered.resize(round + 1);
+    frozen.resize(round + 1);
+    tets.resize(round + 1);
+    work[round] = w;
+    gathered[round] = part.gathered;
+    frozen[round] = f;
+    tets[round] = part.mesh.num_live_tets();
+    return mark_free_vertices_anywhere(part);
+  }
+};
+
+// With a work estimate the first three rounds start from partitions
+// balanced by it, cut along x, y and z, and every vertex is still free in
+// some round.
+TEST(PartitionRounds, WithWorkTheFirstRoundsAreBalanced) {
+  Recorder rec;
+  Rounds r = run_on_box(10, std::ref(rec), 2, 8, cornered);
+  ASSERT_EQ(r.ierr, 0);
+  const std::size_t n = r.report.changes.size();
+  ASSERT_GE(n, 2u);
+  std::vector<char> expected(n, 0);
+  for (std::size_t k = 0; k < n && k < kBalancedRounds; ++k) expected[k] = 1;
+  EXPECT_EQ(r.report.balanced, expected);
+  EXPECT_EQ(r.report.left.back(), 0);
+  ASSERT_EQ(rec.work.size(), n);
+  int size;
+  MPI_Comm_size(PETSC_COMM_WORLD, &size);
+  for (std::size_t k = 0; k < n && k < kBalancedRounds; ++k) {
+    double total = 0;
+    MPI_Allreduce(&rec.work[k], &total, 1, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD);
+    EXPECT_NEAR(rec.work[k], total / size, 2 * 40.0) << "round " << k << ", rank " << comm_rank();
+  }
+  expect_every_vertex_marked_and_whole(r);
+}
+
+// A mesh of fewer than kGatherCellsPerRank cells per rank would have
+// nearly every cell on a cut: round 0 runs with all of them on rank 0,
+// nothing frozen, and the pass is told so.
+TEST(PartitionRounds, WithWorkACoarseMeshRunsItsFirstRoundOnRankZero) {
+  Recorder rec;
+  Rounds r = run_on_box(4, std::ref(rec), 2, 8, cornered);
+  ASSERT_EQ(r.ierr, 0);
+  ASSERT_EQ(r.report.balanced.size(), 2u);  // round 0 marks every vertex; round 1 finds nothing left
+  EXPECT_EQ(r.report.balanced, (std::vector<char>{2, 1}));
+  ASSERT_EQ(rec.gathered.size(), 2u);
+  EXPECT_EQ(rec.gathered[0], 1);
+  EXPECT_EQ(rec.gathered[1], 0);
+  EXPECT_EQ(rec.frozen[0], 0);
+  EXPECT_EQ(rec.tets[0], comm_rank() == 0 ? 6 * 64 : 0);
+  EXPECT_EQ(r.report.changes[0], r.box.num_verts());
+  EXPECT_EQ(r.report.changes[1], 0);
+  expect_every_vertex_marked_and_whole(r);
 }
 
 TEST(PartitionRounds, RoundsOutOfRangeAreRefused) {
