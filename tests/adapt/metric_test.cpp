@@ -64,6 +64,24 @@ TEST(Metric, MeanRatioIsOneForTheUnitRegularTetInItsMetric) {
   EXPECT_NEAR(metric_mean_ratio(q, {&unit, &tenth, &unit, &unit}), 1, 1e-12);
 }
 
+// The unit regular tet holds one unit tet of its metric; halving the size
+// makes 8, either way round, and orientation does not matter. A size that
+// varies across the tet is averaged over 11 points: a metric that is fine
+// only at one corner counts 1/11 of that corner's share.
+TEST(Metric, TetCountIsTheVolumeInTheMetric) {
+  auto p = regular_tet(1);
+  auto unit = [](const Vec3&) { return isotropic_metric(1); };
+  auto half = [](const Vec3&) { return isotropic_metric(0.5); };
+  EXPECT_NEAR(metric_tet_count(p, unit), 1, 1e-12);
+  EXPECT_NEAR(metric_tet_count(p, half), 8, 1e-12);
+  EXPECT_NEAR(metric_tet_count(regular_tet(2), unit), 8, 1e-12);
+  std::swap(p[0], p[1]);
+  EXPECT_NEAR(metric_tet_count(p, half), 8, 1e-12);
+  const Vec3 corner = p[2];
+  auto fine_at_corner = [corner](const Vec3& x) { return isotropic_metric(x == corner ? 0.1 : 1.0); };
+  EXPECT_NEAR(metric_tet_count(p, fine_at_corner), (10 + 1000) / 11.0, 1e-9);
+}
+
 TEST(Metric, SpdCheckRejectsWhatIsNotAMetric) {
   EXPECT_TRUE(metric_is_spd(isotropic_metric(0.3)));
   EXPECT_FALSE(metric_is_spd({1, 0, -1, 0, 0, 1}));     // diag(1, -1, 1)
