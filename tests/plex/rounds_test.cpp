@@ -280,6 +280,7 @@ TEST(PartitionRounds, WithWorkTheFirstRoundsAreBalanced) {
   std::vector<char> expected(n, 0);
   for (std::size_t k = 0; k < n && k < kBalancedRounds; ++k) expected[k] = 1;
   EXPECT_EQ(r.report.balanced, expected);
+  EXPECT_GE(n, static_cast<std::size_t>(kBalancedRounds + 1));
   EXPECT_EQ(r.report.left.back(), 0);
   ASSERT_EQ(rec.work.size(), n);
   int size;
@@ -299,15 +300,17 @@ TEST(PartitionRounds, WithWorkACoarseMeshRunsItsFirstRoundOnRankZero) {
   Recorder rec;
   Rounds r = run_on_box(4, std::ref(rec), 2, 8, cornered);
   ASSERT_EQ(r.ierr, 0);
-  ASSERT_EQ(r.report.balanced.size(), 2u);  // round 0 marks every vertex; round 1 finds nothing left
-  EXPECT_EQ(r.report.balanced, (std::vector<char>{2, 1}));
-  ASSERT_EQ(rec.gathered.size(), 2u);
-  EXPECT_EQ(rec.gathered[0], 1);
-  EXPECT_EQ(rec.gathered[1], 0);
+  // Round 0 marks every vertex; the rounds after it find nothing left, but
+  // with a work estimate kBalancedRounds + 1 rounds run at least.
+  ASSERT_EQ(r.report.balanced.size(), 4u);
+  EXPECT_EQ(r.report.balanced, (std::vector<char>{2, 1, 1, 0}));
+  ASSERT_EQ(rec.gathered.size(), 4u);
+  EXPECT_EQ(rec.gathered, (std::vector<int>{1, 0, 0, 0}));
   EXPECT_EQ(rec.frozen[0], 0);
+  EXPECT_GT(rec.frozen[1] + rec.frozen[2], 0);
   EXPECT_EQ(rec.tets[0], comm_rank() == 0 ? 6 * 64 : 0);
-  EXPECT_EQ(r.report.changes[0], r.box.num_verts());
-  EXPECT_EQ(r.report.changes[1], 0);
+  EXPECT_EQ(r.report.changes, (std::vector<std::int64_t>{r.box.num_verts(), 0, 0, 0}));
+  EXPECT_EQ(r.report.end, RoundsEnd::NothingLeft);
   expect_every_vertex_marked_and_whole(r);
 }
 
