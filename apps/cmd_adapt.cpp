@@ -2,6 +2,7 @@
 // operators (adapt/metric_adapt.hpp).
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <iostream>
 #include <sstream>
 
@@ -10,6 +11,7 @@
 #include "base/log.hpp"
 #include "cli.hpp"
 #include "coupling/adapt.hpp"
+#include "coupling/transfer.hpp"
 #include "distributed.hpp"
 #include "io/file.hpp"
 #include "io/sol.hpp"
@@ -39,10 +41,12 @@ const char* kAdaptUsage =
     "sqrt2], metric mean ratio) before, after each pass and at the end. Exit 1\n"
     "if the result is invalid (never expected).\n"
     "\n"
-    "Under mpiexec -n P (analytic metrics only) the mesh is read on rank 0 and\n"
-    "distributed (DMPlex); each rank adapts its partition interior, the\n"
-    "interface frozen, then the interface moves and the rest is adapted, in\n"
-    "rounds (--rounds); rank 0 gathers, measures, checks and writes the result.\n"
+    "Under mpiexec -n P the mesh is read on rank 0 and distributed (DMPlex);\n"
+    "each rank adapts its partition interior, the interface frozen, then the\n"
+    "interface moves and the rest is adapted, in rounds (--rounds); rank 0\n"
+    "gathers, measures, checks and writes the result. A metric file goes to\n"
+    "every rank with the input mesh, which each rank holds whole to\n"
+    "interpolate it wherever a vertex is made or moved.\n"
     "\n"
     "M: uniform, linear, polar-1, polar-2 (the UGAWG benchmark's analytic\n"
     "metrics, evaluated at every vertex each pass), or a .sol/.solb file on\n"
@@ -95,8 +99,29 @@ void write_outputs(const Args& args, const Mesh& m, const std::vector<double>& f
 
 // Under mpiexec: distribute, adapt in rounds, gather on rank 0, measure,
 // check and write there. Every rank returns rank 0's status.
-int adapt_distributed_cli(const Context& ctx, const Args& args, MetricAdaptOptions o, const AnalyticMetricSpec& spec,
-                          const Mesh& whole) {
+// The metric at m's vertices from a function of the position.
+std::vector<double> metric_at_vertices(const Mesh& m, const std::function<Metric(const Vec3&)>& f) {
+  std::vector<double> field(6 * static_cast<std::size_t>(m.num_verts()), 0.0);
+  for (Index v = 0; v < m.num_verts(); ++v)
+    if (m.vert_alive(v)) set_metric(field, v, f(m.point(v)));
+  return field;
+}
+
+// Under mpiexec, the metric file read on rank 0 (with the mesh) goes to
+// every rank with the mesh as its background (coupling::background_metric).
+void use_metric_file(const Context& ctx, const std::string& path, const Mesh& whole, MetricAdaptOptions* o) {
+  std::vector<double> field;
+  on_root(ctx, [&] {
+    field = read_metric_file(path, whole);
+    check_metric_field(whole, field, path);
+  });
+  Mesh background = ctx.rank == 0 ? whole : Mesh();
+  petsc_check(plex::broadcast_mesh(PETSC_COMM_WORLD, &background), "broadcast_mesh");
+  petsc_check(plex::broadcast_field(PETSC_COMM_WORLD, &field), "broadcast_field");
+  o->metric_function = coupling::background_metric(std::move(background), std::move(field));
+}
+
+int adapt_distributed_cli(const Context& ctx, const Args& args, MetricAdaptOptions o, const Mesh& whole) {
   const int rounds = args.has("--rounds") ? parse_int(args.get("--rounds"), "--rounds", 2, 100) : 6;
   DM dm = distribute_mesh(whole, {}), out = nullptr;
   coupling::DistributedAdaptReport dr;
@@ -114,8 +139,8 @@ int adapt_distributed_cli(const Context& ctx, const Args& args, MetricAdaptOptio
     m.region_names = whole.region_names;
     m.surface_names = whole.surface_names;
     MetricAdaptReport r;
-    r.before = measure_in_metric(whole, evaluate_metric(whole, spec));
-    const std::vector<double> field = evaluate_metric(m, spec);
+    r.before = measure_in_metric(whole, metric_at_vertices(whole, o.metric_function));
+    const std::vector<double> field = metric_at_vertices(m, o.metric_function);
     r.after = measure_in_metric(m, field);
     r.seconds = seconds;
     std::cout << "distributed over " << ctx.size << " ranks\n" << dr.summary() << r.summary();
@@ -173,8 +198,6 @@ int cmd_adapt(const Context& ctx, const std::vector<std::string>& argv) {
   const std::string ext = io::extension(metric);
   if (!analytic && ext != ".sol" && ext != ".solb")
     throw UsageError("--metric must be uniform, linear, polar-1, polar-2 or a .sol/.solb file, not '" + metric + "'");
-  if (ctx.size > 1 && !analytic)
-    throw UsageError("a metric file is not supported under mpiexec yet (only the analytic metrics): run on one rank");
   if (ctx.size == 1 && args.has("--rounds")) throw UsageError("--rounds is for runs under mpiexec");
   std::vector<int> tet2layer;
   Mesh m;
@@ -194,7 +217,10 @@ int cmd_adapt(const Context& ctx, const std::vector<std::string>& argv) {
     model = load_model(ctx, m, args.get("--cad"), map_mode, 1e-2);
     o.geometry = model.view;
   }
-  if (ctx.size > 1) return adapt_distributed_cli(ctx, args, o, spec, m);
+  if (ctx.size > 1) {
+    if (!analytic) use_metric_file(ctx, metric, m, &o);
+    return adapt_distributed_cli(ctx, args, o, m);
+  }
   std::vector<double> field = analytic ? evaluate_metric(m, spec) : read_metric_file(metric, m);
   o.on_pass = [](int pass, const MetricMeasures& x) {
     log::info("pass ", pass + 1, ": ", x.verts, " vertices, ", x.tets, " tets, ", 100 * x.in_range,

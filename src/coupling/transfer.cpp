@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <sstream>
 
 #include "adapt/metric.hpp"
@@ -111,6 +112,53 @@ void combine(const std::vector<double>& values, int components, FieldKind kind, 
   }
 }
 
+// Where a point lies in a source mesh: the 4 vertices and barycentric
+// weights of its tet (n = 4), or outside, the 3 of its closest boundary
+// triangle and the closest point's weights (n = 3, distance to it); n = 0
+// when neither is found. Each walk starts from the last tet found.
+struct Location {
+  std::array<Index, 4> verts{kInvalid, kInvalid, kInvalid, kInvalid};
+  std::array<double, 4> weights{0, 0, 0, 0};
+  int n = 0;
+  double distance = 0;
+};
+
+class Locator {
+ public:
+  explicit Locator(const Mesh& source) : m_(source), boundary_(source) {}
+  Location locate(const Vec3& p) {
+    Location at;
+    Index t = locate_point(m_, p, seed_, false);
+    double bary[3], distance = 0;
+    Index tri = kInvalid;
+    if (t == kInvalid) {
+      tri = boundary_.closest(p, bary, &distance);
+      if (tri != kInvalid && link_is_tet(m_.tri2face[tri])) t = locate_point(m_, p, link_tet(m_.tri2face[tri]), false);
+      // Behind the closest triangle (inward of its outward normal): inside
+      // after all, where both walks left the domain; the exact scan finds it.
+      if (t == kInvalid && tri != kInvalid && boundary_.behind(tri, p, bary)) t = locate_point(m_, p, kInvalid, true);
+    }
+    if (t != kInvalid) {
+      const std::array<double, 4> b = barycentric(m_, t, p);
+      std::copy_n(m_.tet(t), 4, at.verts.begin());
+      at.weights = b;
+      at.n = 4;
+      seed_ = t;
+    } else if (tri != kInvalid) {
+      std::copy_n(m_.tri(tri), 3, at.verts.begin());
+      std::copy_n(bary, 3, at.weights.begin());
+      at.n = 3;
+      at.distance = distance;
+    }
+    return at;
+  }
+
+ private:
+  const Mesh& m_;
+  Boundary boundary_;
+  Index seed_ = kInvalid;
+};
+
 void check_field(const std::vector<double>& values, int components, Index source_verts, FieldKind kind) {
   if (components < 1 || (kind == FieldKind::Metric && components != 6))
     throw_error("transfer: ", components, " components per vertex (a metric has 6)");
@@ -140,40 +188,45 @@ TransferMap map_vertices(const Mesh& source, const Mesh& target) {
   std::vector<std::uint64_t> key(target.num_verts(), 0);
   for (Index v : order) key[v] = morton(target.point(v), lo, size);
   std::sort(order.begin(), order.end(), [&](Index a, Index b) { return key[a] < key[b]; });
-  const Boundary boundary(source);
-  Index seed = kInvalid;
+  Locator locator(source);
   for (Index v : order) {
-    const Vec3 p = target.point(v);
-    Index* src = map.vert2source.data() + 4 * static_cast<std::size_t>(v);
-    double* w = map.vert2weight.data() + 4 * static_cast<std::size_t>(v);
-    Index t = locate_point(source, p, seed, false);
-    double bary[3], distance = 0;
-    Index tri = kInvalid;
-    if (t == kInvalid) {
-      tri = boundary.closest(p, bary, &distance);
-      if (tri != kInvalid && link_is_tet(source.tri2face[tri]))
-        t = locate_point(source, p, link_tet(source.tri2face[tri]), false);
-      // Behind the closest triangle (inward of its outward normal): inside
-      // after all, where both walks left the domain; the exact scan finds it.
-      if (t == kInvalid && tri != kInvalid && boundary.behind(tri, p, bary)) t = locate_point(source, p, kInvalid, true);
-    }
-    if (t != kInvalid) {
-      const std::array<double, 4> b = barycentric(source, t, p);
-      std::copy_n(source.tet(t), 4, src);
-      std::copy(b.begin(), b.end(), w);
-      seed = t;
+    const Location at = locator.locate(target.point(v));
+    if (at.n == 0) throw_error("transfer: target vertex ", v + 1, " could not be located in the source mesh");
+    std::copy_n(at.verts.begin(), 4, map.vert2source.begin() + 4 * static_cast<std::ptrdiff_t>(v));
+    std::copy_n(at.weights.begin(), 4, map.vert2weight.begin() + 4 * static_cast<std::ptrdiff_t>(v));
+    if (at.n == 4) {
       ++r.inside;
-    } else if (tri != kInvalid) {
-      std::copy_n(source.tri(tri), 3, src);
-      std::copy_n(bary, 3, w);
-      ++r.outside;
-      r.max_outside = std::max(r.max_outside, distance);
     } else {
-      throw_error("transfer: target vertex ", v + 1, " could not be located in the source mesh");
+      ++r.outside;
+      r.max_outside = std::max(r.max_outside, at.distance);
     }
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return map;
+}
+
+std::function<Metric(const Vec3&)> background_metric(Mesh background, std::vector<double> vert2metric) {
+  if (background.num_live_tets() == 0) throw_error("background metric: the mesh has no tet");
+  check_metric_field(background, vert2metric, "background metric");
+  background.build_adjacency();
+  // The locator refers to the mesh: both live in one shared block, which
+  // the copies of the function share (with the walk's seed).
+  struct State {
+    Mesh mesh;
+    std::vector<double> metric;
+    std::unique_ptr<Locator> locator;
+  };
+  auto state = std::make_shared<State>();
+  state->mesh = std::move(background);
+  state->metric = std::move(vert2metric);
+  state->locator = std::make_unique<Locator>(state->mesh);
+  return [state](const Vec3& p) {
+    const Location at = state->locator->locate(p);
+    if (at.n == 0) throw_error("background metric: the point (", p[0], ", ", p[1], ", ", p[2], ") could not be located");
+    Metric out;
+    combine(state->metric, 6, FieldKind::Metric, at.verts.data(), at.weights.data(), at.n, out.data());
+    return out;
+  };
 }
 
 std::vector<double> apply_transfer(const TransferMap& map, const std::vector<double>& values, int components,

@@ -12,9 +12,11 @@
 // are interpolated log-Euclidean, everything else linearly.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
+#include "adapt/metric.hpp"
 #include "mesh/mesh.hpp"
 
 namespace lamina::coupling {
@@ -52,5 +54,15 @@ std::vector<double> apply_transfer(const TransferMap& map, const std::vector<dou
 std::vector<double> transfer_field(const Mesh& source, const std::vector<double>& values, int components,
                                    const Mesh& target, FieldKind kind = FieldKind::Values,
                                    TransferReport* report = nullptr);
+
+// A metric field on a background mesh (one SPD metric per vertex slot) as
+// a function of the position, located as above: log-Euclidean interpolation
+// in the tet holding the point, the closest boundary point's metric outside
+// it. For an operator that asks for the metric wherever it puts a vertex
+// (MetricAdaptOptions::metric_function; coupling::adapt_distributed, where
+// each rank holds the whole background). Each call walks from the last
+// tet found: not for concurrent calls. Throws Error for a mesh with no tet
+// or a bad field (naming the vertex).
+std::function<Metric(const Vec3&)> background_metric(Mesh background, std::vector<double> vert2metric);
 
 }  // namespace lamina::coupling

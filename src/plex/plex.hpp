@@ -212,6 +212,15 @@ PetscErrorCode create_vertex_field(DM dm, PetscInt components,
 PetscErrorCode distribute_with_fields(DM serial, const std::vector<std::vector<double>>& fields,
                                       const std::vector<PetscInt>& components, DM* out, std::vector<Vec>* out_fields);
 
+// Collective. Rank 0's mesh on every rank: its vertices (with references,
+// every slot), live tets, boundary triangles and feature edges with their
+// tags; adjacency built on the other ranks (rank 0's mesh is not changed).
+// Tag names and hybrid records are not sent. For a background every rank
+// queries whole (a metric field, coupling::background_metric).
+PetscErrorCode broadcast_mesh(MPI_Comm comm, Mesh* m);
+// Collective. Rank 0's values on every rank.
+PetscErrorCode broadcast_field(MPI_Comm comm, std::vector<double>* values);
+
 // Collective. HDF5 through PETSc's DMPlex viewer plus an XDMF file beside it
 // (path with .h5 replaced by .xmf, or .xmf appended) for ParaView, written by
 // us from the datasets /viz/topology/cells and /geometry/vertices (no h5py

@@ -253,12 +253,24 @@ mpi)
   expect_exit 0 box3.out "$lamina" generate box --n 3 -o box3.meshb
   expect_exit 0 adapt.out mpirun2 "$lamina" adapt box3.meshb --metric linear --h0 0.04 -o adapted.meshb
   expect_grep '^distributed over 2 ranks' adapt.out
-  expect_grep '^rounds: [2-6]; per round' adapt.out
+  expect_grep '^rounds: [4-6]; per round' adapt.out
+  expect_grep 'the rounds ended: ' adapt.out
   expect_grep '^after: [0-9]+ vertices, [0-9]+ tets, (8[5-9]|9[0-9])\.[0-9]* % of edges in' adapt.out
   expect_exit 0 adapted.out "$lamina" check adapted.meshb
   expect_grep '^adapted.meshb: valid' adapted.out
-  expect_exit 2 adapt-file.out mpirun2 "$lamina" adapt box3.meshb --metric m.solb -o x.meshb
-  expect_grep 'a metric file is not supported under mpiexec yet' adapt-file.out
+  # A metric file: every rank interpolates it on the input mesh. Sizes
+  # 0.25 on the box's 64 vertices, as the serial case below.
+  { printf 'MeshVersionFormatted 2\nDimension 3\nSolAtVertices\n64\n1 1\n'
+    for i in $(seq 64); do echo 0.25; done; echo End; } > size.sol
+  expect_exit 0 adapt-file.out mpirun2 "$lamina" adapt box3.meshb --metric size.sol -o file.meshb --metric-out file.sol
+  expect_grep '^after: .* (8[0-9]|9[0-9])\.[0-9]* % of edges in' adapt-file.out
+  expect_exit 0 file.out "$lamina" check file.meshb
+  expect_grep '^file.meshb: valid' file.out
+  expect_grep '^SolAtVertices' file.sol
+  # A bad metric file is refused on every rank, naming the file and vertex.
+  sed 's/^0.25$/-1/' size.sol > negative.sol
+  expect_exit 2 adapt-bad.out mpirun2 "$lamina" adapt box3.meshb --metric negative.sol -o x.meshb
+  expect_grep 'negative.sol: vertex 1: size -1 is not positive' adapt-bad.out
   test -e x.meshb && fail "x.meshb written by a failed run"
   expect_exit 0 gen2.out "$lamina" generate box --n 3 -o box.mesh
   invert_first_tet box.mesh inverted.mesh

@@ -5,11 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <iostream>
 #include <map>
 
 #include "../plex/plex_test_util.hpp"
 #include "adapt/analytic_metric.hpp"
+#include "coupling/transfer.hpp"
 #include "mesh/check.hpp"
 #include "mesh/generate.hpp"
 
@@ -24,11 +26,23 @@ struct Adapted {
   Mesh gathered;  // rank 0
 };
 
-Adapted adapt_on_two_ranks(const Mesh& whole, const AnalyticMetricSpec& spec, int max_rounds) {
+using MetricFunction = std::function<Metric(const Vec3&)>;
+
+MetricFunction analytic(const AnalyticMetricSpec& spec) {
+  return [spec](const Vec3& p) { return spec.at(p); };
+}
+
+std::vector<double> sampled(const Mesh& m, const MetricFunction& f) {
+  std::vector<double> field(6 * static_cast<std::size_t>(m.num_verts()));
+  for (Index v = 0; v < m.num_verts(); ++v) set_metric(field, v, f(m.point(v)));
+  return field;
+}
+
+Adapted adapt_on_two_ranks(const Mesh& whole, const MetricFunction& f, int max_rounds) {
   Adapted a;
   DM dm = plex::test::distributed_from_root(whole), out = nullptr;
   MetricAdaptOptions o;
-  o.metric_function = [spec](const Vec3& p) { return spec.at(p); };
+  o.metric_function = f;
   a.ierr = adapt_distributed(dm, o, max_rounds, &out, &a.report);
   if (!a.ierr) {
     EXPECT_EQ(plex::test::check_dm(out), 0);
@@ -55,7 +69,7 @@ std::map<Index, double> area_by_tag(const Mesh& m) {
 // Rank 0: the gathered result is valid, keeps the box's surfaces, and is as
 // unit in the metric as the serial run on the same box (in_range_margin:
 // how far below serial's share of edges in range it may be).
-void expect_valid_and_close_to_serial(const Adapted& a, const Mesh& box, const AnalyticMetricSpec& spec,
+void expect_valid_and_close_to_serial(const Adapted& a, const Mesh& box, const MetricFunction& metric,
                                       double in_range_margin) {
   if (comm_rank() != 0) return;
   const ValidityReport v = check_mesh(a.gathered);
@@ -64,11 +78,11 @@ void expect_valid_and_close_to_serial(const Adapted& a, const Mesh& box, const A
   ASSERT_EQ(after.size(), before.size());
   for (const auto& [tag, area] : before) EXPECT_NEAR(after.at(tag), area, 1e-12) << "tag " << tag;
   Mesh serial = box;
-  std::vector<double> f = evaluate_metric(serial, spec);
+  std::vector<double> f = sampled(serial, metric);
   MetricAdaptOptions o;
-  o.metric_function = [spec](const Vec3& p) { return spec.at(p); };
+  o.metric_function = metric;
   const MetricAdaptReport s = adapt_to_metric(serial, f, o);
-  const MetricMeasures d = measure_in_metric(a.gathered, evaluate_metric(a.gathered, spec));
+  const MetricMeasures d = measure_in_metric(a.gathered, sampled(a.gathered, metric));
   std::cout << "distributed: " << d.verts << " vertices, " << 100 * d.in_range << " % in range, quality min "
             << d.min_quality << "; serial: " << s.after.verts << ", " << 100 * s.after.in_range << " %, "
             << s.after.min_quality << "\n";
@@ -86,7 +100,7 @@ void expect_valid_and_close_to_serial(const Adapted& a, const Mesh& box, const A
 TEST(DistributedAdapt, ACoarseInputStartsOnRankZeroAndTheResultMatchesSerial) {
   const Mesh box = generate_box(3);
   const AnalyticMetricSpec spec{AnalyticMetric::Linear, 0.04};
-  const Adapted a = adapt_on_two_ranks(comm_rank() == 0 ? box : Mesh{}, spec, 6);
+  const Adapted a = adapt_on_two_ranks(comm_rank() == 0 ? box : Mesh{}, analytic(spec), 6);
   ASSERT_EQ(a.ierr, 0);
   ASSERT_GE(a.report.rounds.changes.size(), 2u);
   EXPECT_EQ(a.report.rounds.balanced[0], 2);
@@ -98,7 +112,7 @@ TEST(DistributedAdapt, ACoarseInputStartsOnRankZeroAndTheResultMatchesSerial) {
   EXPECT_LT(a.report.rounds.changes.size(), 6u);
   EXPECT_EQ(a.report.rounds.left.back(), 0);
   EXPECT_EQ(a.report.rounds.end, plex::RoundsEnd::NothingLeft);
-  expect_valid_and_close_to_serial(a, box, spec, 0.02);
+  expect_valid_and_close_to_serial(a, box, analytic(spec), 0.02);
 }
 
 // A box of 3,072 tets is not coarse: round 0 runs on a balanced partition,
@@ -111,7 +125,7 @@ TEST(DistributedAdapt, ACoarseInputStartsOnRankZeroAndTheResultMatchesSerial) {
 TEST(DistributedAdapt, TheInterfaceIsAdaptedInALaterRoundAndTheResultMatchesSerial) {
   const Mesh box = generate_box(8);
   const AnalyticMetricSpec spec{AnalyticMetric::Linear, 0.04};
-  const Adapted a = adapt_on_two_ranks(comm_rank() == 0 ? box : Mesh{}, spec, 8);
+  const Adapted a = adapt_on_two_ranks(comm_rank() == 0 ? box : Mesh{}, analytic(spec), 8);
   ASSERT_EQ(a.ierr, 0);
   ASSERT_GE(a.report.rounds.changes.size(), 2u);
   EXPECT_EQ(a.report.rounds.balanced[0], 1);
@@ -123,7 +137,26 @@ TEST(DistributedAdapt, TheInterfaceIsAdaptedInALaterRoundAndTheResultMatchesSeri
   EXPECT_TRUE(a.report.rounds.end == plex::RoundsEnd::NothingLeft || a.report.rounds.end == plex::RoundsEnd::NoProgress)
       << to_string(a.report.rounds.end);
   EXPECT_LE(a.report.rounds.left.back(), a.report.rounds.left[plex::kBalancedRounds - 1] / 10);
-  expect_valid_and_close_to_serial(a, box, spec, 0.04);
+  expect_valid_and_close_to_serial(a, box, analytic(spec), 0.04);
+}
+
+// A metric given on a mesh (as a solver's, or a .sol file): every rank
+// holds the background whole and interpolates it (background_metric). The
+// linear metric sampled on a box of 8 cells a side, whose vertices hold its
+// kink at z = 0.5.
+TEST(DistributedAdapt, AMetricOnABackgroundMeshAdaptsAsInSerial) {
+  const Mesh box = generate_box(3), background = generate_box(8);
+  const AnalyticMetricSpec spec{AnalyticMetric::Linear, 0.04};
+  const MetricFunction f = background_metric(background, sampled(background, analytic(spec)));
+  const Adapted a = adapt_on_two_ranks(comm_rank() == 0 ? box : Mesh{}, f, 6);
+  ASSERT_EQ(a.ierr, 0);
+  EXPECT_EQ(a.report.rounds.balanced[0], 2);
+  EXPECT_EQ(a.report.rounds.end, plex::RoundsEnd::NothingLeft);
+  expect_valid_and_close_to_serial(a, box, f, 0.02);
+  if (comm_rank() == 0) {  // and close to the analytic metric it samples
+    const MetricMeasures d = measure_in_metric(a.gathered, evaluate_metric(a.gathered, spec));
+    EXPECT_GT(d.in_range, 0.9);
+  }
 }
 
 TEST(DistributedAdapt, BadOptionsAreRefusedOnEveryRank) {

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "adapt/analytic_metric.hpp"
 #include "adapt/metric.hpp"
@@ -110,6 +111,60 @@ TEST(Transfer, BadInputIsRefused) {
   EXPECT_THROW(transfer_field(from, sample(from), 0, to), Error);
   EXPECT_THROW(transfer_field(from, sample(from), 1, to, FieldKind::Metric), Error);
   EXPECT_THROW(transfer_field(Mesh{}, {}, 1, to), Error);
+}
+
+// The background metric at a point is the transfer's value there, in any
+// order of points (each walk starts from the last one's tet).
+TEST(BackgroundMetric, IsTheTransferAtAnyPoint) {
+  const Mesh from = generate_box(3), to = generate_box(5, {-0.1, -0.1, -0.1}, {1.1, 1.1, 1.1});
+  const AnalyticMetricSpec spec{AnalyticMetric::Linear, 0.01};
+  const std::vector<double> field = evaluate_metric(from, spec);
+  const std::vector<double> moved = transfer_field(from, field, 6, to, FieldKind::Metric);
+  const auto at = background_metric(from, field);
+  for (Index k = 0; k < to.num_verts(); ++k) {
+    const Index v = (k * 37) % to.num_verts();  // not the transfer's Morton order
+    const Metric x = at(to.point(v)), want = metric_at(moved, v);
+    for (int i = 0; i < 6; ++i) ASSERT_NEAR(x[i], want[i], 1e-9 * std::abs(want[5])) << "vertex " << v;
+  }
+}
+
+// Sizes exp(x) / 10: log M is affine, so log-Euclidean interpolation is
+// exact inside, and outside the metric is the clamped point's.
+TEST(BackgroundMetric, LogAffineSizesAreExactInsideAndClampedOutside) {
+  const Mesh from = generate_box(4);
+  auto size = [](const Vec3& p) { return std::exp(p[0]) / 10; };
+  std::vector<double> field(6 * static_cast<std::size_t>(from.num_verts()));
+  for (Index v = 0; v < from.num_verts(); ++v) set_metric(field, v, isotropic_metric(size(from.point(v))));
+  const auto at = background_metric(from, field);
+  for (const Vec3& p : {Vec3{0.3, 0.7, 0.2}, Vec3{0.91, 0.05, 0.5}, Vec3{1.4, 0.5, 0.5}, Vec3{-0.2, 1.3, 0.5}}) {
+    Vec3 q = p;
+    for (double& x : q) x = std::clamp(x, 0.0, 1.0);
+    const Metric want = isotropic_metric(size(q)), x = at(p);
+    for (int i = 0; i < 6; ++i) EXPECT_NEAR(x[i], want[i], 1e-9 * want[0]) << p[0] << " " << p[1] << " " << p[2];
+  }
+}
+
+TEST(BackgroundMetric, BadInputIsRefused) {
+  const Mesh box = generate_box(2);
+  std::vector<double> field(6 * static_cast<std::size_t>(box.num_verts()));
+  for (Index v = 0; v < box.num_verts(); ++v) set_metric(field, v, isotropic_metric(0.1));
+  EXPECT_THROW(background_metric(Mesh{}, {}), Error);
+  EXPECT_THROW(background_metric(box, std::vector<double>(field.begin(), field.end() - 6)), Error);
+  std::vector<double> nan = field;
+  nan[6 * 4] = std::nan("");
+  try {
+    background_metric(box, nan);
+    ADD_FAILURE() << "a NaN metric was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("vertex 5"), std::string::npos) << e.what();
+  }
+  // Tets without boundary triangles: a point outside has no location.
+  Mesh bare;
+  for (Index v = 0; v < box.num_verts(); ++v) bare.add_vertex(box.point(v));
+  for (Index t = 0; t < box.num_tet_slots(); ++t) bare.add_tet(box.tet(t)[0], box.tet(t)[1], box.tet(t)[2], box.tet(t)[3]);
+  const auto at = background_metric(bare, field);
+  EXPECT_NEAR(at({0.5, 0.5, 0.5})[0], 100, 1e-9);
+  EXPECT_THROW(at({2, 0.5, 0.5}), Error);
 }
 
 }  // namespace

@@ -19,6 +19,7 @@ lamina_add_test(NAME plex_distributed SOURCES distributed_test.cpp mpi_main.cpp 
 lamina_add_test(NAME plex_balance SOURCES balance_test.cpp mpi_main.cpp LIBS lamina_plex NPROCS 2)
 lamina_add_test(NAME plex_balance_3 SOURCES balance_test.cpp mpi_main.cpp LIBS lamina_plex NPROCS 3)
 lamina_add_test(NAME plex_rounds SOURCES rounds_test.cpp mpi_main.cpp LIBS lamina_plex NPROCS 2)
+lamina_add_test(NAME plex_broadcast SOURCES broadcast_test.cpp mpi_main.cpp LIBS lamina_plex NPROCS 2)
 lamina_add_test(NAME plex_fields SOURCES fields_test.cpp mpi_main.cpp LIBS lamina_plex NPROCS 2)
 # Boundary layers (sphere case) through DMPlexCreateGmshFromFile and HDF5.
 plex_add_serial_test(plex_layers layers_plex_test.cpp)
