@@ -30,7 +30,7 @@ const CommandRegistration kAdapt{"adapt", "MESH --metric M -o OUT  adapt the mes
 
 const char* kAdaptUsage =
     "usage: lamina adapt MESH --metric M -o OUT [--cad MODEL] [--passes N]\n"
-    "                    [--h0 H] [--metric-out F.solb] [--report R.json]\n"
+    "                    [--h0 H] [--stage S] [--metric-out F.solb] [--report R.json]\n"
     "\n"
     "Adapts MESH so that its edges have unit length in the metric M, by edge\n"
     "splits (the point inserter on the edge's shell, boundary edges re-fanned on\n"
@@ -63,6 +63,9 @@ const char* kAdaptUsage =
     "  --map gmsh|nearest    mesh tags to CAD faces (default gmsh)\n"
     "  --passes N            at most N passes (default 12); passes end earlier\n"
     "                        when one changes fewer than 0.2 % of the vertices\n"
+    "  --stage S             first adapt to the metric S times coarser, when it\n"
+    "                        asks for more than S^3 times the tets (default 3;\n"
+    "                        1: straight to the metric; serial runs)\n"
     "  --rounds R            under mpiexec: rounds of the interface (default 6)\n"
     "  --metric-out F        write the metric on the adapted mesh (.sol .solb)\n"
     "  --report R.json       write the measures and the passes as JSON\n"
@@ -174,6 +177,7 @@ int cmd_adapt(const Context& ctx, const std::vector<std::string>& argv) {
                                       {"--map", true, ""},
                                       {"--passes", true, ""},
                                       {"--rounds", true, ""},
+                                      {"--stage", true, ""},
                                       {"--metric-out", true, ""},
                                       {"--report", true, ""},
                                       {"--binary", false, ""}});
@@ -187,6 +191,10 @@ int cmd_adapt(const Context& ctx, const std::vector<std::string>& argv) {
   const std::string map_mode = map_mode_option(args);
   MetricAdaptOptions o;
   if (args.has("--passes")) o.max_passes = parse_int(args.get("--passes"), "--passes", 1, 1000);
+  if (args.has("--stage")) {
+    o.stage_scale = parse_double(args.get("--stage"), "--stage");
+    if (!(o.stage_scale >= 1 && o.stage_scale <= 100)) throw UsageError("--stage must be in [1, 100]");
+  }
   AnalyticMetricSpec spec;
   const std::string metric = args.get("--metric");
   const bool analytic = parse_analytic_metric(metric, &spec.kind);

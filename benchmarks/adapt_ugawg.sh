@@ -10,7 +10,9 @@
 #   benchmarks/adapt_ugawg.sh [RUNS] [PASSES]     (defaults 3, 30)
 #
 # env: LAMINA_BENCH_BUILD_DIR (a Release build with bin/lamina, default
-# <repo>/build), LAMINA_BENCH_DIR (files, default /tmp/lamina_adapt_ugawg).
+# <repo>/build), LAMINA_BENCH_DIR (files, default /tmp/lamina_adapt_ugawg),
+# LAMINA_BENCH_RANKS (run under mpiexec -n R, default 1),
+# LAMINA_BENCH_ADAPT_ARGS (more options for lamina adapt, e.g. "--stage 1").
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 build=${LAMINA_BENCH_BUILD_DIR:-$repo/build}
@@ -21,8 +23,15 @@ cases=$repo/../shared/cases/ugawg
 lamina=$build/bin/lamina
 [ -x "$lamina" ] || { echo "no $lamina: build first (scripts/setup.sh)" >&2; exit 1; }
 [ -d "$cases" ] || { echo "no $cases" >&2; exit 1; }
+ranks=${LAMINA_BENCH_RANKS:-1}
+launch=()
+if [ "$ranks" -gt 1 ]; then
+  export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+  launch=(mpiexec -n "$ranks")
+fi
 mkdir -p "$work" && cd "$work"
 echo "machine: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores; load $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "ranks: $ranks; lamina adapt options: --passes $passes ${LAMINA_BENCH_ADAPT_ARGS:-}"
 printf "%-8s %-3s %7s %6s %7s %7s %8s %9s %7s %8s %8s %6s %9s\n" \
   metric run wall_s passes verts tets in_range len_min len_max q_min q_mean "q<0.2" verts/s
 row() {  # metric run wall report.json
@@ -47,8 +56,10 @@ for spec in "linear cube-linear-00.meshb" "polar-1 cube-cylinder.meshb" "polar-2
   [ "$2" = cube-cylinder.meshb ] && cad=(--cad "$cases/cube-cylinder.step")
   for run in $(seq 1 "$runs"); do
     start=$(date +%s.%N)
-    "$lamina" --quiet adapt "$mesh" --metric "$metric" "${cad[@]}" --passes "$passes" -o "$metric.meshb" \
-      --report "$metric.json" > "$metric.out" 2>&1 || { cat "$metric.out"; exit 1; }
+    # shellcheck disable=SC2086  # LAMINA_BENCH_ADAPT_ARGS is a list of options
+    "${launch[@]}" "$lamina" --quiet adapt "$mesh" --metric "$metric" "${cad[@]}" --passes "$passes" \
+      -o "$metric.meshb" --report "$metric.json" ${LAMINA_BENCH_ADAPT_ARGS:-} > "$metric.out" 2>&1 \
+      || { cat "$metric.out"; exit 1; }
     wall=$(echo "$(date +%s.%N) - $start" | bc)
     row "$metric" "$run" "$wall" "$metric.json"
   done

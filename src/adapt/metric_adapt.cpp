@@ -369,6 +369,8 @@ void check_options(const MetricAdaptOptions& o) {
     throw_error("adapt: the frozen gradation ", o.frozen_gradation, " must be 0 (off) or above 1");
   if (o.frozen_gradation > 0 && !o.metric_function)
     throw_error("adapt: the frozen gradation needs the metric function (the true metric comes back from it)");
+  if (!(o.stage_scale >= 1 && o.stage_scale <= 100))
+    throw_error("adapt: the stage scale ", o.stage_scale, " is not in [1, 100] (1: no stage)");
   if (o.smooth_sweeps < 0 || !(o.settle_fraction >= 0) || !(o.collapse_turn_deg >= 0 && o.collapse_turn_deg <= 180))
     throw_error("adapt: smoothing sweeps, settle fraction or collapse turn out of range");
 }
@@ -407,6 +409,48 @@ Index left_at_frozen(const Mesh& m, const std::vector<double>& f, const MetricAd
     }
   }
   return left;
+}
+
+// The stage scale adapt_to_metric uses: options.stage_scale when it is
+// above 1, no tet is frozen, and the metric asks for more than
+// stage_scale^3 times the live tets (the stage then still refines); else 1.
+double stage_scale(const Mesh& m, const std::vector<double>& f, const MetricAdaptOptions& o) {
+  const double s = o.stage_scale;
+  if (!(s > 1) || o.frozen) return 1;
+  double cells = 0;
+  for (Index t = 0; t < m.num_tet_slots(); ++t) {
+    if (!m.tet_alive(t)) continue;
+    const Index* v = m.tet(t);
+    double root_det = 0;
+    for (int i = 0; i < 4; ++i) root_det += std::sqrt(std::max(metric_det(metric_at(f, v[i])), 0.0)) / 4;
+    const Vec3 a = m.point(v[0]);
+    const double volume = std::abs(dot(sub(m.point(v[1]), a), cross(sub(m.point(v[2]), a), sub(m.point(v[3]), a)))) / 6;
+    cells += volume * root_det / (std::sqrt(2.0) / 12);
+  }
+  return cells > s * s * s * m.num_live_tets() ? s : 1;
+}
+
+// Every live vertex's metric with unit edges s times as long.
+void scale_field(const Mesh& m, std::vector<double>& f, double s) {
+  for (Index v = 0; v < m.num_verts(); ++v)
+    if (m.vert_alive(v)) set_metric(f, v, scale_metric(metric_at(f, v), s));
+}
+
+// Passes until one settles or options.max_passes, appended to the report.
+void run_passes(Adapter& adapter, Mesh& m, std::vector<double>& f, const MetricAdaptOptions& options,
+                MetricAdaptReport& report) {
+  for (int k = 0; k < options.max_passes; ++k) {
+    const auto t0 = std::chrono::steady_clock::now();
+    MetricAdaptPass p;
+    adapter.pass(p);
+    p.after = measure_in_metric(m, f);
+    p.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    report.passes.push_back(p);
+    if (options.on_pass) options.on_pass(static_cast<int>(report.passes.size()) - 1, p.after);
+    if (settled(p, report.passes.size() > 1 ? report.passes[report.passes.size() - 2].after : report.before,
+                options.settle_fraction))
+      break;
+  }
 }
 
 }  // namespace
@@ -472,19 +516,22 @@ MetricAdaptReport adapt_to_metric(Mesh& m, std::vector<double>& vert2metric, con
     report.graded = static_cast<Index>(std::count(graded.begin(), graded.end(), 1));
   }
   classify_vertices(m);
-  Adapter adapter(m, vert2metric, graded, options);
-  for (int k = 0; k < options.max_passes; ++k) {
-    const auto t0 = std::chrono::steady_clock::now();
-    MetricAdaptPass p;
-    adapter.pass(p);
-    p.after = measure_in_metric(m, vert2metric);
-    p.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    report.passes.push_back(p);
-    if (options.on_pass) options.on_pass(k, p.after);
-    if (settled(p, report.passes.size() > 1 ? report.passes[report.passes.size() - 2].after : report.before,
-                options.settle_fraction))
-      break;
+  // A first stage towards the metric s times coarser (MetricAdaptOptions::
+  // stage_scale): the field and the function scaled, then scaled back.
+  report.stage_scale = stage_scale(m, vert2metric, options);
+  if (report.stage_scale > 1) {
+    const double scale = report.stage_scale;
+    MetricAdaptOptions stage = options;
+    if (options.metric_function)
+      stage.metric_function = [&options, scale](const Vec3& x) { return scale_metric(options.metric_function(x), scale); };
+    scale_field(m, vert2metric, scale);
+    Adapter adapter(m, vert2metric, graded, stage);
+    run_passes(adapter, m, vert2metric, stage, report);
+    report.stage_passes = static_cast<int>(report.passes.size());
+    scale_field(m, vert2metric, 1 / scale);
   }
+  Adapter adapter(m, vert2metric, graded, options);
+  run_passes(adapter, m, vert2metric, options, report);
   for (std::size_t v = 0; v < graded.size(); ++v) {
     const Index i = static_cast<Index>(v);
     if (graded[v] && m.vert_alive(i)) set_metric(vert2metric, i, options.metric_function(m.point(i)));
@@ -511,6 +558,9 @@ std::string MetricAdaptReport::summary() const {
        << x.min_quality << " mean " << x.mean_quality << ", " << x.below_02 << " below 0.2\n";
   };
   line("before", before);
+  if (stage_passes > 0)
+    os << "passes 1-" << stage_passes << ": a first stage towards the metric " << stage_scale
+       << " times coarser (its measures in that metric)\n";
   for (std::size_t k = 0; k < passes.size(); ++k) {
     const MetricAdaptPass& p = passes[k];
     os << "pass " << k + 1 << ": " << p.splits << " splits, " << p.collapses << " collapses, " << p.swaps
@@ -560,6 +610,7 @@ void write_metric_adapt_json(const MetricAdaptReport& report, std::ostream& os) 
   write_measures(j, report.before);
   j.key("after");
   write_measures(j, report.after);
+  j.key("stage_scale").value(report.stage_scale).key("stage_passes").value(report.stage_passes);
   j.key("passes").begin_array();
   for (const MetricAdaptPass& p : report.passes) {
     j.begin_object();

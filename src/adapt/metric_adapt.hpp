@@ -82,6 +82,15 @@ struct MetricAdaptOptions {
   // measures of each pass are in the graded metric, the report's before and
   // after and the returned field in the true one. 0: off.
   double frozen_gradation = 0;
+  // A first stage towards the metric this many times coarser (its unit
+  // edges stage_scale times as long) when the metric asks for more than
+  // stage_scale^3 times the mesh's tets: the mesh takes the metric's shape
+  // at 1/stage_scale^3 of its size, then refines to it. Going straight from
+  // a coarse mesh to a fine anisotropic metric churns: on the UGAWG cases
+  // at h0 = 0.001 the stage cuts the time 3-6x and the tets below 0.2 from
+  // 17-304 to 1-51 (benchmarks/README.md). 1: off. Not with frozen tets
+  // (the distributed rounds have a coarse first round of their own).
+  double stage_scale = 3;
   // Compact the mesh (and the field) at the end; off where vertex ids must
   // stay (a partition interior, whose vertices have global numbers).
   bool compact = true;
@@ -105,6 +114,10 @@ struct MetricAdaptReport {
   // or a collapse (both ends on frozen tets): work a later round can do.
   Index left = 0;
   Index graded = 0;  // vertices whose metric the frozen gradation scaled
+  // The first stage's scale (1: none) and its passes, the first of
+  // `passes`, measured in the scaled metric.
+  double stage_scale = 1;
+  int stage_passes = 0;
   std::vector<MetricAdaptPass> passes;
   double seconds = 0;
   std::string summary() const;  // a few lines for the CLI

@@ -17,6 +17,7 @@
 #include "mesh/check.hpp"
 #include "mesh/generate.hpp"
 #include "mesh/vec3.hpp"
+#include "operators/frozen.hpp"
 
 namespace lamina {
 namespace {
@@ -98,6 +99,60 @@ TEST(MetricAdapt, AFieldWithoutAFunctionIsInterpolated) {
   EXPECT_GT(exact.verts, 10 * r.before.verts);
 }
 
+// A metric asking for far more tets than the mesh has gets a first stage
+// towards it 3 times coarser, valid after every pass as the rest; one near
+// the mesh, stage_scale 1, or frozen tets get none.
+TEST(MetricAdapt, AFineMetricIsApproachedInAStage) {
+  const AnalyticMetricSpec fine{AnalyticMetric::Linear, 0.01};
+  Mesh m = generate_box(3);
+  const MetricAdaptReport r = adapt(m, fine, true);
+  std::cout << r.summary();
+  EXPECT_EQ(r.stage_scale, 3);
+  EXPECT_GT(r.stage_passes, 0);
+  ASSERT_GT(r.passes.size(), static_cast<std::size_t>(r.stage_passes));
+  // The stage's last pass, in the metric 3 times coarser, has about 1/27
+  // of the tets the end has (within 3x, as the measures are loose).
+  const double ratio = static_cast<double>(r.after.tets) / r.passes[r.stage_passes - 1].after.tets;
+  EXPECT_GT(ratio, 27.0 / 3);
+  EXPECT_LT(ratio, 27.0 * 3);
+  EXPECT_GT(r.after.in_range, 0.85);
+  EXPECT_GT(r.after.min_quality, 0.2);
+  Mesh near = generate_box(3);
+  EXPECT_EQ(adapt(near, {AnalyticMetric::Uniform, 0.3}, true).stage_scale, 1);
+  MetricAdaptOptions off;
+  off.stage_scale = 1;
+  Mesh direct = generate_box(3);
+  const MetricAdaptReport d = adapt(direct, fine, true, off);
+  EXPECT_EQ(d.stage_scale, 1);
+  EXPECT_EQ(d.stage_passes, 0);
+  Mesh frozen_box = generate_box(3);
+  const FrozenSet frozen(std::vector<char>(frozen_box.num_tet_slots(), 0));
+  MetricAdaptOptions with_frozen;
+  with_frozen.frozen = &frozen;
+  EXPECT_EQ(adapt(frozen_box, fine, true, with_frozen).stage_scale, 1);
+}
+
+// Without a function the field itself is scaled for the stage and back:
+// the box's corners (which no operator moves) end with their metric as
+// given, to rounding.
+TEST(MetricAdapt, AStagedFieldComesBackAsGiven) {
+  const AnalyticMetricSpec spec{AnalyticMetric::Linear, 0.01};
+  Mesh again = generate_box(3);
+  std::vector<double> g = evaluate_metric(again, spec);
+  const MetricAdaptReport r = adapt_to_metric(again, g, MetricAdaptOptions());
+  EXPECT_EQ(r.stage_scale, 3);
+  EXPECT_TRUE(check_mesh(again).ok());
+  Index corners = 0;
+  for (Index v = 0; v < again.num_verts(); ++v) {
+    const Vec3 p = again.point(v);
+    if ((p[0] != 0 && p[0] != 1) || (p[1] != 0 && p[1] != 1) || (p[2] != 0 && p[2] != 1)) continue;
+    ++corners;
+    const Metric want = spec.at(p), got = metric_at(g, v);
+    for (int k = 0; k < 6; ++k) EXPECT_NEAR(got[k], want[k], 1e-9 * want[5]) << "corner " << v;
+  }
+  EXPECT_EQ(corners, 8);
+}
+
 // The UGAWG cube-cylinder mesh and its exact model: the planes x = 0, y = 0,
 // z = 0, x = 1, y = 1, z = 1 and the cylinder r = 0.5 about z, matched to
 // the mesh's tags by where their vertices are.
@@ -177,6 +232,9 @@ TEST(MetricAdapt, BadInputIsRefusedAndTheMeshUntouched) {
   EXPECT_THROW(adapt_to_metric(m, f, o), Error);
   o = {};
   o.max_passes = -1;
+  EXPECT_THROW(adapt_to_metric(m, f, o), Error);
+  o = {};
+  o.stage_scale = 0.5;
   EXPECT_THROW(adapt_to_metric(m, f, o), Error);
   EXPECT_TRUE(m.same_content(before));
 }
