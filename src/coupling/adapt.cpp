@@ -46,6 +46,8 @@ PetscErrorCode adapt_distributed(DM dm, const MetricAdaptOptions& options, int m
   auto pass = [&](plex::PartitionInterior& part, int round) {
     const FrozenSet frozen(part.tet2frozen);
     MetricAdaptOptions local = options;
+    // Also when gathered (nothing frozen): the coarse round is a stage
+    // itself, and a stage within it cost 4 points in range at h0 = 0.04.
     local.frozen = &frozen;
     local.compact = false;  // local vertex ids carry global numbers
     if (local.frozen_gradation == 0) local.frozen_gradation = kDistributedGradation;
