@@ -14,6 +14,7 @@
 #include "mesh/vec3.hpp"
 #include "operators/collapse.hpp"
 #include "operators/relocate.hpp"
+#include "operators/slide.hpp"
 #include "operators/swap.hpp"
 
 namespace lamina {
@@ -63,6 +64,9 @@ class Adapter {
       : m_(m), f_(f), graded_(graded), o_(o), inserter_(m, o.reinsert), measure_(f) {
     for (Index e = 0; e < m.num_edges(); ++e)
       features_[key(m.edge2verts[2 * e], m.edge2verts[2 * e + 1])] = e;
+    surface_tags_ = m.tri2tag;
+    std::sort(surface_tags_.begin(), surface_tags_.end());
+    surface_tags_.erase(std::unique(surface_tags_.begin(), surface_tags_.end()), surface_tags_.end());
   }
 
   void pass(MetricAdaptPass& p) {
@@ -287,14 +291,23 @@ class Adapter {
     }
   }
 
-  // Moves interior vertex v to where its edges would be unit, or half way;
-  // true when the ball stays positive and its worst quality rises. tetq_
-  // holds the quality of every tet and follows the move.
+  // Moves vertex v to where its edges would be unit, or half way; true
+  // when the ball stays positive and its worst quality rises. tetq_ holds
+  // the quality of every tet and follows the move. A surface vertex moves
+  // only within its plane, where every boundary triangle through it lies
+  // in one plane of one surface (vertex_slide_plane): it stays on a planar
+  // face of the model, and its triangles cannot fold while its tets stay
+  // positive.
   bool smooth_vertex(Index v) {
     m_.ball(v, ball_);
     double worst_old = INFINITY;
     for (Index t : ball_) worst_old = std::min(worst_old, tetq_[t]);
     if (worst_old >= o_.swap_quality || frozen_in(ball_)) return false;
+    Index plane_tag = kInvalid;
+    Vec3 normal{0, 0, 0};
+    if (m_.vert2class[v] == VertexClass::Surface &&
+        (!vertex_slide_plane(m_, v, ball_, surface_tags_, &plane_tag, &normal) || plane_tag == kInvalid))
+      return false;
     const Vec3 x = m_.point(v);
     Vec3 target{0, 0, 0};
     Index n = 0;
@@ -309,6 +322,13 @@ class Adapter {
     }
     if (n == 0) return false;
     target = scale(target, 1.0 / static_cast<double>(n));
+    if (plane_tag != kInvalid) {
+      target = sub(target, scale(normal, dot(sub(target, x), normal)));
+      // On a plane across an axis (a symmetry plane, a box face) the
+      // coordinate stays exactly: the unit normal is 1 only to rounding.
+      for (int d = 0; d < 3; ++d)
+        if (std::abs(normal[d]) > 1 - 1e-12) target[d] = x[d];
+    }
     const Metric keep = metric_at(f_, v);
     for (const Vec3& y : {target, scale(add(target, x), 0.5)}) {
       // The move keeping every tet positive; the gain is the metric's.
@@ -342,8 +362,11 @@ class Adapter {
       for (Index t = 0; t < m_.num_tet_slots(); ++t)
         if (m_.tet_alive(t))
           for (int i = 0; i < 4; ++i) vert2worst[m_.tet(t)[i]] = std::min(vert2worst[m_.tet(t)[i]], tetq_[t]);
-      for (Index v = 0; v < m_.num_verts(); ++v)
-        if (m_.vert2class[v] == VertexClass::Interior && vert2worst[v] < o_.swap_quality && smooth_vertex(v)) ++p.moves;
+      for (Index v = 0; v < m_.num_verts(); ++v) {
+        const VertexClass c = m_.vert2class[v];
+        const bool movable = c == VertexClass::Interior || (o_.smooth_surface && c == VertexClass::Surface);
+        if (movable && vert2worst[v] < o_.swap_quality && smooth_vertex(v)) ++p.moves;
+      }
     }
   }
 
@@ -355,6 +378,7 @@ class Adapter {
   MetricQuality measure_;
   std::map<Edge, Index> features_;  // feature edge (sorted ends) -> its index in edge2verts
   std::vector<Index> shell_, ball_, tris_;
+  std::vector<Index> surface_tags_;  // every tag of the boundary triangles (surface smoothing)
   std::vector<double> tetq_, ballq_;  // smooth: quality per tet slot; of a ball after a trial move
 };
 
@@ -413,7 +437,8 @@ Index left_at_frozen(const Mesh& m, const std::vector<double>& f, const MetricAd
 
 // The stage scale adapt_to_metric uses: options.stage_scale when it is
 // above 1, no tet is frozen, and the metric asks for more than
-// stage_scale^3 times the live tets (the stage then still refines); else 1.
+// stage_scale^3 times the live tets (the stage then still refines) and
+// more than kStageMinCells unit tets; else 1.
 double stage_scale(const Mesh& m, const std::vector<double>& f, const MetricAdaptOptions& o) {
   const double s = o.stage_scale;
   if (!(s > 1) || o.frozen) return 1;
@@ -421,13 +446,17 @@ double stage_scale(const Mesh& m, const std::vector<double>& f, const MetricAdap
   for (Index t = 0; t < m.num_tet_slots(); ++t) {
     if (!m.tet_alive(t)) continue;
     const Index* v = m.tet(t);
+    const std::array<Vec3, 4> p{m.point(v[0]), m.point(v[1]), m.point(v[2]), m.point(v[3])};
+    if (o.metric_function) {  // sampled inside too: a coarse tet may hold the fine part
+      cells += metric_tet_count(p, o.metric_function);
+      continue;
+    }
     double root_det = 0;
     for (int i = 0; i < 4; ++i) root_det += std::sqrt(std::max(metric_det(metric_at(f, v[i])), 0.0)) / 4;
-    const Vec3 a = m.point(v[0]);
-    const double volume = std::abs(dot(sub(m.point(v[1]), a), cross(sub(m.point(v[2]), a), sub(m.point(v[3]), a)))) / 6;
+    const double volume = std::abs(dot(sub(p[1], p[0]), cross(sub(p[2], p[0]), sub(p[3], p[0])))) / 6;
     cells += volume * root_det / (std::sqrt(2.0) / 12);
   }
-  return cells > s * s * s * m.num_live_tets() ? s : 1;
+  return cells > s * s * s * m.num_live_tets() && cells > kStageMinCells ? s : 1;
 }
 
 // Every live vertex's metric with unit edges s times as long.

@@ -53,6 +53,10 @@ struct MetricMeasures {
 };
 MetricMeasures measure_in_metric(const Mesh& m, const std::vector<double>& vert2metric);
 
+// The unit tets (metric_tet_count) a metric must ask for before the first
+// stage (MetricAdaptOptions::stage_scale) is used.
+inline constexpr double kStageMinCells = 30000;
+
 struct MetricAdaptOptions {
   int max_passes = 12;
   double split_length = 1.4142135623730951;     // sqrt(2)
@@ -60,6 +64,11 @@ struct MetricAdaptOptions {
   double collapse_quality = 0.2;
   double swap_quality = 0.4;
   int smooth_sweeps = 2;
+  // Smoothing moves surface vertices too, within their plane where every
+  // boundary triangle through one lies in one plane of one surface (ridge,
+  // corner and curved-surface vertices stay): the worst tets of an
+  // adaptation touch the boundary.
+  bool smooth_surface = true;
   double settle_fraction = 0.002;  // a pass changing fewer vertices than this fraction ends the loop
   double collapse_turn_deg = 20;   // a boundary triangle a collapse moves may turn this much
   ReinsertOptions reinsert;
@@ -84,12 +93,15 @@ struct MetricAdaptOptions {
   double frozen_gradation = 0;
   // A first stage towards the metric this many times coarser (its unit
   // edges stage_scale times as long) when the metric asks for more than
-  // stage_scale^3 times the mesh's tets: the mesh takes the metric's shape
-  // at 1/stage_scale^3 of its size, then refines to it. Going straight from
-  // a coarse mesh to a fine anisotropic metric churns: on the UGAWG cases
-  // at h0 = 0.001 the stage cuts the time 3-6x and the tets below 0.2 from
-  // 17-304 to 1-51 (benchmarks/README.md). 1: off. Not with frozen tets
-  // (the distributed rounds have a coarse first round of their own).
+  // stage_scale^3 times the mesh's tets, and more than kStageMinCells: the
+  // mesh takes the metric's shape at 1/stage_scale^3 of its size, then
+  // refines to it. Going straight from a coarse mesh to a fine anisotropic
+  // metric churns: on the UGAWG cases at h0 = 0.001 the stage cuts the time
+  // 2.5-3.4x and the tets below 0.2 from 17-48 to 0-7 (benchmarks/README.md).
+  // Below kStageMinCells the adaptation takes about a second or less, and
+  // the stage lost 2 points in range (UGAWG linear, h0 = 0.04) or doubled
+  // the time for 1 point (h0 = 0.01). 1: off. Not with
+  // frozen tets (the distributed rounds have a coarse first round instead).
   double stage_scale = 3;
   // Compact the mesh (and the field) at the end; off where vertex ids must
   // stay (a partition interior, whose vertices have global numbers).

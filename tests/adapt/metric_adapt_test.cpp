@@ -99,21 +99,23 @@ TEST(MetricAdapt, AFieldWithoutAFunctionIsInterpolated) {
   EXPECT_GT(exact.verts, 10 * r.before.verts);
 }
 
-// A metric asking for far more tets than the mesh has gets a first stage
-// towards it 3 times coarser, valid after every pass as the rest; one near
-// the mesh, stage_scale 1, or frozen tets get none.
+// A metric asking for far more tets than the mesh has (sizes 0.06: about
+// 39,000 unit tets, above kStageMinCells and 27 times the box's 162) gets a
+// first stage towards it 3 times coarser, valid after every pass as the
+// rest; one near the mesh, stage_scale 1, or frozen tets get none.
 TEST(MetricAdapt, AFineMetricIsApproachedInAStage) {
-  const AnalyticMetricSpec fine{AnalyticMetric::Linear, 0.01};
+  const AnalyticMetricSpec fine{AnalyticMetric::Uniform, 0.06};
   Mesh m = generate_box(3);
   const MetricAdaptReport r = adapt(m, fine, true);
   std::cout << r.summary();
   EXPECT_EQ(r.stage_scale, 3);
   EXPECT_GT(r.stage_passes, 0);
   ASSERT_GT(r.passes.size(), static_cast<std::size_t>(r.stage_passes));
-  // The stage's last pass, in the metric 3 times coarser, has about 1/27
-  // of the tets the end has (within 3x, as the measures are loose).
+  // The stage's last pass, in the metric 3 times coarser, has a fraction
+  // of the tets the end has: 1/27 in the bulk, more where the box's faces
+  // hold it (about 1/9 here, ~1,000 tets at the stage).
   const double ratio = static_cast<double>(r.after.tets) / r.passes[r.stage_passes - 1].after.tets;
-  EXPECT_GT(ratio, 27.0 / 3);
+  EXPECT_GT(ratio, 5);
   EXPECT_LT(ratio, 27.0 * 3);
   EXPECT_GT(r.after.in_range, 0.85);
   EXPECT_GT(r.after.min_quality, 0.2);
@@ -132,11 +134,41 @@ TEST(MetricAdapt, AFineMetricIsApproachedInAStage) {
   EXPECT_EQ(adapt(frozen_box, fine, true, with_frozen).stage_scale, 1);
 }
 
+// Smoothing moves surface vertices within their face's plane: more moves
+// than with interior vertices only, every vertex near a face exactly on it,
+// and the faces' areas kept.
+TEST(MetricAdapt, SurfaceVerticesAreSmoothedWithinTheirPlane) {
+  const AnalyticMetricSpec spec{AnalyticMetric::Linear, 0.02};
+  auto moves = [](const MetricAdaptReport& r) {
+    Index n = 0;
+    for (const MetricAdaptPass& p : r.passes) n += p.moves;
+    return n;
+  };
+  Mesh m = generate_box(3);
+  const auto area = area_by_tag(m);
+  const MetricAdaptReport on = adapt(m, spec, true);
+  for (Index v = 0; v < m.num_verts(); ++v)
+    for (int d = 0; d < 3; ++d) {
+      const double x = m.point(v)[d];
+      if (std::abs(x) < 1e-6 || std::abs(x - 1) < 1e-6) {
+        EXPECT_TRUE(x == 0 || x == 1) << "vertex " << v << ": " << x;
+      }
+    }
+  const auto after = area_by_tag(m);
+  for (const auto& [tag, a] : area) EXPECT_NEAR(after.at(tag), a, 1e-12) << "tag " << tag;
+  MetricAdaptOptions interior_only;
+  interior_only.smooth_surface = false;
+  Mesh n = generate_box(3);
+  const MetricAdaptReport off = adapt(n, spec, true, interior_only);
+  std::cout << "moves with surface smoothing " << moves(on) << ", without " << moves(off) << "\n";
+  EXPECT_GT(moves(on), moves(off));
+}
+
 // Without a function the field itself is scaled for the stage and back:
 // the box's corners (which no operator moves) end with their metric as
 // given, to rounding.
 TEST(MetricAdapt, AStagedFieldComesBackAsGiven) {
-  const AnalyticMetricSpec spec{AnalyticMetric::Linear, 0.01};
+  const AnalyticMetricSpec spec{AnalyticMetric::Uniform, 0.06};
   Mesh again = generate_box(3);
   std::vector<double> g = evaluate_metric(again, spec);
   const MetricAdaptReport r = adapt_to_metric(again, g, MetricAdaptOptions());

@@ -595,10 +595,15 @@ adapt)
     --metric-out lin.solb
   expect_grep '^after: [0-9]+ vertices, [0-9]+ tets, (8[5-9]|9[0-9])\.[0-9]* % of edges in' lin.out
   expect_grep '"edges_in_range"' lin.json
-  # 162 tets and a metric asking for ~13,000: a first stage 3 times coarser.
-  expect_grep '^passes 1-[0-9]+: a first stage towards the metric 3 times coarser' lin.out
-  expect_grep '"stage_scale": 3' lin.json
-  expect_exit 0 direct.out "$lamina" adapt box.meshb --metric linear --h0 0.04 --stage 1 -o direct.meshb --report direct.json
+  # That metric asks for ~13,000 unit tets: too few for a first stage.
+  expect_grep '"stage_scale": 1,' lin.json
+  expect_no_grep 'a first stage' lin.out
+  # 162 tets and sizes 0.06, ~39,000 unit tets: a first stage 3 times coarser.
+  expect_exit 0 staged.out "$lamina" adapt box.meshb --metric uniform --h0 0.06 -o staged.meshb --report staged.json
+  expect_grep '^passes 1-[0-9]+: a first stage towards the metric 3 times coarser' staged.out
+  expect_grep '"stage_scale": 3' staged.json
+  expect_exit 0 direct.out "$lamina" adapt box.meshb --metric uniform --h0 0.06 --stage 1 -o direct.meshb \
+    --report direct.json
   expect_grep '"stage_scale": 1,' direct.json
   expect_no_grep 'a first stage' direct.out
   expect_exit 2 stage.out "$lamina" adapt box.meshb --metric linear --stage 0.5 -o x.meshb

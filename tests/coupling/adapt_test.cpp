@@ -93,9 +93,8 @@ void expect_valid_and_close_to_serial(const Adapted& a, const Mesh& box, const M
 
 // A 162-tet box: every cell would touch any cut, so round 0 runs on rank
 // 0 alone towards a coarser metric, and the balanced rounds after it finish
-// the job: 98.3 % in range and a worst tet of 0.41, where serial (which
-// stages at 3 here) makes 95.7 % and 0.40, or without the stage 97.7 % and
-// 0.41. Before (round 0 on the partition, a shift after): 95.6 % and 0.40,
+// the job: 98.3 % in range and a worst tet of 0.41, where serial makes
+// 97.7 % and 0.41. Before (round 0 on the partition, a shift after): 95.6 % and 0.40,
 // one rank doing nearly all of it; without the gradation away from the
 // frozen interface, 93 % and 0.07.
 TEST(DistributedAdapt, ACoarseInputStartsOnRankZeroAndTheResultMatchesSerial) {
