@@ -100,8 +100,6 @@ std::vector<double> read_metric_file(const std::string& path, const Mesh& m) {
 // Writes the mesh, the metric on it and the report (rank 0).
 void write_outputs(const Args& args, const Mesh& m, const std::vector<double>& field, const MetricAdaptReport& r);
 
-// Under mpiexec: distribute, adapt in rounds, gather on rank 0, measure,
-// check and write there. Every rank returns rank 0's status.
 // The metric at m's vertices from a function of the position.
 std::vector<double> metric_at_vertices(const Mesh& m, const std::function<Metric(const Vec3&)>& f) {
   std::vector<double> field(6 * static_cast<std::size_t>(m.num_verts()), 0.0);
@@ -124,6 +122,8 @@ void use_metric_file(const Context& ctx, const std::string& path, const Mesh& wh
   o->metric_function = coupling::background_metric(std::move(background), std::move(field));
 }
 
+// Under mpiexec: distribute, adapt in rounds, gather on rank 0, measure,
+// check and write there. Every rank returns rank 0's status.
 int adapt_distributed_cli(const Context& ctx, const Args& args, MetricAdaptOptions o, const Mesh& whole) {
   const int rounds = args.has("--rounds") ? parse_int(args.get("--rounds"), "--rounds", 2, 100) : 6;
   DM dm = distribute_mesh(whole, {}), out = nullptr;

@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <exception>
 #include <numeric>
+#include <string>
 #include <vector>
 
 #include "plex/local.hpp"
@@ -33,6 +35,7 @@ PetscErrorCode cell_weights(DM dm, const CellWork& work, std::vector<std::array<
   PetscCallCXX(centroids->assign(cEnd - cStart, {0, 0, 0}));
   PetscCallCXX(weights->assign(cEnd - cStart, 0));
   PetscErrorCode ierr = 0;
+  std::string why = "is not a finite positive number";
   for (PetscInt c = cStart; c < cEnd && !ierr; ++c) {
     ierr = detail::closure_vertices(dm, c, &verts);
     if (ierr) break;
@@ -46,7 +49,8 @@ PetscErrorCode cell_weights(DM dm, const CellWork& work, std::vector<std::array<
     double w = 0;
     try {
       w = work(corners);
-    } catch (...) {
+    } catch (const std::exception& e) {
+      why = std::string("failed: ") + e.what();
       ierr = PETSC_ERR_LIB;
       break;
     }
@@ -57,7 +61,7 @@ PetscErrorCode cell_weights(DM dm, const CellWork& work, std::vector<std::array<
     (*weights)[c - cStart] = w;
   }
   PetscCall(VecRestoreArrayRead(coords, &x));
-  PetscCheck(ierr == 0, PETSC_COMM_SELF, ierr, "repartition_balanced: the work of a cell failed or is not a finite positive number");
+  PetscCheck(ierr == 0, PETSC_COMM_SELF, ierr, "repartition_balanced: the work of a cell %s", why.c_str());
   PetscFunctionReturn(0);
 }
 

@@ -120,8 +120,9 @@ TEST(DistributedAdapt, ACoarseInputStartsOnRankZeroAndTheResultMatchesSerial) {
 // round (the cut across it) takes them: usually the first shift, round 3,
 // leaves nothing. In 2 runs of 16 one edge was left in the shift rounds
 // and 21-35 (declined when free) in the shifts the other way between
-// them: the rounds end there (RoundsEnd::NoProgress). 90.3 % in range against serial's
-// 90.5 %, the worst tet 0.34 against 0.40.
+// them: the rounds end there (RoundsEnd::NoProgress). 90.2 % in range
+// against serial's 90.6 %, the worst tet 0.40 as serial's (0.34 before
+// surface vertices were smoothed).
 TEST(DistributedAdapt, TheInterfaceIsAdaptedInALaterRoundAndTheResultMatchesSerial) {
   const Mesh box = generate_box(8);
   const AnalyticMetricSpec spec{AnalyticMetric::Linear, 0.04};
