@@ -304,10 +304,11 @@ class Adapter {
     for (Index t : ball_) worst_old = std::min(worst_old, tetq_[t]);
     if (worst_old >= o_.swap_quality || frozen_in(ball_)) return false;
     Index plane_tag = kInvalid;
-    Vec3 normal{0, 0, 0};
+    Vec3 normal{0, 0, 0}, line{0, 0, 0};
     if (m_.vert2class[v] == VertexClass::Surface &&
         (!vertex_slide_plane(m_, v, ball_, surface_tags_, &plane_tag, &normal) || plane_tag == kInvalid))
       return false;
+    if (m_.vert2class[v] == VertexClass::Ridge && !straight_ridge(v, &line)) return false;
     const Vec3 x = m_.point(v);
     Vec3 target{0, 0, 0};
     Index n = 0;
@@ -328,6 +329,11 @@ class Adapter {
       // coordinate stays exactly: the unit normal is 1 only to rounding.
       for (int d = 0; d < 3; ++d)
         if (std::abs(normal[d]) > 1 - 1e-12) target[d] = x[d];
+    }
+    if (m_.vert2class[v] == VertexClass::Ridge) {
+      target = add(x, scale(line, dot(sub(target, x), line)));
+      for (int d = 0; d < 3; ++d)  // along an axis the other coordinates stay exactly
+        if (std::abs(line[d]) < 1e-12) target[d] = x[d];
     }
     const Metric keep = metric_at(f_, v);
     for (const Vec3& y : {target, scale(add(target, x), 0.5)}) {
@@ -350,6 +356,37 @@ class Adapter {
     return false;
   }
 
+  // True when ridge vertex v has exactly two ridge edges (between boundary
+  // triangles of two tags, or feature edges) and they run on one straight
+  // line, whose unit direction goes to *line: moving along it keeps v on a
+  // straight model edge and in both surfaces' planes. The ball is ball_.
+  bool straight_ridge(Index v, Vec3* line) {
+    ridge_ends_.clear();  // (w, tag) for each boundary triangle edge v-w
+    for (Index t : ball_)
+      for (int j = 0; j < 4; ++j) {
+        const FaceLink l = m_.mirror(t, j);
+        if (m_.tet(t)[j] == v || !link_is_tri(l)) continue;
+        const Index k = link_tri_index(l);
+        for (int i = 0; i < 3; ++i)
+          if (m_.tri(k)[i] != v) ridge_ends_.push_back({m_.tri(k)[i], m_.tri2tag[k]});
+      }
+    std::sort(ridge_ends_.begin(), ridge_ends_.end());
+    Index ends[2], n = 0;
+    for (std::size_t i = 0; i < ridge_ends_.size(); ++i) {
+      const Index w = ridge_ends_[i].first;
+      if (i > 0 && ridge_ends_[i - 1].first == w) continue;
+      const bool two_tags = i + 1 < ridge_ends_.size() && ridge_ends_[i + 1].first == w && ridge_ends_[i + 1].second != ridge_ends_[i].second;
+      if (!two_tags && !features_.count(key(v, w))) continue;
+      if (n == 2) return false;
+      ends[n++] = w;
+    }
+    if (n != 2) return false;
+    const Vec3 x = m_.point(v), a = unit(sub(m_.point(ends[0]), x)), b = unit(sub(m_.point(ends[1]), x));
+    if (!(dot(a, b) < -1 + 1e-12)) return false;
+    *line = a;
+    return true;
+  }
+
   void smooth(MetricAdaptPass& p) {
     if (o_.smooth_sweeps == 0) return;
     tetq_.assign(m_.num_tet_slots(), 0);
@@ -364,7 +401,8 @@ class Adapter {
           for (int i = 0; i < 4; ++i) vert2worst[m_.tet(t)[i]] = std::min(vert2worst[m_.tet(t)[i]], tetq_[t]);
       for (Index v = 0; v < m_.num_verts(); ++v) {
         const VertexClass c = m_.vert2class[v];
-        const bool movable = c == VertexClass::Interior || (o_.smooth_surface && c == VertexClass::Surface);
+        const bool movable =
+            c == VertexClass::Interior || (o_.smooth_surface && (c == VertexClass::Surface || c == VertexClass::Ridge));
         if (movable && vert2worst[v] < o_.swap_quality && smooth_vertex(v)) ++p.moves;
       }
     }
@@ -379,6 +417,7 @@ class Adapter {
   std::map<Edge, Index> features_;  // feature edge (sorted ends) -> its index in edge2verts
   std::vector<Index> shell_, ball_, tris_;
   std::vector<Index> surface_tags_;  // every tag of the boundary triangles (surface smoothing)
+  std::vector<std::pair<Index, Index>> ridge_ends_;  // straight_ridge: (other end, tag) of boundary triangle edges
   std::vector<double> tetq_, ballq_;  // smooth: quality per tet slot; of a ball after a trial move
 };
 
@@ -400,12 +439,15 @@ void check_options(const MetricAdaptOptions& o) {
 }
 
 // A pass changed few vertices, or it changed neither the vertex count nor
-// the measures (a few splits and collapses undoing each other).
+// the measures (a few splits and collapses undoing each other, and the
+// worst tet rising by less than kSettleQualityGain: smoothing a vertex a
+// split and a collapse keep undoing would raise it a little every pass).
+constexpr double kSettleQualityGain = 1e-3;
 bool settled(const MetricAdaptPass& p, const MetricMeasures& before, double fraction) {
   const double changes = fraction * p.after.verts;
   if (p.splits + p.collapses <= changes) return true;
   return std::abs(p.after.verts - before.verts) <= changes && std::abs(p.after.in_range - before.in_range) < 1e-3 &&
-         !(p.after.min_quality > before.min_quality);
+         !(p.after.min_quality > before.min_quality + kSettleQualityGain);
 }
 
 // Edges far out of range (out of [collapse_length / 2, 2 split_length],

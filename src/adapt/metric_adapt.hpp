@@ -64,10 +64,11 @@ struct MetricAdaptOptions {
   double collapse_quality = 0.2;
   double swap_quality = 0.4;
   int smooth_sweeps = 2;
-  // Smoothing moves surface vertices too, within their plane where every
-  // boundary triangle through one lies in one plane of one surface (ridge,
-  // corner and curved-surface vertices stay): the worst tets of an
-  // adaptation touch the boundary.
+  // Smoothing moves boundary vertices too: a surface vertex within its
+  // plane, where every boundary triangle through it lies in one plane of one
+  // surface; a ridge vertex along its ridge, where its two ridge edges run
+  // on one straight line. Corner and curved-surface or curved-ridge vertices
+  // stay. The worst tets of an adaptation touch the boundary.
   bool smooth_surface = true;
   double settle_fraction = 0.002;  // a pass changing fewer vertices than this fraction ends the loop
   double collapse_turn_deg = 20;   // a boundary triangle a collapse moves may turn this much

@@ -134,9 +134,10 @@ TEST(MetricAdapt, AFineMetricIsApproachedInAStage) {
   EXPECT_EQ(adapt(frozen_box, fine, true, with_frozen).stage_scale, 1);
 }
 
-// Smoothing moves surface vertices within their face's plane: more moves
-// than with interior vertices only, every vertex near a face exactly on it,
-// and the faces' areas kept.
+// Smoothing moves surface vertices within their face's plane and ridge
+// vertices along the box's edges: more moves than with interior vertices
+// only, every vertex near a face exactly on it (so every vertex near an
+// edge exactly on both faces), and the faces' areas kept.
 TEST(MetricAdapt, SurfaceVerticesAreSmoothedWithinTheirPlane) {
   const AnalyticMetricSpec spec{AnalyticMetric::Linear, 0.02};
   auto moves = [](const MetricAdaptReport& r) {
