@@ -2,7 +2,6 @@
 // operators (adapt/metric_adapt.hpp).
 #include <chrono>
 #include <cmath>
-#include <functional>
 #include <iostream>
 #include <sstream>
 
@@ -100,14 +99,6 @@ std::vector<double> read_metric_file(const std::string& path, const Mesh& m) {
 // Writes the mesh, the metric on it and the report (rank 0).
 void write_outputs(const Args& args, const Mesh& m, const std::vector<double>& field, const MetricAdaptReport& r);
 
-// The metric at m's vertices from a function of the position.
-std::vector<double> metric_at_vertices(const Mesh& m, const std::function<Metric(const Vec3&)>& f) {
-  std::vector<double> field(6 * static_cast<std::size_t>(m.num_verts()), 0.0);
-  for (Index v = 0; v < m.num_verts(); ++v)
-    if (m.vert_alive(v)) set_metric(field, v, f(m.point(v)));
-  return field;
-}
-
 // Under mpiexec, the metric file read on rank 0 (with the mesh) goes to
 // every rank with the mesh as its background (coupling::background_metric).
 void use_metric_file(const Context& ctx, const std::string& path, const Mesh& whole, MetricAdaptOptions* o) {
@@ -142,8 +133,8 @@ int adapt_distributed_cli(const Context& ctx, const Args& args, MetricAdaptOptio
     m.region_names = whole.region_names;
     m.surface_names = whole.surface_names;
     MetricAdaptReport r;
-    r.before = measure_in_metric(whole, metric_at_vertices(whole, o.metric_function));
-    const std::vector<double> field = metric_at_vertices(m, o.metric_function);
+    r.before = measure_in_metric(whole, sample_metric(whole, o.metric_function));
+    const std::vector<double> field = sample_metric(m, o.metric_function);
     r.after = measure_in_metric(m, field);
     r.seconds = seconds;
     std::cout << "distributed over " << ctx.size << " ranks\n" << dr.summary() << r.summary();

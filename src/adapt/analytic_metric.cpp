@@ -49,9 +49,7 @@ const char* to_string(AnalyticMetric kind) {
 }
 
 std::vector<double> evaluate_metric(const Mesh& m, const AnalyticMetricSpec& spec) {
-  std::vector<double> out(6 * static_cast<std::size_t>(m.num_verts()));
-  for (Index v = 0; v < m.num_verts(); ++v) set_metric(out, v, spec.at(m.point(v)));
-  return out;
+  return sample_metric(m, [&spec](const Vec3& x) { return spec.at(x); });
 }
 
 }  // namespace lamina

@@ -139,6 +139,22 @@ double metric_tet_count(const std::array<Vec3, 4>& p, const std::function<Metric
   return volume * root_det / 11.0 / (std::sqrt(2.0) / 12.0);
 }
 
+double metric_mesh_count(const Mesh& m, const std::function<Metric(const Vec3&)>& f) {
+  double cells = 0;
+  for (Index t = 0; t < m.num_tet_slots(); ++t) {
+    if (!m.tet_alive(t)) continue;
+    const Index* v = m.tet(t);
+    cells += metric_tet_count({m.point(v[0]), m.point(v[1]), m.point(v[2]), m.point(v[3])}, f);
+  }
+  return cells;
+}
+
+std::vector<double> sample_metric(const Mesh& m, const std::function<Metric(const Vec3&)>& f) {
+  std::vector<double> out(6 * static_cast<std::size_t>(m.num_verts()));
+  for (Index v = 0; v < m.num_verts(); ++v) set_metric(out, v, f(m.point(v)));
+  return out;
+}
+
 Metric map_eigenvalues(const Metric& m, const std::function<void(std::array<double, 3>&)>& f) {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(to_matrix(m));
   std::array<double, 3> l{eig.eigenvalues()[0], eig.eigenvalues()[1], eig.eigenvalues()[2]};

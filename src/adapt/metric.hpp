@@ -61,6 +61,12 @@ bool metric_within(const Metric& a, const Metric& b);
 // corners, edge midpoints and centroid. The work of refining p to f.
 double metric_tet_count(const std::array<Vec3, 4>& p, const std::function<Metric(const Vec3&)>& f);
 
+// Summed over m's live tets: the unit tets of metric f the mesh holds.
+double metric_mesh_count(const Mesh& m, const std::function<Metric(const Vec3&)>& f);
+
+// f at every vertex slot of m (a field, stride 6).
+std::vector<double> sample_metric(const Mesh& m, const std::function<Metric(const Vec3&)>& f);
+
 // m / s^2: the metric whose unit edges are s times as long.
 Metric scale_metric(const Metric& m, double s);
 

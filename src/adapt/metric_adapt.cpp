@@ -477,6 +477,22 @@ Index left_at_frozen(const Mesh& m, const std::vector<double>& f, const MetricAd
   return left;
 }
 
+// The unit tets of field f in m, from its corner metrics (without a
+// function to sample inside the tets, as metric_mesh_count does).
+double field_tet_count(const Mesh& m, const std::vector<double>& f) {
+  double cells = 0;
+  for (Index t = 0; t < m.num_tet_slots(); ++t) {
+    if (!m.tet_alive(t)) continue;
+    const Index* v = m.tet(t);
+    const Vec3 a = m.point(v[0]);
+    double root_det = 0;
+    for (int i = 0; i < 4; ++i) root_det += std::sqrt(std::max(metric_det(metric_at(f, v[i])), 0.0)) / 4;
+    const double volume = std::abs(dot(sub(m.point(v[1]), a), cross(sub(m.point(v[2]), a), sub(m.point(v[3]), a)))) / 6;
+    cells += volume * root_det / (std::sqrt(2.0) / 12);
+  }
+  return cells;
+}
+
 // The stage scale adapt_to_metric uses: options.stage_scale when it is
 // above 1, no tet is frozen, and the metric asks for more than
 // stage_scale^3 times the live tets (the stage then still refines) and
@@ -484,20 +500,7 @@ Index left_at_frozen(const Mesh& m, const std::vector<double>& f, const MetricAd
 double stage_scale(const Mesh& m, const std::vector<double>& f, const MetricAdaptOptions& o) {
   const double s = o.stage_scale;
   if (!(s > 1) || o.frozen) return 1;
-  double cells = 0;
-  for (Index t = 0; t < m.num_tet_slots(); ++t) {
-    if (!m.tet_alive(t)) continue;
-    const Index* v = m.tet(t);
-    const std::array<Vec3, 4> p{m.point(v[0]), m.point(v[1]), m.point(v[2]), m.point(v[3])};
-    if (o.metric_function) {  // sampled inside too: a coarse tet may hold the fine part
-      cells += metric_tet_count(p, o.metric_function);
-      continue;
-    }
-    double root_det = 0;
-    for (int i = 0; i < 4; ++i) root_det += std::sqrt(std::max(metric_det(metric_at(f, v[i])), 0.0)) / 4;
-    const double volume = std::abs(dot(sub(p[1], p[0]), cross(sub(p[2], p[0]), sub(p[3], p[0])))) / 6;
-    cells += volume * root_det / (std::sqrt(2.0) / 12);
-  }
+  const double cells = o.metric_function ? metric_mesh_count(m, o.metric_function) : field_tet_count(m, f);
   return cells > s * s * s * m.num_live_tets() && cells > kStageMinCells ? s : 1;
 }
 

@@ -20,12 +20,7 @@ namespace {
 // most kCoarseStageCells; 1 (the metric itself) when it asks for fewer.
 constexpr double kCoarseStageCellsPerRank = 5000, kCoarseStageCells = 50000;
 double coarse_stage_scale(const Mesh& m, const std::function<Metric(const Vec3&)>& f, int ranks) {
-  double cells = 0;
-  for (Index t = 0; t < m.num_tet_slots(); ++t)
-    if (m.tet_alive(t)) {
-      const Index* v = m.tet(t);
-      cells += metric_tet_count({m.point(v[0]), m.point(v[1]), m.point(v[2]), m.point(v[3])}, f);
-    }
+  const double cells = metric_mesh_count(m, f);
   const double target = std::min(kCoarseStageCellsPerRank * ranks, kCoarseStageCells);
   return cells > target ? std::cbrt(cells / target) : 1.0;
 }
@@ -56,8 +51,7 @@ PetscErrorCode adapt_distributed(DM dm, const MetricAdaptOptions& options, int m
       const double scale = coarse_stage_scale(part.mesh, options.metric_function, size);
       local.metric_function = [&options, scale](const Vec3& x) { return scale_metric(options.metric_function(x), scale); };
     }
-    std::vector<double> metric(6 * static_cast<std::size_t>(part.mesh.num_verts()));
-    for (Index v = 0; v < part.mesh.num_verts(); ++v) set_metric(metric, v, local.metric_function(part.mesh.point(v)));
+    std::vector<double> metric = sample_metric(part.mesh, local.metric_function);
     const MetricAdaptReport r = adapt_to_metric(part.mesh, metric, local, "metric");
     part.tet2layer.clear();  // the adaptation re-meshes everything it reaches
     // This rank's counts (summed over the ranks after the rounds: no

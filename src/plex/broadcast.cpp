@@ -14,13 +14,6 @@ namespace lamina::plex {
 namespace {
 
 template <typename T>
-MPI_Datatype type_of();
-template <>
-MPI_Datatype type_of<double>() { return MPI_DOUBLE; }
-template <>
-MPI_Datatype type_of<Index>() { return MPI_INT32_T; }
-
-template <typename T>
 PetscErrorCode bcast_vector(MPI_Comm comm, std::vector<T>* v) {
   PetscFunctionBeginUser;
   std::int64_t n = static_cast<std::int64_t>(v->size());
@@ -30,7 +23,7 @@ PetscErrorCode bcast_vector(MPI_Comm comm, std::vector<T>* v) {
   constexpr std::int64_t kChunk = std::int64_t{1} << 30;
   for (std::int64_t at = 0; at < n; at += kChunk) {
     const int count = static_cast<int>(std::min(kChunk, n - at));
-    PetscCallMPI(MPI_Bcast(v->data() + at, count, type_of<T>(), 0, comm));
+    PetscCallMPI(MPI_Bcast(v->data() + at, count, detail::mpi_type<T>(), 0, comm));
   }
   PetscFunctionReturn(0);
 }

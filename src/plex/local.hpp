@@ -6,7 +6,9 @@
 #include <petscdmplex.h>
 #include <petscsf.h>
 
+#include <cstdint>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "mesh/mesh.hpp"
@@ -90,12 +92,14 @@ class ErrorCapture {
 // Throws lamina::Error "<what>: <PETSc message>" when ierr != 0.
 void throw_on_petsc_error(PetscErrorCode ierr, const ErrorCapture& capture, const std::string& what);
 
+// The MPI type of double and the fixed-width integers (PetscInt, Index).
 template <typename T>
-MPI_Datatype mpi_type();
-template <>
-inline MPI_Datatype mpi_type<PetscInt>() { return MPIU_INT; }
-template <>
-inline MPI_Datatype mpi_type<double>() { return MPI_DOUBLE; }
+MPI_Datatype mpi_type() {
+  static_assert(std::is_same_v<T, double> || std::is_same_v<T, std::int32_t> || std::is_same_v<T, std::int64_t>);
+  if constexpr (std::is_same_v<T, double>) return MPI_DOUBLE;
+  else if constexpr (std::is_same_v<T, std::int32_t>) return MPI_INT32_T;
+  else return MPI_INT64_T;
+}
 
 // Gathers every rank's vector onto rank 0 (concatenated in rank order).
 template <typename T>

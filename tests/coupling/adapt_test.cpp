@@ -32,12 +32,6 @@ MetricFunction analytic(const AnalyticMetricSpec& spec) {
   return [spec](const Vec3& p) { return spec.at(p); };
 }
 
-std::vector<double> sampled(const Mesh& m, const MetricFunction& f) {
-  std::vector<double> field(6 * static_cast<std::size_t>(m.num_verts()));
-  for (Index v = 0; v < m.num_verts(); ++v) set_metric(field, v, f(m.point(v)));
-  return field;
-}
-
 Adapted adapt_on_two_ranks(const Mesh& whole, const MetricFunction& f, int max_rounds) {
   Adapted a;
   DM dm = plex::test::distributed_from_root(whole), out = nullptr;
@@ -78,11 +72,11 @@ void expect_valid_and_close_to_serial(const Adapted& a, const Mesh& box, const M
   ASSERT_EQ(after.size(), before.size());
   for (const auto& [tag, area] : before) EXPECT_NEAR(after.at(tag), area, 1e-12) << "tag " << tag;
   Mesh serial = box;
-  std::vector<double> f = sampled(serial, metric);
+  std::vector<double> f = sample_metric(serial, metric);
   MetricAdaptOptions o;
   o.metric_function = metric;
   const MetricAdaptReport s = adapt_to_metric(serial, f, o);
-  const MetricMeasures d = measure_in_metric(a.gathered, sampled(a.gathered, metric));
+  const MetricMeasures d = measure_in_metric(a.gathered, sample_metric(a.gathered, metric));
   std::cout << "distributed: " << d.verts << " vertices, " << 100 * d.in_range << " % in range, quality min "
             << d.min_quality << "; serial: " << s.after.verts << ", " << 100 * s.after.in_range << " %, "
             << s.after.min_quality << "\n";
@@ -148,7 +142,7 @@ TEST(DistributedAdapt, TheInterfaceIsAdaptedInALaterRoundAndTheResultMatchesSeri
 TEST(DistributedAdapt, AMetricOnABackgroundMeshAdaptsAsInSerial) {
   const Mesh box = generate_box(3), background = generate_box(8);
   const AnalyticMetricSpec spec{AnalyticMetric::Linear, 0.04};
-  const MetricFunction f = background_metric(background, sampled(background, analytic(spec)));
+  const MetricFunction f = background_metric(background, sample_metric(background, analytic(spec)));
   const Adapted a = adapt_on_two_ranks(comm_rank() == 0 ? box : Mesh{}, f, 6);
   ASSERT_EQ(a.ierr, 0);
   EXPECT_EQ(a.report.rounds.balanced[0], 2);
